@@ -1,0 +1,9 @@
+# The GL pipeline: one stage a file. Depends only on GLM and TBB, never on a file format.
+file(GLOB FFRASTER_RASTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER FFRASTER_RASTER_SOURCES EXCLUDE REGEX "_test\\.cpp$")
+add_library(ffraster_raster STATIC ${FFRASTER_RASTER_SOURCES})
+target_include_directories(ffraster_raster PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ffraster>)
+target_link_libraries(ffraster_raster PUBLIC glm::glm ffraster_fp_flags PRIVATE TBB::tbb)
+target_compile_definitions(ffraster_raster PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)

@@ -1,0 +1,65 @@
+// Lighting: the fixed-function lighting equation of GL 2.1 section 2.14.1, with colour
+// clamping (2.14.6), evaluated per vertex in eye coordinates.
+//
+// Contract: VertexLighting is built once per draw from LightingState; it precomputes the
+// per-draw constants (light products, the scene colour, normalised directions) the way
+// Mesa's fixed-function vertex program builder (ffvertex_prog.c) receives them as state.
+// front()/back() take the eye-space vertex position and the eye-space normal as lighting
+// uses it (already normalised or rescaled if requested) and return the clamped colours of
+// that face. back() lights with the back material and the negated normal (two-sided).
+// With GL_SINGLE_COLOR the specular term is in `primary` and `secondary` is (0,0,0,0);
+// with GL_SEPARATE_SPECULAR_COLOR it is in `secondary` (alpha 0 there).
+#ifndef FFRASTER_RASTER_LIGHTING_H
+#define FFRASTER_RASTER_LIGHTING_H
+
+#include <raster/pipeline_state.h>
+
+#include <glm/glm.hpp>
+
+#include <array>
+
+namespace ffraster {
+
+struct FaceColors {
+  glm::vec4 primary{0.0f};
+  glm::vec4 secondary{0.0f};
+};
+
+class VertexLighting {
+ public:
+  explicit VertexLighting(const LightingState& state);
+  FaceColors front(const glm::vec3& eye_position, const glm::vec3& eye_normal) const;
+  FaceColors back(const glm::vec3& eye_position, const glm::vec3& eye_normal) const;
+  bool twoSided() const { return two_sided_; }
+
+ private:
+  // Per-light constants derived once per draw (the helper lighting.cpp defines them).
+  struct PreparedLight {
+    bool positional = false;
+    bool spot = false;
+    glm::vec3 position{0.0f};        // eye space (positional)
+    glm::vec3 direction{0.0f};       // normalised VP for directional lights
+    glm::vec3 half_infinite{0.0f};   // normalised (VP + (0,0,1)), directional & infinite viewer
+    glm::vec3 spot_direction{0.0f};  // normalised
+    float spot_exponent = 0.0f;
+    float cos_cutoff = -1.0f;
+    glm::vec3 attenuation{1.0f, 0.0f, 0.0f};
+    // products with the material of each face: [0] front, [1] back
+    std::array<glm::vec3, 2> ambient_product{};
+    std::array<glm::vec3, 2> diffuse_product{};
+    std::array<glm::vec3, 2> specular_product{};
+  };
+  FaceColors lightFace(int face, const glm::vec3& eye_position, const glm::vec3& normal) const;
+
+  std::array<PreparedLight, kMaxLights> lights_{};
+  int light_count_ = 0;
+  std::array<glm::vec4, 2> scene_color_{};  // emission + ambient * light model ambient, alpha = diffuse alpha
+  std::array<float, 2> shininess_{};
+  bool local_viewer_ = false;
+  bool two_sided_ = false;
+  bool separate_specular_ = false;
+};
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_RASTER_LIGHTING_H

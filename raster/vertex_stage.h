@@ -1,0 +1,76 @@
+// Vertex stage: the programmable seam between vertex data and the fixed pipeline
+// (GL 2.1 section 2.15 "Vertex Shaders", with fixed-function processing of 2.11 and 2.14
+// as one implementation of it).
+//
+// Contract: a VertexShader turns vertex indices [first, first + count) into ShadedVertex
+// records: clip coordinates, the lit colours of both faces, and the eye-space values that
+// later stages and the AOVs need. It must be a pure function of the index (it is called
+// from several threads and on overlapping ranges) so every path gives the same bits.
+#ifndef FFRASTER_RASTER_VERTEX_STAGE_H
+#define FFRASTER_RASTER_VERTEX_STAGE_H
+
+#include <raster/lighting.h>
+#include <raster/pipeline_state.h>
+#include <raster/vertex_transform.h>
+
+#include <glm/glm.hpp>
+
+#include <cstddef>
+
+namespace ffraster {
+
+// What the rasterizer receives for one vertex.
+struct ShadedVertex {
+  glm::vec4 clip{0.0f};
+  FaceColors front{};
+  FaceColors back{};           // equal to front unless two-sided lighting is on
+  glm::vec3 eye_position{0.0f};
+  glm::vec3 eye_normal{0.0f};  // as used for lighting (after normalize/rescale)
+  glm::vec2 uv{0.0f};          // surface parameters, carried for the AOVs
+};
+
+class VertexShader {
+ public:
+  virtual ~VertexShader() = default;
+  virtual std::size_t vertexCount() const = 0;
+  virtual void shade(std::size_t first, std::size_t count, ShadedVertex* out) const = 0;
+};
+
+// The fixed-function vertex built-ins a shader may call, as GLSL's ftransform(),
+// gl_NormalMatrix and the built-in lighting state would let it: transform, then light.
+class FixedFunctionVertexProcessing {
+ public:
+  explicit FixedFunctionVertexProcessing(const PipelineState& state);
+  ShadedVertex process(const glm::vec3& object_position, const glm::vec3& object_normal,
+                       const glm::vec2& uv) const;
+
+ private:
+  VertexTransform transform_;
+  VertexLighting lighting_;
+  bool lighting_enabled_;
+  glm::vec4 current_color_;
+};
+
+// Vertex arrays, as glVertexPointer / glNormalPointer / glTexCoordPointer would give them.
+struct VertexArrays {
+  const glm::vec3* positions = nullptr;
+  const glm::vec3* normals = nullptr;
+  const glm::vec2* uvs = nullptr;  // optional
+  std::size_t count = 0;
+};
+
+// Fixed-function vertex processing of vertex arrays.
+class FixedFunctionVertexShader final : public VertexShader {
+ public:
+  FixedFunctionVertexShader(const PipelineState& state, const VertexArrays& arrays);
+  std::size_t vertexCount() const override { return arrays_.count; }
+  void shade(std::size_t first, std::size_t count, ShadedVertex* out) const override;
+
+ private:
+  FixedFunctionVertexProcessing processing_;
+  VertexArrays arrays_;
+};
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_RASTER_VERTEX_STAGE_H

@@ -1,0 +1,42 @@
+// Vertex transform: GL 2.1 section 2.11, object -> eye -> clip coordinates, and the
+// normal transform with GL_NORMALIZE / GL_RESCALE_NORMAL (2.11.3).
+//
+// Contract: built once per draw from TransformState. Positions are transformed by the
+// modelview (eye) and by the product projection * modelview (clip), as Mesa's
+// fixed-function program does; normals by the inverse transpose of the modelview's upper
+// 3x3, then rescaled or normalised as the state asks. All in float, no contraction.
+#ifndef FFRASTER_RASTER_VERTEX_TRANSFORM_H
+#define FFRASTER_RASTER_VERTEX_TRANSFORM_H
+
+#include <raster/pipeline_state.h>
+
+#include <glm/glm.hpp>
+
+namespace ffraster {
+
+class VertexTransform {
+ public:
+  explicit VertexTransform(const TransformState& state);
+  glm::vec4 eyePosition(const glm::vec3& object_position) const;
+  glm::vec4 clipPosition(const glm::vec3& object_position) const;
+  glm::vec3 eyeNormal(const glm::vec3& object_normal) const;
+
+ private:
+  glm::mat4 modelview_;
+  glm::mat4 modelview_projection_;
+  glm::mat3 normal_matrix_;
+  bool normalize_;
+  bool rescale_;
+  float rescale_factor_ = 1.0f;
+};
+
+// Row-by-column product m * v evaluated as ((x*m0 + y*m1) + z*m2) + w*m3 per row, the
+// order of a DP4; the one place all matrix-vector products go through.
+glm::vec4 transformPoint(const glm::mat4& m, const glm::vec4& v);
+glm::vec3 transformDirection(const glm::mat3& m, const glm::vec3& v);
+// Product of two matrices in float, each element as an ordered sum of four products.
+glm::mat4 multiplyMatrices(const glm::mat4& a, const glm::mat4& b);
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_RASTER_VERTEX_TRANSFORM_H

@@ -1,0 +1,109 @@
+// Scene: the in-memory form of a scene file (docs/scene-format.md, version 1).
+//
+// Contract: every field holds the value the file gave or, where the file is silent, the
+// OpenGL default the format lists. Nothing here is derived: matrices, meshes and pipeline
+// state are built from a Scene by scene/scene_setup.h and scene/surface.h.
+#ifndef FFRASTER_SCENE_SCENE_H
+#define FFRASTER_SCENE_SCENE_H
+
+#include <raster/pipeline_state.h>
+
+#include <glm/glm.hpp>
+
+#include <string>
+#include <vector>
+
+namespace ffraster {
+
+struct ImageSettings {
+  int width = 640;
+  int height = 480;
+  glm::vec4 clear_color{0.0f, 0.0f, 0.0f, 0.0f};
+};
+
+enum class Projection { kPerspective, kOrtho };
+
+struct Camera {
+  glm::vec3 eye{0.0f, -4.0f, 2.0f};
+  glm::vec3 center{0.0f, 0.0f, 0.0f};
+  glm::vec3 up{0.0f, 0.0f, 1.0f};
+  Projection projection = Projection::kPerspective;
+  float fovy = 40.0f;                                 // degrees
+  glm::vec4 ortho{-2.0f, 2.0f, -1.5f, 1.5f};          // left, right, bottom, top
+  float near_plane = 0.5f;
+  float far_plane = 20.0f;
+};
+
+enum class Shape { kTorus, kPlane };
+enum class BumpNormals { kBase, kTbn, kAnalytic, kMesh };
+enum class Evaluation { kMesh, kVertexShader };
+
+struct Bumps {
+  bool present = false;  // false: the object has no bump grid
+  int u = 1;
+  int v = 1;
+  bool height_given = false;  // false: half the cell's width along u, in world units
+  float height = 0.0f;
+  bool displace = true;
+  BumpNormals normals = BumpNormals::kTbn;
+};
+
+// One op of the model transform, applied like glRotatef / glTranslatef / glScalef.
+struct TransformOp {
+  enum class Kind { kRotate, kTranslate, kScale } kind = Kind::kTranslate;
+  glm::vec4 values{0.0f};  // rotate: degrees, x, y, z; translate/scale: x, y, z, unused
+};
+
+struct SurfaceObject {
+  Shape shape = Shape::kTorus;
+  float major_radius = 1.0f;
+  float minor_radius = 0.4f;
+  glm::ivec2 segments{64, 128};  // quads along u and v; the plane's default is {64, 64}
+  Bumps bumps{};
+  Evaluation evaluate = Evaluation::kMesh;
+  std::vector<TransformOp> transform;
+  glm::vec4 color{1.0f, 1.0f, 1.0f, 1.0f};
+};
+
+enum class LightSpace { kWorld, kEye };
+
+// A light as the file states it: position and spot direction before any transform.
+struct SceneLight {
+  glm::vec4 position{0.0f, 0.0f, 1.0f, 0.0f};
+  LightSpace space = LightSpace::kWorld;
+  glm::vec4 ambient{0.0f, 0.0f, 0.0f, 1.0f};
+  glm::vec4 diffuse{0.0f, 0.0f, 0.0f, 1.0f};   // light 0: (1,1,1,1)
+  glm::vec4 specular{0.0f, 0.0f, 0.0f, 1.0f};  // light 0: (1,1,1,1)
+  glm::vec3 spot_direction{0.0f, 0.0f, -1.0f};
+  float spot_exponent = 0.0f;
+  float spot_cutoff = 180.0f;
+  float constant_attenuation = 1.0f;
+  float linear_attenuation = 0.0f;
+  float quadratic_attenuation = 0.0f;
+};
+
+struct SceneState {
+  bool lighting = true;
+  ShadeModel shade_model = ShadeModel::kSmooth;
+  CullMode cull_face = CullMode::kNone;
+  FrontFace front_face = FrontFace::kCcw;
+  bool depth_test = true;
+  bool normalize = false;
+  bool rescale_normal = false;
+};
+
+struct Scene {
+  int version = 1;
+  ImageSettings image{};
+  Camera camera{};
+  SurfaceObject object{};
+  Material material{};
+  Material back_material{};  // equals `material` unless the file gives back_material
+  std::vector<SceneLight> lights;
+  LightModel light_model{};
+  SceneState state{};
+};
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_SCENE_SCENE_H
