@@ -37,6 +37,7 @@ class VertexLighting {
   struct PreparedLight {
     bool positional = false;
     bool spot = false;
+    bool distance_attenuated = false;  // positional and (k0,k1,k2) != (1,0,0)
     glm::vec3 position{0.0f};        // eye space (positional)
     glm::vec3 direction{0.0f};       // normalised VP for directional lights
     glm::vec3 half_infinite{0.0f};   // normalised (VP + (0,0,1)), directional & infinite viewer
@@ -49,12 +50,24 @@ class VertexLighting {
     std::array<glm::vec3, 2> diffuse_product{};
     std::array<glm::vec3, 2> specular_product{};
   };
+  // The unit vector from the vertex to the light and, for positional lights, the
+  // reciprocal of the distance (the RSQ result Mesa reuses for attenuation).
+  struct LightVector {
+    glm::vec3 unit{0.0f};
+    float inverse_distance = 0.0f;
+  };
   FaceColors lightFace(int face, const glm::vec3& eye_position, const glm::vec3& normal) const;
+  static LightVector lightVector(const PreparedLight& light, const glm::vec3& eye_position);
+  // False when the light has neither a spot cone nor distance attenuation (no factor).
+  static bool attenuation(const PreparedLight& light, const LightVector& vp, float* factor);
+  glm::vec3 halfVector(const PreparedLight& light, const LightVector& vp,
+                       const glm::vec3& eye_direction) const;
 
   std::array<PreparedLight, kMaxLights> lights_{};
   int light_count_ = 0;
   std::array<glm::vec4, 2> scene_color_{};  // emission + ambient * light model ambient, alpha = diffuse alpha
   std::array<float, 2> shininess_{};
+  bool shininess_is_zero_ = true;  // front (and, two-sided, back) shininess both 0
   bool local_viewer_ = false;
   bool two_sided_ = false;
   bool separate_specular_ = false;
