@@ -22,7 +22,8 @@ target_compile_options(ffraster_fp_flags INTERFACE
 
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
-find_package(OpenImageIO REQUIRED)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(ffrasterFindOpenImageIO)
 find_package(OpenEXR REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)

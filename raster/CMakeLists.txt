@@ -6,4 +6,4 @@ target_include_directories(ffraster_raster PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ffraster>)
 target_link_libraries(ffraster_raster PUBLIC glm::glm ffraster_fp_flags PRIVATE TBB::tbb)
-target_compile_definitions(ffraster_raster PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
+target_compile_definitions(ffraster_raster PUBLIC GLM_ENABLE_EXPERIMENTAL)

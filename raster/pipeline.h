@@ -1,0 +1,43 @@
+// Pipeline: one glDrawElements(GL_TRIANGLES) through every stage of the GL 2.1 pipeline,
+// assembled from the stage files: vertex stage (vertex_stage.h), viewport (viewport.h),
+// primitive assembly and clipping (clipping.h), facing, culling and setup
+// (triangle_setup.h), rasterization with depth test and colour write (rasterizer.h).
+//
+// Contract: drawTriangles reads `indices` (three per triangle) into vertices produced by
+// `shader`, and renders them into `framebuffer` (not cleared here). Work is split into
+// batches of triangles; each batch is shaded in parallel, its triangles are set up in
+// fixed chunks and binned to screen tiles in primitive order, and tiles are rasterized
+// in parallel. Chunk boundaries never depend on the thread count, so the output is the
+// same bytes for any `threads` value.
+#ifndef FFRASTER_RASTER_PIPELINE_H
+#define FFRASTER_RASTER_PIPELINE_H
+
+#include <raster/framebuffer.h>
+#include <raster/pipeline_state.h>
+#include <raster/vertex_stage.h>
+
+#include <cstddef>
+#include <cstdint>
+
+namespace ffraster {
+
+struct DrawOptions {
+  int threads = 0;  // 0: all hardware threads
+};
+
+// Wall-clock seconds spent per stage, summed over the batches of a draw.
+struct DrawStatistics {
+  double vertex_seconds = 0.0;
+  double setup_seconds = 0.0;
+  double raster_seconds = 0.0;
+  std::uint64_t triangles_in = 0;
+  std::uint64_t triangles_rasterized = 0;  // after clipping, culling and bounds rejection
+};
+
+DrawStatistics drawTriangles(const PipelineState& state, const VertexShader& shader,
+                             const std::uint32_t* indices, std::size_t index_count,
+                             Framebuffer& framebuffer, const DrawOptions& options = {});
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_RASTER_PIPELINE_H

@@ -1,0 +1,58 @@
+// Raster vertex: a shaded vertex after the viewport transform, as primitive assembly,
+// clipping and triangle setup exchange it.
+//
+// Contract: `clip` is the clip-space position, `window` its window position (viewport.h:
+// x right, y down, z in [0, 1], w = 1 / w_clip), `clip_mask` the frustum planes the vertex
+// is outside of (clipping.h), `varyings` the values interpolated across the triangle in
+// the fixed layout below (colours of both faces, then the AOV values).
+#ifndef FFRASTER_RASTER_RASTER_VERTEX_H
+#define FFRASTER_RASTER_RASTER_VERTEX_H
+
+#include <raster/vertex_stage.h>
+#include <raster/viewport.h>
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+
+namespace ffraster {
+
+namespace varying {
+inline constexpr int kFrontPrimary = 0;     // rgba
+inline constexpr int kFrontSecondary = 4;   // rgba
+inline constexpr int kBackPrimary = 8;      // rgba
+inline constexpr int kBackSecondary = 12;   // rgba
+inline constexpr int kEyeNormal = 16;       // xyz
+inline constexpr int kEyePosition = 19;     // xyz
+inline constexpr int kUv = 22;              // uv
+inline constexpr int kCount = 24;
+}  // namespace varying
+
+struct RasterVertex {
+  glm::vec4 clip{0.0f};
+  glm::vec4 window{0.0f};
+  std::uint32_t clip_mask = 0;
+  float varyings[varying::kCount] = {};
+};
+
+std::uint32_t computeClipMask(const glm::vec4& clip);
+
+inline RasterVertex toRasterVertex(const ShadedVertex& v, const Viewport& viewport) {
+  RasterVertex r;
+  r.clip = v.clip;
+  r.clip_mask = computeClipMask(v.clip);
+  if (r.clip_mask == 0) r.window = viewport.toWindow(v.clip);
+  const glm::vec4 colors[4] = {v.front.primary, v.front.secondary, v.back.primary, v.back.secondary};
+  for (int c = 0; c < 4; ++c) {
+    for (int k = 0; k < 4; ++k) r.varyings[c * 4 + k] = colors[c][k];
+  }
+  for (int k = 0; k < 3; ++k) r.varyings[varying::kEyeNormal + k] = v.eye_normal[k];
+  for (int k = 0; k < 3; ++k) r.varyings[varying::kEyePosition + k] = v.eye_position[k];
+  r.varyings[varying::kUv] = v.uv.x;
+  r.varyings[varying::kUv + 1] = v.uv.y;
+  return r;
+}
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_RASTER_RASTER_VERTEX_H

@@ -1,0 +1,72 @@
+// Rasterizer (GL 2.1 sections 3.5, 3.9, 4.1.6): see rasterizer.h for the contract.
+#include <raster/rasterizer.h>
+
+#include <raster/fragment_output.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ffraster {
+
+namespace {
+
+// The perspective-correct colour of one fragment, colour sum included, in 8 bits.
+void shadeColor(const TriangleSetup& setup, const InterpolationLayout& layout, float px, float py,
+                float w, std::uint8_t* rgba) {
+  for (int k = 0; k < 4; ++k) {
+    float c = layout.flat ? setup.color[k].a0 : setup.color[k].at(px, py) * w;
+    if (layout.separate_specular) {
+      const float s = layout.flat ? setup.color[k + 4].a0 : setup.color[k + 4].at(px, py) * w;
+      c = c + s;
+    }
+    rgba[k] = colorToUnorm8(c);
+  }
+}
+
+void writeAovs(const TriangleSetup& setup, float px, float py, float w, std::size_t index,
+               AovBuffers& aovs) {
+  float values[kAovPlanes];
+  for (int k = 0; k < kAovPlanes; ++k) values[k] = setup.aov[k].at(px, py) * w;
+  glm::vec3 normal(values[0], values[1], values[2]);
+  const float length_squared = (normal.x * normal.x + normal.y * normal.y) + normal.z * normal.z;
+  if (length_squared > 0.0f) normal = normal * (1.0f / std::sqrt(length_squared));
+  aovs.eye_normal[index] = normal;
+  aovs.eye_position[index] = glm::vec3(values[3], values[4], values[5]);
+  aovs.uv[index] = glm::vec2(values[6], values[7]);
+}
+
+}  // namespace
+
+void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
+                       const PixelRect& tile, Framebuffer& framebuffer) {
+  const int x_begin = std::max(setup.x_min, tile.x0), x_end = std::min(setup.x_max + 1, tile.x1);
+  const int y_begin = std::max(setup.y_min, tile.y0), y_end = std::min(setup.y_max + 1, tile.y1);
+  if (x_begin >= x_end || y_begin >= y_end) return;
+  const int width = framebuffer.width();
+  for (int py = y_begin; py < y_end; ++py) {
+    std::int64_t e[3];
+    for (int i = 0; i < 3; ++i) {
+      e[i] = setup.edges[i].c + setup.edges[i].step_x * x_begin + setup.edges[i].step_y * py;
+    }
+    std::uint32_t* depth_row = framebuffer.depthRow(py);
+    std::uint8_t* color_row = framebuffer.colorRow(py);
+    for (int px = x_begin; px < x_end; ++px) {
+      const bool covered = e[0] > 0 && e[1] > 0 && e[2] > 0;
+      for (int i = 0; i < 3; ++i) e[i] += setup.edges[i].step_x;
+      if (!covered) continue;
+      const float fx = float(px), fy = float(py);
+      const std::uint32_t depth = depthToUnorm24(setup.z.at(fx, fy));
+      if (state.depth_test) {
+        if (!(depth < depth_row[px])) continue;
+        depth_row[px] = depth;
+      }
+      const float w = 1.0f / setup.one_over_w.at(fx, fy);
+      shadeColor(setup, state.layout, fx, fy, w, color_row + std::size_t(px) * 4);
+      if (state.layout.aovs) {
+        writeAovs(setup, fx, fy, w, std::size_t(py) * width + px, framebuffer.aovs());
+      }
+    }
+  }
+}
+
+}  // namespace ffraster

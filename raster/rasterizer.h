@@ -1,0 +1,34 @@
+// Rasterizer: GL 2.1 section 3.5 (which pixels a triangle covers and the fragments'
+// interpolated values) followed by the per-fragment depth test (4.1.6, GL_LESS) and the
+// colour write (colour sum of 3.9 and conversion to 8 bits).
+//
+// Contract: rasterizeTriangle visits the samples of `setup` inside the pixel rectangle
+// [x0, x1) x [y0, y1) (a tile), in row order, and for each covered sample: evaluates
+// window z, converts it to 24 bits and tests it against the depth buffer; on a pass
+// writes depth (if the test is enabled), the 8-bit colour and, with AOVs, the
+// renormalised eye normal, eye position and uv. Pixels of one tile are only ever written
+// by one thread, and triangles reach a tile in primitive order, so the result does not
+// depend on how the work is scheduled.
+#ifndef FFRASTER_RASTER_RASTERIZER_H
+#define FFRASTER_RASTER_RASTERIZER_H
+
+#include <raster/framebuffer.h>
+#include <raster/triangle_setup.h>
+
+namespace ffraster {
+
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // half-open
+};
+
+struct FragmentState {
+  bool depth_test = true;
+  InterpolationLayout layout{};
+};
+
+void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
+                       const PixelRect& tile, Framebuffer& framebuffer);
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_RASTER_RASTERIZER_H

@@ -1,0 +1,139 @@
+// Triangle setup (GL 2.1 section 3.5.1): see triangle_setup.h for the contract.
+#include <raster/triangle_setup.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace ffraster {
+
+namespace {
+
+struct FixedPoint {
+  std::int64_t x, y;
+};
+
+// round-half-even((coordinate - 0.5) * 256) in float, as llvmpipe's SSE snapping does.
+FixedPoint snap(const glm::vec4& window) {
+  const float sx = (window.x - 0.5f) * float(kSubpixelOne);
+  const float sy = (window.y - 0.5f) * float(kSubpixelOne);
+  return {std::int64_t(std::nearbyint(sx)), std::int64_t(std::nearbyint(sy))};
+}
+
+bool isCulled(CullMode mode, bool front_facing) {
+  switch (mode) {
+    case CullMode::kNone: return false;
+    case CullMode::kBack: return !front_facing;
+    case CullMode::kFront: return front_facing;
+    case CullMode::kFrontAndBack: return true;
+  }
+  return false;
+}
+
+// Edge from a to b of a triangle with positive area: inside positive; samples on a left
+// edge (going down the screen) or a bottom edge (going right) get +1 so they are inside.
+EdgeFunction makeEdge(const FixedPoint& a, const FixedPoint& b) {
+  const std::int64_t dcdx = a.y - b.y;
+  const std::int64_t dcdy = a.x - b.x;
+  std::int64_t c = dcdx * a.x - dcdy * a.y;
+  const bool left_edge = dcdx < 0;
+  const bool bottom_edge = dcdx == 0 && dcdy < 0;
+  if (left_edge || bottom_edge) c += 1;
+  return {c, -dcdx * kSubpixelOne, dcdy * kSubpixelOne};
+}
+
+// Pixel bounds of the samples the snapped triangle can cover, clipped to the viewport.
+bool boundingBox(const FixedPoint p[3], int width, int height, TriangleSetup& out) {
+  const std::int64_t min_x = std::min({p[0].x, p[1].x, p[2].x});
+  const std::int64_t max_x = std::max({p[0].x, p[1].x, p[2].x});
+  const std::int64_t min_y = std::min({p[0].y, p[1].y, p[2].y});
+  const std::int64_t max_y = std::max({p[0].y, p[1].y, p[2].y});
+  // ceil for the minimum, floor for the maximum (arithmetic shifts floor).
+  out.x_min = int(std::max<std::int64_t>((min_x + kSubpixelOne - 1) >> kSubpixelBits, 0));
+  out.y_min = int(std::max<std::int64_t>((min_y + kSubpixelOne - 1) >> kSubpixelBits, 0));
+  out.x_max = int(std::min<std::int64_t>(max_x >> kSubpixelBits, width - 1));
+  out.y_max = int(std::min<std::int64_t>(max_y >> kSubpixelBits, height - 1));
+  return out.x_min <= out.x_max && out.y_min <= out.y_max;
+}
+
+// The float set-up of llvmpipe: gradients from positions relative to vertex 0.
+struct PlaneBuilder {
+  float x0c, y0c, dx01_ooa, dy01_ooa, dx20_ooa, dy20_ooa;
+  bool degenerate;
+
+  PlaneBuilder(const glm::vec4& w0, const glm::vec4& w1, const glm::vec4& w2) {
+    x0c = w0.x - 0.5f;
+    y0c = w0.y - 0.5f;
+    const float dx01 = w0.x - w1.x, dy01 = w0.y - w1.y;
+    const float dx20 = w2.x - w0.x, dy20 = w2.y - w0.y;
+    const float one_over_area = 1.0f / (dx01 * dy20 - dy01 * dx20);
+    degenerate = !std::isfinite(one_over_area);
+    dx01_ooa = dx01 * one_over_area;
+    dy01_ooa = dy01 * one_over_area;
+    dx20_ooa = dx20 * one_over_area;
+    dy20_ooa = dy20 * one_over_area;
+  }
+
+  AttributePlane plane(float a0, float a1, float a2) const {
+    if (degenerate) return {a0, 0.0f, 0.0f};
+    const float da01 = a0 - a1, da20 = a2 - a0;
+    AttributePlane p;
+    p.dadx = da01 * dy20_ooa - da20 * dy01_ooa;
+    p.dady = da20 * dx01_ooa - da01 * dx20_ooa;
+    p.a0 = a0 - (p.dadx * x0c + p.dady * y0c);
+    return p;
+  }
+
+  // Perspective-correct varying: the plane of a / w_clip (window.w holds 1 / w_clip).
+  AttributePlane perspectivePlane(const RasterVertex* v[3], int slot) const {
+    return plane(v[0]->varyings[slot] * v[0]->window.w, v[1]->varyings[slot] * v[1]->window.w,
+                 v[2]->varyings[slot] * v[2]->window.w);
+  }
+};
+
+void setupColorPlanes(const SetupContext& context, const PlaneBuilder& builder,
+                      const RasterVertex* v[3], const RasterVertex& provoking, TriangleSetup& out) {
+  const bool back = context.layout.two_sided && !out.front_facing;
+  const int primary = back ? varying::kBackPrimary : varying::kFrontPrimary;
+  const int secondary = back ? varying::kBackSecondary : varying::kFrontSecondary;
+  const int channels = context.layout.separate_specular ? 8 : 4;
+  for (int k = 0; k < channels; ++k) {
+    const int slot = k < 4 ? primary + k : secondary + (k - 4);
+    if (context.layout.flat) {
+      out.color[k] = {provoking.varyings[slot], 0.0f, 0.0f};
+    } else {
+      out.color[k] = builder.perspectivePlane(v, slot);
+    }
+  }
+}
+
+}  // namespace
+
+bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
+                   const RasterVertex& v2, const RasterVertex& provoking, TriangleSetup& out) {
+  const RasterVertex* v[3] = {&v0, &v1, &v2};
+  FixedPoint p[3] = {snap(v0.window), snap(v1.window), snap(v2.window)};
+  std::int64_t area = (p[0].x - p[1].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[0].y - p[1].y);
+  if (area == 0) return false;
+  const bool counter_clockwise = area > 0;
+  out.front_facing = counter_clockwise == (context.raster.front_face == FrontFace::kCcw);
+  if (isCulled(context.raster.cull_mode, out.front_facing)) return false;
+  if (!counter_clockwise) {
+    // Make the area positive by swapping v0 and v1; the provoking vertex v2 stays put.
+    std::swap(p[0], p[1]);
+    std::swap(v[0], v[1]);
+  }
+  if (!boundingBox(p, context.width, context.height, out)) return false;
+  for (int i = 0; i < 3; ++i) out.edges[i] = makeEdge(p[i], p[(i + 1) % 3]);
+
+  const PlaneBuilder builder(v[0]->window, v[1]->window, v[2]->window);
+  out.z = builder.plane(v[0]->window.z, v[1]->window.z, v[2]->window.z);
+  out.one_over_w = builder.plane(v[0]->window.w, v[1]->window.w, v[2]->window.w);
+  setupColorPlanes(context, builder, v, provoking, out);
+  if (context.layout.aovs) {
+    for (int k = 0; k < kAovPlanes; ++k) out.aov[k] = builder.perspectivePlane(v, varying::kEyeNormal + k);
+  }
+  return true;
+}
+
+}  // namespace ffraster

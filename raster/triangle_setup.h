@@ -1,0 +1,78 @@
+// Triangle setup: GL 2.1 section 3.5.1 (polygon rasterization: facing, culling, which
+// samples a triangle covers, attribute interpolation), with llvmpipe's exact rules.
+//
+// Contract: setupTriangle takes three raster vertices in window coordinates (y down) and
+// either rejects the triangle (zero area after snapping, culled, or no sample inside the
+// viewport) or fills a TriangleSetup:
+//  - vertex positions snapped to 1/256 pixel after subtracting the pixel centre (0.5), so
+//    sample (px, py) sits at (256 px, 256 py) in fixed point;
+//  - facing from the sign of the 64-bit snapped area (counter-clockwise in GL's y-up
+//    window coordinates is front for GL_CCW);
+//  - three integer edge functions, inside positive, with samples exactly on a left edge or
+//    on a bottom edge owned by the triangle (GL's lower-left convention, as llvmpipe has it
+//    for window-system buffers), so triangles sharing an edge own each sample once;
+//  - planes a(px, py) = (a0 + dadx px) + dady py for window z, 1 / w and each varying,
+//    computed in float from the unsnapped positions relative to vertex 0 minus the pixel
+//    centre, as llvmpipe's setup does; smooth varyings are planes of a / w (perspective),
+//    flat ones are the provoking vertex's values.
+#ifndef FFRASTER_RASTER_TRIANGLE_SETUP_H
+#define FFRASTER_RASTER_TRIANGLE_SETUP_H
+
+#include <raster/pipeline_state.h>
+#include <raster/raster_vertex.h>
+
+#include <cstdint>
+
+namespace ffraster {
+
+inline constexpr int kSubpixelBits = 8;  // llvmpipe's FIXED_ORDER
+inline constexpr int kSubpixelOne = 1 << kSubpixelBits;
+
+struct EdgeFunction {
+  std::int64_t c = 0;       // value at pixel (0, 0), fill-rule bias included
+  std::int64_t step_x = 0;  // change per pixel to the right
+  std::int64_t step_y = 0;  // change per pixel down
+};
+
+struct AttributePlane {
+  float a0 = 0.0f;
+  float dadx = 0.0f;
+  float dady = 0.0f;
+  float at(float px, float py) const { return (a0 + dadx * px) + dady * py; }
+};
+
+// Which values a draw interpolates, decided once per draw.
+struct InterpolationLayout {
+  bool separate_specular = false;  // interpolate the secondary colour too
+  bool two_sided = false;          // pick the back colours for back-facing triangles
+  bool flat = false;               // colours from the provoking vertex
+  bool aovs = false;               // interpolate eye normal, eye position and uv
+};
+
+inline constexpr int kMaxColorPlanes = 8;
+inline constexpr int kAovPlanes = 8;
+
+struct TriangleSetup {
+  EdgeFunction edges[3];
+  int x_min = 0, y_min = 0, x_max = -1, y_max = -1;  // inclusive pixel bounds in the viewport
+  bool front_facing = true;
+  AttributePlane z;
+  AttributePlane one_over_w;
+  AttributePlane color[kMaxColorPlanes];  // primary rgba, then secondary rgba if separate
+  AttributePlane aov[kAovPlanes];         // eye normal xyz, eye position xyz, uv (a / w planes)
+};
+
+struct SetupContext {
+  RasterState raster{};
+  InterpolationLayout layout{};
+  int width = 1;
+  int height = 1;
+};
+
+// Returns false if the triangle produces no fragments. `provoking` supplies flat colours.
+bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
+                   const RasterVertex& v2, const RasterVertex& provoking, TriangleSetup& out);
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_RASTER_TRIANGLE_SETUP_H

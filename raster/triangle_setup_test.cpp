@@ -1,0 +1,133 @@
+// Tests of triangle setup and rasterization rules: snapping, facing, culling and the fill
+// rule (samples on left and bottom edges belong to the triangle; shared edges are owned
+// exactly once).
+#include <raster/rasterizer.h>
+#include <raster/triangle_setup.h>
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace ffraster {
+namespace {
+
+// A vertex at window position (x, y) (y down), z = 0.5, w = 1, white.
+RasterVertex windowVertex(float x, float y) {
+  RasterVertex v;
+  v.window = glm::vec4(x, y, 0.5f, 1.0f);
+  v.clip = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+  for (int k = 0; k < 4; ++k) v.varyings[varying::kFrontPrimary + k] = 1.0f;
+  return v;
+}
+
+SetupContext contextFor(int width, int height, CullMode cull = CullMode::kNone) {
+  SetupContext context;
+  context.width = width;
+  context.height = height;
+  context.raster.cull_mode = cull;
+  return context;
+}
+
+// Which pixels of a w x h framebuffer the triangle covers (1 per hit), without depth test.
+std::vector<int> coverage(const RasterVertex& a, const RasterVertex& b, const RasterVertex& c,
+                          int width, int height, std::vector<int> counts = {}) {
+  if (counts.empty()) counts.assign(std::size_t(width) * height, 0);
+  TriangleSetup setup;
+  if (!setupTriangle(contextFor(width, height), a, b, c, c, setup)) return counts;
+  Framebuffer framebuffer(width, height);
+  framebuffer.clear(glm::vec4(0.0f));
+  FragmentState state;
+  state.depth_test = false;
+  rasterizeTriangle(setup, state, PixelRect{0, 0, width, height}, framebuffer);
+  for (int i = 0; i < width * height; ++i) counts[i] += framebuffer.color()[i * 4] != 0;
+  return counts;
+}
+
+int at(const std::vector<int>& counts, int width, int x, int y) { return counts[y * width + x]; }
+
+// Pixel centres are at half-integers: a square from (1,1) to (3,3) has edges exactly
+// through no centre and covers pixels 1 and 2 in each direction.
+TEST(TriangleSetup, PixelCentresAreAtHalfIntegers) {
+  const auto counts = coverage(windowVertex(1, 1), windowVertex(1, 3), windowVertex(3, 3), 4, 4);
+  EXPECT_EQ(at(counts, 4, 1, 2), 1);
+  EXPECT_EQ(at(counts, 4, 0, 2), 0);
+  EXPECT_EQ(at(counts, 4, 2, 1), 0);  // centre (2.5, 1.5) is above the diagonal
+}
+
+// Edges through pixel centres: the left vertical edge x = 1.5 and the bottom edge
+// y = 3.5 (larger y is lower on screen) own their samples, the right and top do not.
+TEST(TriangleSetup, LeftAndBottomEdgesOwnTheirSamples) {
+  const int w = 6, h = 6;
+  // Square [1.5, 4.5] x [1.5, 3.5] as two triangles sharing a diagonal.
+  auto counts = coverage(windowVertex(1.5f, 1.5f), windowVertex(1.5f, 3.5f), windowVertex(4.5f, 3.5f), w, h);
+  counts = coverage(windowVertex(1.5f, 1.5f), windowVertex(4.5f, 3.5f), windowVertex(4.5f, 1.5f), w, h, counts);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const bool inside = x >= 1 && x <= 3 && y >= 2 && y <= 3;
+      EXPECT_EQ(at(counts, w, x, y), inside ? 1 : 0) << "pixel " << x << "," << y;
+    }
+  }
+}
+
+// Triangles sharing edges in every direction (a fan around a centre through pixel
+// centres) cover every sample of the square exactly once.
+TEST(TriangleSetup, FanCoversEverySampleOnce) {
+  const int w = 9, h = 9;
+  const glm::vec2 centre(4.5f, 4.5f);
+  const glm::vec2 ring[] = {{0.5f, 0.5f}, {4.5f, 0.5f}, {8.5f, 0.5f}, {8.5f, 4.5f},
+                            {8.5f, 8.5f}, {4.5f, 8.5f}, {0.5f, 8.5f}, {0.5f, 4.5f}};
+  std::vector<int> counts(w * h, 0);
+  for (int i = 0; i < 8; ++i) {
+    const glm::vec2 a = ring[i], b = ring[(i + 1) % 8];
+    counts = coverage(windowVertex(centre.x, centre.y), windowVertex(b.x, b.y),
+                      windowVertex(a.x, a.y), w, h, counts);
+  }
+  // The square [0.5, 8.5]^2 owns samples with centre in [0.5, 8.5) x (0.5, 8.5].
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const bool inside = x <= 7 && y >= 1;
+      EXPECT_EQ(at(counts, w, x, y), inside ? 1 : 0) << "pixel " << x << "," << y;
+    }
+  }
+}
+
+TEST(TriangleSetup, ZeroAreaAfterSnappingIsDropped) {
+  TriangleSetup setup;
+  // Three points within 1/512 pixel of a line snap onto it.
+  EXPECT_FALSE(setupTriangle(contextFor(8, 8), windowVertex(1, 1), windowVertex(5, 5),
+                             windowVertex(3.0f + 1.0f / 1024.0f, 3.0f), windowVertex(0, 0), setup));
+}
+
+// On screen (y down), (1,1) -> (1,5) -> (5,5) runs counter-clockwise: GL front for GL_CCW.
+TEST(TriangleSetup, FacingAndCulling) {
+  const RasterVertex a = windowVertex(1, 1), b = windowVertex(1, 5), c = windowVertex(5, 5);
+  TriangleSetup setup;
+  ASSERT_TRUE(setupTriangle(contextFor(8, 8), a, b, c, c, setup));
+  EXPECT_TRUE(setup.front_facing);
+  ASSERT_TRUE(setupTriangle(contextFor(8, 8), b, a, c, c, setup));
+  EXPECT_FALSE(setup.front_facing);
+  EXPECT_FALSE(setupTriangle(contextFor(8, 8, CullMode::kBack), b, a, c, c, setup));
+  EXPECT_TRUE(setupTriangle(contextFor(8, 8, CullMode::kBack), a, b, c, c, setup));
+  EXPECT_FALSE(setupTriangle(contextFor(8, 8, CullMode::kFront), a, b, c, c, setup));
+  EXPECT_FALSE(setupTriangle(contextFor(8, 8, CullMode::kFrontAndBack), a, b, c, c, setup));
+  SetupContext cw = contextFor(8, 8, CullMode::kBack);
+  cw.raster.front_face = FrontFace::kCw;
+  EXPECT_FALSE(setupTriangle(cw, a, b, c, c, setup));
+  EXPECT_TRUE(setupTriangle(cw, b, a, c, c, setup));
+}
+
+// Planes reproduce the vertex values at the vertices' pixel centres.
+TEST(TriangleSetup, PlanesInterpolateLinearlyInWindowSpace) {
+  RasterVertex a = windowVertex(0.5f, 0.5f), b = windowVertex(0.5f, 8.5f), c = windowVertex(8.5f, 8.5f);
+  a.window.z = 0.0f;
+  b.window.z = 0.5f;
+  c.window.z = 1.0f;
+  TriangleSetup setup;
+  ASSERT_TRUE(setupTriangle(contextFor(16, 16), a, b, c, c, setup));
+  EXPECT_FLOAT_EQ(setup.z.at(0.0f, 0.0f), 0.0f);
+  EXPECT_FLOAT_EQ(setup.z.at(0.0f, 8.0f), 0.5f);
+  EXPECT_FLOAT_EQ(setup.z.at(8.0f, 8.0f), 1.0f);
+}
+
+}  // namespace
+}  // namespace ffraster

@@ -1,0 +1,29 @@
+// Viewport transform: GL 2.1 section 2.11.1, clip -> normalised device -> window coords.
+//
+// Contract: window x grows to the right and window y grows DOWN (row 0 is the top row),
+// the frame llvmpipe rasterizes a window-system buffer in; z maps [-1, 1] to [0, 1].
+// w of the result holds 1 / w_clip for perspective-correct interpolation. The operation
+// order is the draw module's: ndc = clip * (1 / w), then ndc * scale + translate.
+#ifndef FFRASTER_RASTER_VIEWPORT_H
+#define FFRASTER_RASTER_VIEWPORT_H
+
+#include <glm/glm.hpp>
+
+namespace ffraster {
+
+struct Viewport {
+  int width = 1;
+  int height = 1;
+
+  glm::vec4 toWindow(const glm::vec4& clip) const {
+    const float one_over_w = 1.0f / clip.w;
+    const float scale_x = 0.5f * float(width), scale_y = -0.5f * float(height);
+    const float x = clip.x * one_over_w, y = clip.y * one_over_w, z = clip.z * one_over_w;
+    return {x * scale_x + 0.5f * float(width), y * scale_y + 0.5f * float(height),
+            z * 0.5f + 0.5f, one_over_w};
+  }
+};
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_RASTER_VIEWPORT_H

@@ -1,0 +1,31 @@
+// Scene setup: what an OpenGL 2.1 program would do between glClear and glDrawElements
+// for a Scene: the projection (gluPerspective / glOrtho), the view (gluLookAt), the
+// lights specified right after the view (or with an identity modelview for "eye"
+// lights), the model transform ops (glRotatef / glTranslatef / glScalef), materials,
+// the light model and the enables.
+//
+// Contract: the matrices are built in double and rounded to float once; light positions
+// are transformed like glLightfv does, by the float modelview current at the call.
+#ifndef FFRASTER_SCENE_SCENE_SETUP_H
+#define FFRASTER_SCENE_SCENE_SETUP_H
+
+#include <raster/pipeline_state.h>
+#include <scene/scene.h>
+
+#include <glm/glm.hpp>
+
+namespace ffraster {
+
+glm::dmat4 perspectiveMatrix(double fovy_degrees, double aspect, double near_plane, double far_plane);
+glm::dmat4 orthoMatrix(const glm::dvec4& left_right_bottom_top, double near_plane, double far_plane);
+glm::dmat4 lookAtMatrix(const glm::dvec3& eye, const glm::dvec3& center, const glm::dvec3& up);
+glm::dmat4 modelMatrix(const std::vector<TransformOp>& ops);
+
+glm::dmat4 projectionMatrix(const Scene& scene);
+glm::dmat4 viewMatrix(const Camera& camera);
+
+PipelineState pipelineStateFor(const Scene& scene);
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_SCENE_SCENE_SETUP_H

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Sets ffraster up on a Debian 12 machine: installs the build and test dependencies from
+# Debian's archive (apt-get, as root or through sudo), then configures and builds into
+# build/ (the tool lands at build/ffraster). Safe to run again; it only rebuilds.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  cmake g++ make pkg-config ca-certificates
+  libglm-dev libtbb-dev nlohmann-json3-dev libcli11-dev
+  libopenimageio-dev openimageio-tools libopenexr-dev openexr
+  libgtest-dev libgmock-dev
+  libosmesa6-dev libglu1-mesa-dev   # test-only: the OpenGL oracle (Mesa llvmpipe)
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+build_dir=${FFRASTER_BUILD_DIR:-build}
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release ${FFRASTER_CMAKE_ARGS:-}
+cmake --build "$build_dir" -j "$(nproc)"
