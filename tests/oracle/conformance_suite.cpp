@@ -1,0 +1,122 @@
+// Conformance suite (see conformance_suite.h).
+#include <tests/oracle/conformance_suite.h>
+
+#include <tests/oracle/gl_oracle.h>
+
+#include <raster/framebuffer.h>
+#include <scene/render.h>
+#include <scene/scene_file.h>
+#include <scene/surface.h>
+
+#include <OpenImageIO/imageio.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+
+namespace ffraster::oracle {
+namespace fs = std::filesystem;
+
+bool SceneRun::passes() const {
+  return comparison.percentIdentical() >= kMinPercentIdentical &&
+         comparison.percentWithinOne() >= kMinPercentWithinOne &&
+         comparison.percentCoverageMismatch() <= kMaxPercentCoverageMismatch;
+}
+
+std::vector<SceneEntry> loadSceneIndex(const std::string& conformance_dir) {
+  const fs::path index_path = fs::path(conformance_dir) / "index.json";
+  std::ifstream in(index_path);
+  if (!in) throw std::runtime_error("cannot open " + index_path.string());
+  const nlohmann::json index = nlohmann::json::parse(in);
+  std::vector<SceneEntry> entries;
+  for (const nlohmann::json& item : index.at("scenes")) {
+    SceneEntry e;
+    const std::string file = item.at("file").get<std::string>();
+    e.name = fs::path(file).stem().string();
+    e.path = (fs::path(conformance_dir) / file).string();
+    e.tests = item.at("tests").get<std::string>();
+    entries.push_back(e);
+  }
+  return entries;
+}
+
+std::vector<std::string> sceneFilesOnDisk(const std::string& conformance_dir) {
+  std::vector<std::string> files;
+  for (const fs::directory_entry& f : fs::directory_iterator(conformance_dir)) {
+    const std::string name = f.path().filename().string();
+    if (f.path().extension() == ".json" && name != "index.json") files.push_back(name);
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+SceneRun runMesh(const Scene& scene, const Mesh& mesh, bool verbose) {
+  SceneRun run;
+  run.width = scene.image.width;
+  run.height = scene.image.height;
+  run.triangles = mesh.triangleCount();
+  const Framebuffer fb = renderSceneMesh(scene, mesh);
+  run.ffraster = fb.color();
+  OracleOptions options;
+  options.verbose = verbose;
+  OracleImage gl = renderWithOpenGL(scene, mesh, options);
+  run.opengl = std::move(gl.rgba);
+  run.renderer = gl.renderer;
+  run.comparison = compareImages(run.width, run.height, run.ffraster, run.opengl);
+  return run;
+}
+
+SceneRun runScene(const SceneEntry& entry, bool verbose) {
+  const Scene scene = loadSceneFile(entry.path);
+  const Mesh mesh = buildMesh(scene.object);
+  SceneRun run = runMesh(scene, mesh, verbose);
+  run.entry = entry;
+  return run;
+}
+
+bool writePng(const std::string& path, int width, int height,
+              const std::vector<std::uint8_t>& rgba) {
+  auto out = OIIO::ImageOutput::create(path);
+  const OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
+  if (!out || !out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgba.data()) ||
+      !out->close()) {
+    std::cerr << "cannot write " << path << ": " << OIIO::geterror() << "\n";
+    return false;
+  }
+  return true;
+}
+
+bool writeComparisonImages(const SceneRun& run, const std::string& dir) {
+  std::error_code error;
+  fs::create_directories(dir, error);
+  const fs::path d(dir);
+  const std::vector<std::uint8_t> diff =
+      differenceImage(run.width, run.height, run.ffraster, run.opengl);
+  bool ok = writePng((d / "ffraster.png").string(), run.width, run.height, run.ffraster);
+  ok = writePng((d / "opengl.png").string(), run.width, run.height, run.opengl) && ok;
+  return writePng((d / "diff.png").string(), run.width, run.height, diff) && ok;
+}
+
+Scene windowAlignedScene(int width, int height) {
+  Scene s;
+  s.image.width = width;
+  s.image.height = height;
+  s.image.clear_color = glm::vec4(0.0f);
+  s.camera.eye = glm::vec3(0.0f, 0.0f, 1.0f);
+  s.camera.center = glm::vec3(0.0f, 0.0f, 0.0f);
+  s.camera.up = glm::vec3(0.0f, 1.0f, 0.0f);
+  s.camera.projection = Projection::kOrtho;
+  s.camera.ortho = glm::vec4(0.0f, float(width), 0.0f, float(height));
+  s.camera.near_plane = 0.5f;
+  s.camera.far_plane = 1.5f;
+  s.object.color = glm::vec4(1.0f);
+  s.state.lighting = false;
+  s.state.cull_face = CullMode::kNone;
+  s.state.depth_test = false;
+  return s;
+}
+
+}  // namespace ffraster::oracle

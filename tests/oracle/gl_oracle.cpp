@@ -1,0 +1,197 @@
+// GL oracle implementation: one function per group of GL state, called in the order a
+// classic fixed-function program sets it (see gl_oracle.h).
+#include <tests/oracle/gl_oracle.h>
+
+#include <tests/oracle/gl_context.h>
+
+#include <GL/gl.h>
+#include <GL/glu.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace ffraster::oracle {
+namespace {
+
+void setEnabled(GLenum cap, bool on) {
+  if (on) {
+    glEnable(cap);
+  } else {
+    glDisable(cap);
+  }
+}
+
+void clearBuffers(const ImageSettings& image) {
+  glViewport(0, 0, image.width, image.height);
+  glDepthRange(0.0, 1.0);
+  glClearColor(image.clear_color.x, image.clear_color.y, image.clear_color.z,
+               image.clear_color.w);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+}
+
+void loadProjection(const Scene& scene) {
+  const Camera& c = scene.camera;
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  if (c.projection == Projection::kOrtho) {
+    glOrtho(c.ortho.x, c.ortho.y, c.ortho.z, c.ortho.w, c.near_plane, c.far_plane);
+  } else {
+    const double aspect = double(scene.image.width) / double(scene.image.height);
+    gluPerspective(c.fovy, aspect, c.near_plane, c.far_plane);
+  }
+}
+
+void loadView(const Camera& c) {
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  gluLookAt(c.eye.x, c.eye.y, c.eye.z, c.center.x, c.center.y, c.center.z, c.up.x, c.up.y,
+            c.up.z);
+}
+
+// All parameters of GL_LIGHTi, position and spot direction under the current modelview.
+void setLightParameters(GLenum id, const SceneLight& l) {
+  const float direction[4] = {l.spot_direction.x, l.spot_direction.y, l.spot_direction.z,
+                              0.0f};
+  glLightfv(id, GL_AMBIENT, &l.ambient.x);
+  glLightfv(id, GL_DIFFUSE, &l.diffuse.x);
+  glLightfv(id, GL_SPECULAR, &l.specular.x);
+  glLightfv(id, GL_POSITION, &l.position.x);
+  glLightfv(id, GL_SPOT_DIRECTION, direction);
+  glLightf(id, GL_SPOT_EXPONENT, l.spot_exponent);
+  glLightf(id, GL_SPOT_CUTOFF, l.spot_cutoff);
+  glLightf(id, GL_CONSTANT_ATTENUATION, l.constant_attenuation);
+  glLightf(id, GL_LINEAR_ATTENUATION, l.linear_attenuation);
+  glLightf(id, GL_QUADRATIC_ATTENUATION, l.quadratic_attenuation);
+  glEnable(id);
+}
+
+// Called with the view matrix on the modelview stack: "world" lights take it, "eye"
+// lights are given under an identity modelview.
+void setLights(const std::vector<SceneLight>& lights) {
+  for (int i = 0; i < 8; ++i) glDisable(GLenum(GL_LIGHT0 + i));
+  for (std::size_t i = 0; i < lights.size() && i < 8; ++i) {
+    const GLenum id = GLenum(GL_LIGHT0 + i);
+    if (lights[i].space == LightSpace::kEye) {
+      glPushMatrix();
+      glLoadIdentity();
+      setLightParameters(id, lights[i]);
+      glPopMatrix();
+    } else {
+      setLightParameters(id, lights[i]);
+    }
+  }
+}
+
+void applyModelTransform(const std::vector<TransformOp>& ops) {
+  for (const TransformOp& op : ops) {
+    const glm::vec4& v = op.values;
+    switch (op.kind) {
+      case TransformOp::Kind::kRotate: glRotatef(v.x, v.y, v.z, v.w); break;
+      case TransformOp::Kind::kTranslate: glTranslatef(v.x, v.y, v.z); break;
+      case TransformOp::Kind::kScale: glScalef(v.x, v.y, v.z); break;
+    }
+  }
+}
+
+void setMaterial(GLenum face, const Material& m) {
+  glMaterialfv(face, GL_AMBIENT, &m.ambient.x);
+  glMaterialfv(face, GL_DIFFUSE, &m.diffuse.x);
+  glMaterialfv(face, GL_SPECULAR, &m.specular.x);
+  glMaterialfv(face, GL_EMISSION, &m.emission.x);
+  glMaterialf(face, GL_SHININESS, m.shininess);
+}
+
+void setLightModel(const LightModel& model) {
+  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, &model.ambient.x);
+  glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, model.local_viewer ? GL_TRUE : GL_FALSE);
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, model.two_side ? GL_TRUE : GL_FALSE);
+  glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL,
+                model.color_control == ColorControl::kSeparateSpecularColor
+                    ? GL_SEPARATE_SPECULAR_COLOR
+                    : GL_SINGLE_COLOR);
+}
+
+void setLighting(const Scene& scene) {
+  glDisable(GL_COLOR_MATERIAL);
+  setMaterial(GL_FRONT, scene.material);
+  setMaterial(GL_BACK, scene.back_material);
+  setLightModel(scene.light_model);
+  setEnabled(GL_LIGHTING, scene.state.lighting);
+  // With lighting off every vertex takes the current colour.
+  glColor4fv(&scene.object.color.x);
+}
+
+void setRasterState(const SceneState& s) {
+  glShadeModel(s.shade_model == ShadeModel::kFlat ? GL_FLAT : GL_SMOOTH);
+  glFrontFace(s.front_face == FrontFace::kCw ? GL_CW : GL_CCW);
+  setEnabled(GL_CULL_FACE, s.cull_face != CullMode::kNone);
+  switch (s.cull_face) {
+    case CullMode::kNone: break;
+    case CullMode::kBack: glCullFace(GL_BACK); break;
+    case CullMode::kFront: glCullFace(GL_FRONT); break;
+    case CullMode::kFrontAndBack: glCullFace(GL_FRONT_AND_BACK); break;
+  }
+  setEnabled(GL_DEPTH_TEST, s.depth_test);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  setEnabled(GL_NORMALIZE, s.normalize);
+  setEnabled(GL_RESCALE_NORMAL, s.rescale_normal);
+  // Everything else a GL 2.1 context may have on that would change a fragment: off.
+  glDisable(GL_BLEND);
+  glDisable(GL_DITHER);  // llvmpipe ignores dithering; keep it explicit
+  glDisable(GL_ALPHA_TEST);
+  glDisable(GL_FOG);
+  glDisable(GL_TEXTURE_2D);
+  glDisable(GL_POLYGON_SMOOTH);
+  glDisable(GL_MULTISAMPLE);
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+}
+
+void drawMesh(const Mesh& mesh) {
+  if (mesh.indices.empty()) return;
+  if (mesh.normals.size() != mesh.positions.size()) {
+    throw std::runtime_error("renderWithOpenGL: mesh needs one normal per position");
+  }
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+  glVertexPointer(3, GL_FLOAT, sizeof(glm::vec3), mesh.positions.data());
+  glNormalPointer(GL_FLOAT, sizeof(glm::vec3), mesh.normals.data());
+  glDrawElements(GL_TRIANGLES, GLsizei(mesh.indices.size()), GL_UNSIGNED_INT,
+                 mesh.indices.data());
+  glDisableClientState(GL_NORMAL_ARRAY);
+  glDisableClientState(GL_VERTEX_ARRAY);
+}
+
+void throwOnGlError(const char* where) {
+  const GLenum error = glGetError();
+  if (error != GL_NO_ERROR) {
+    throw std::runtime_error(std::string("renderWithOpenGL: GL error ") +
+                             std::to_string(error) + " after " + where);
+  }
+}
+
+}  // namespace
+
+OracleImage renderWithOpenGL(const Scene& scene, const Mesh& mesh,
+                             const OracleOptions& options) {
+  GlContext context(scene.image.width, scene.image.height, options.verbose);
+  clearBuffers(scene.image);
+  loadProjection(scene);
+  loadView(scene.camera);
+  setLights(scene.lights);
+  applyModelTransform(scene.object.transform);
+  setLighting(scene);
+  setRasterState(scene.state);
+  throwOnGlError("state set-up");
+  drawMesh(mesh);
+  throwOnGlError("glDrawElements");
+  OracleImage image;
+  image.width = scene.image.width;
+  image.height = scene.image.height;
+  image.rgba = context.readPixels();
+  image.renderer = context.rendererString();
+  return image;
+}
+
+}  // namespace ffraster::oracle

@@ -1,0 +1,42 @@
+// GL oracle: a Scene and its Mesh drawn by real OpenGL 2.1 fixed-function calls on Mesa's
+// llvmpipe, the reference ffraster's images are compared with.
+//
+// Contract: renderWithOpenGL reads the Scene on its own, independently of ffraster's
+// scene/scene_setup code, and issues what a classic GL 2.1 program would: viewport = whole
+// image, clear (colour, depth to 1), gluPerspective or glOrtho, gluLookAt, "world" lights
+// right after the lookAt and "eye" lights under an identity modelview, the object's
+// transform ops as glRotatef/glTranslatef/glScalef in list order, materials, light model,
+// shading/culling/depth/normalize state, then vertex and normal arrays drawn with
+// glDrawElements(GL_TRIANGLES, ..., GL_UNSIGNED_INT). The mesh is drawn as given (the
+// caller builds it, e.g. with buildMesh, so both renderers see the same vertices). The
+// result is RGBA8 with row 0 the top row. Creates and destroys its own GL context (see
+// gl_context.h); not thread-safe.
+#ifndef FFRASTER_TESTS_ORACLE_GL_ORACLE_H
+#define FFRASTER_TESTS_ORACLE_GL_ORACLE_H
+
+#include <scene/mesh.h>
+#include <scene/scene.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ffraster::oracle {
+
+struct OracleImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgba;  // width * height * 4, row 0 = top
+  std::string renderer;            // glGetString(GL_RENDERER) of the context that drew it
+};
+
+struct OracleOptions {
+  bool verbose = false;  // print the GL renderer strings
+};
+
+OracleImage renderWithOpenGL(const Scene& scene, const Mesh& mesh,
+                             const OracleOptions& options = {});
+
+}  // namespace ffraster::oracle
+
+#endif  // FFRASTER_TESTS_ORACLE_GL_ORACLE_H
