@@ -35,7 +35,8 @@ int runRender(const RenderArguments& args) {
     scene = args.scene_path.empty() ? defaultScene() : loadSceneFile(args.scene_path);
     checkImageOutputPath(args.output_path);
   } catch (const SceneError& e) {
-    return fail(kExitBadInput, e.what());
+    const std::string source = args.scene_path.empty() ? "default scene" : args.scene_path;
+    return fail(kExitBadInput, source + ": " + e.what());
   } catch (const ImageFileError& e) {
     return fail(kExitBadInput, e.what());
   }

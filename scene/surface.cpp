@@ -500,4 +500,19 @@ Mesh buildMesh(const SurfaceObject& object) {
   return mesh;
 }
 
+Mesh buildParameterGrid(const SurfaceObject& object) {
+  const SurfaceModel model(object);
+  const glm::ivec2 size = model.gridSize();
+  Mesh grid;
+  allocateLarge(grid.uvs, static_cast<std::size_t>(size.x) * size.y);
+  allocateIndices(model, grid.indices);
+  forEachRow(size.y, [&](int j) {
+    for (int i = 0; i < size.x; ++i) {
+      grid.uvs[static_cast<std::size_t>(j) * size.x + i] = parametersOf(model, i, j);
+    }
+  });
+  writeIndices(model, grid.indices);
+  return grid;
+}
+
 }  // namespace ffraster

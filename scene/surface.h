@@ -40,6 +40,9 @@ class SurfaceEvaluator {
 };
 
 Mesh buildMesh(const SurfaceObject& object);
+// The vertex-shader path's input: the same grid and triangles as buildMesh, but each
+// vertex carries only its (u, v) (positions and normals stay empty).
+Mesh buildParameterGrid(const SurfaceObject& object);
 
 }  // namespace ffraster
 
