@@ -1,0 +1,29 @@
+// Command line: shared pieces of the ffraster tool's subcommands.
+//
+// Contract: each subcommand lives in its own apps/<name>_command.cpp and registers itself
+// with an add<Name>Command(CLI::App&, CommandResult&) function; its callback stores the
+// exit status in the CommandResult. Errors are printed by fail() as "ffraster: error: ...".
+// Exit status: 0 success, 2 bad input (scene, command line, output path), 1 otherwise.
+#ifndef FFRASTER_APPS_COMMAND_LINE_H
+#define FFRASTER_APPS_COMMAND_LINE_H
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+namespace ffraster {
+
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitBadInput = 2;
+
+struct CommandResult {
+  int exit_status = 0;
+};
+
+int fail(int status, const std::string& message);
+
+void addRenderCommand(CLI::App& app, CommandResult& result);
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_APPS_COMMAND_LINE_H
