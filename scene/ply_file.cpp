@@ -1,0 +1,114 @@
+// PLY export: see ply_file.h for the contract.
+#include <scene/ply_file.h>
+
+#include <scene/image_file.h>
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace ffraster {
+
+namespace {
+
+static_assert(sizeof(float) == 4 && sizeof(std::uint32_t) == 4, "PLY properties are 32-bit");
+
+// The byte order of the host; PLY binary_little_endian needs it swapped on big-endian hosts.
+bool hostIsLittleEndian() {
+  const std::uint32_t probe = 1;
+  unsigned char first;
+  std::memcpy(&first, &probe, 1);
+  return first == 1;
+}
+
+template <typename T>
+void putLittleEndian(std::string& out, T value) {
+  unsigned char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  if (!hostIsLittleEndian()) std::reverse(bytes, bytes + sizeof(T));
+  out.append(reinterpret_cast<const char*>(bytes), sizeof(T));
+}
+
+std::string plyHeader(const Mesh& mesh) {
+  std::ostringstream h;
+  h << "ply\nformat binary_little_endian 1.0\ncomment ffraster mesh, exactly as drawn\n"
+    << "element vertex " << mesh.vertexCount() << "\n"
+    << "property float x\nproperty float y\nproperty float z\n"
+    << "property float nx\nproperty float ny\nproperty float nz\n"
+    << "property float u\nproperty float v\n"
+    << "element face " << mesh.triangleCount() << "\n"
+    << "property list uchar uint vertex_indices\nend_header\n";
+  return h.str();
+}
+
+std::string plyBody(const Mesh& mesh) {
+  std::string body;
+  body.reserve(mesh.vertexCount() * 32 + mesh.triangleCount() * 13);
+  for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
+    const glm::vec2 uv = mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i];
+    const float values[8] = {mesh.positions[i].x, mesh.positions[i].y, mesh.positions[i].z,
+                             mesh.normals[i].x,   mesh.normals[i].y,   mesh.normals[i].z,
+                             uv.x,                uv.y};
+    for (float v : values) putLittleEndian(body, v);
+  }
+  for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+    body.push_back(char(3));
+    for (int k = 0; k < 3; ++k) putLittleEndian(body, mesh.indices[3 * t + k]);
+  }
+  return body;
+}
+
+template <typename T>
+T getLittleEndian(std::istream& in) {
+  unsigned char bytes[sizeof(T)];
+  in.read(reinterpret_cast<char*>(bytes), sizeof(T));
+  if (!hostIsLittleEndian()) std::reverse(bytes, bytes + sizeof(T));
+  T value;
+  std::memcpy(&value, bytes, sizeof(T));
+  return value;
+}
+
+}  // namespace
+
+void writePly(const std::string& path, const Mesh& mesh) {
+  const std::string header = plyHeader(mesh);
+  const std::string body = plyBody(mesh);
+  writeAtomically(path, [&](const std::string& temporary) {
+    std::ofstream out(temporary, std::ios::binary);
+    out.write(header.data(), std::streamsize(header.size()));
+    out.write(body.data(), std::streamsize(body.size()));
+    if (!out.flush()) throw ImageFileError(path + ": cannot write the mesh");
+  });
+}
+
+Mesh readPly(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ImageFileError(path + ": cannot open");
+  std::size_t vertices = 0, faces = 0;
+  for (std::string line; std::getline(in, line) && line != "end_header";) {
+    std::istringstream words(line);
+    std::string keyword, element;
+    words >> keyword >> element;
+    if (keyword == "element" && element == "vertex") words >> vertices;
+    if (keyword == "element" && element == "face") words >> faces;
+  }
+  Mesh mesh;
+  mesh.positions.resize(vertices);
+  mesh.normals.resize(vertices);
+  mesh.uvs.resize(vertices);
+  for (std::size_t i = 0; i < vertices; ++i) {
+    for (int k = 0; k < 3; ++k) mesh.positions[i][k] = getLittleEndian<float>(in);
+    for (int k = 0; k < 3; ++k) mesh.normals[i][k] = getLittleEndian<float>(in);
+    for (int k = 0; k < 2; ++k) mesh.uvs[i][k] = getLittleEndian<float>(in);
+  }
+  mesh.indices.resize(faces * 3);
+  for (std::size_t t = 0; t < faces; ++t) {
+    if (getLittleEndian<std::uint8_t>(in) != 3) throw ImageFileError(path + ": not a triangle mesh");
+    for (int k = 0; k < 3; ++k) mesh.indices[3 * t + k] = getLittleEndian<std::uint32_t>(in);
+  }
+  if (!in) throw ImageFileError(path + ": truncated PLY file");
+  return mesh;
+}
+
+}  // namespace ffraster

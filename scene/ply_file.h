@@ -1,0 +1,24 @@
+// PLY export: the generated mesh exactly as drawn, for Blender, MeshLab or another GL
+// program.
+//
+// Contract: writePly writes binary little-endian PLY 1.0: a vertex element with float
+// properties x y z nx ny nz u v (positions after displacement, the chosen normals, the
+// surface parameters) and a face element with a uchar-counted uint list of the triangle's
+// vertex indices, counter-clockwise from the front. Written to a temporary file and
+// renamed; errors throw ImageFileError naming the path.
+#ifndef FFRASTER_SCENE_PLY_FILE_H
+#define FFRASTER_SCENE_PLY_FILE_H
+
+#include <scene/mesh.h>
+
+#include <string>
+
+namespace ffraster {
+
+void writePly(const std::string& path, const Mesh& mesh);
+// Reads back what writePly wrote (used by the tests and the oracle's PLY check).
+Mesh readPly(const std::string& path);
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_SCENE_PLY_FILE_H
