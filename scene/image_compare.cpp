@@ -7,6 +7,28 @@
 
 namespace ffraster {
 
+namespace {
+
+int channelDifference(const Rgba8Image& a, const Rgba8Image& b, std::uint64_t pixel, int c) {
+  return std::abs(int(a.pixels[pixel * 4 + c]) - int(b.pixels[pixel * 4 + c]));
+}
+
+// The first channel holding the pixel's largest difference.
+int largestChannel(const Rgba8Image& a, const Rgba8Image& b, std::uint64_t pixel) {
+  int best = 0;
+  for (int c = 1; c < 4; ++c) {
+    if (channelDifference(a, b, pixel, c) > channelDifference(a, b, pixel, best)) best = c;
+  }
+  return best;
+}
+
+// More than `percent` % of `pixels`, as idiff counts: count > percent / 100 * pixels.
+bool exceedsPercent(std::uint64_t count, double percent, std::uint64_t pixels) {
+  return double(count) > percent / 100.0 * double(pixels);
+}
+
+}  // namespace
+
 ImageDifference compareImages(const Rgba8Image& a, const Rgba8Image& b, int threshold) {
   ImageDifference d;
   if (a.width != b.width || a.height != b.height) {
@@ -18,16 +40,18 @@ ImageDifference compareImages(const Rgba8Image& a, const Rgba8Image& b, int thre
   for (std::uint64_t i = 0; i < d.pixels; ++i) {
     int pixel_max = 0;
     for (int c = 0; c < 4; ++c) {
-      const int diff = std::abs(int(a.pixels[i * 4 + c]) - int(b.pixels[i * 4 + c]));
+      const int diff = channelDifference(a, b, i, c);
       sum += std::uint64_t(diff);
       pixel_max = std::max(pixel_max, diff);
     }
     if (pixel_max > 0) ++d.differing_pixels;
     if (pixel_max > threshold) ++d.pixels_above_threshold;
+    ++d.histogram[std::size_t(pixel_max)];
     if (pixel_max > d.max_difference) {
       d.max_difference = pixel_max;
       d.max_x = int(i % std::uint64_t(a.width));
       d.max_y = int(i / std::uint64_t(a.width));
+      d.max_channel = largestChannel(a, b, i);
     }
   }
   d.mean_difference = d.pixels ? double(sum) / double(d.pixels * 4) : 0.0;
@@ -40,9 +64,39 @@ std::string ImageDifference::summary() const {
   out << differing_pixels << " of " << pixels << " pixels differ";
   if (differing_pixels) {
     out << "; largest difference " << max_difference << "/255 at (" << max_x << ", " << max_y
-        << "); mean channel difference " << mean_difference;
+        << ", " << "RGBA"[max_channel] << "); mean channel difference " << mean_difference;
   }
   return out.str();
+}
+
+std::uint64_t ImageDifference::pixelsAbove(double threshold) const {
+  std::uint64_t count = 0;
+  for (std::size_t d = 1; d < histogram.size(); ++d) {
+    if (double(d) / 255.0 > threshold) count += histogram[d];
+  }
+  return count;
+}
+
+CompareVerdict judgeDifference(const ImageDifference& difference, const CompareThresholds& thresholds) {
+  if (!difference.same_size) return CompareVerdict::kDifferentSize;
+  const std::uint64_t pixels = difference.pixels;
+  if (exceedsPercent(difference.pixelsAbove(thresholds.fail), thresholds.fail_percent, pixels)) {
+    return CompareVerdict::kFailure;
+  }
+  if (exceedsPercent(difference.pixelsAbove(thresholds.warn), thresholds.warn_percent, pixels)) {
+    return CompareVerdict::kWarning;
+  }
+  return CompareVerdict::kPass;
+}
+
+const char* verdictName(CompareVerdict verdict) {
+  switch (verdict) {
+    case CompareVerdict::kPass: return "PASS";
+    case CompareVerdict::kWarning: return "WARNING";
+    case CompareVerdict::kFailure: return "FAILURE";
+    case CompareVerdict::kDifferentSize: return "FAILURE (images differ in size)";
+  }
+  return "FAILURE";
 }
 
 Rgba8Image differenceImage(const Rgba8Image& a, const Rgba8Image& b, int gain) {
