@@ -1,0 +1,55 @@
+// AOV files: the beauty and the geometric passes of one render as a single OpenEXR file,
+// written through the OpenEXR library, for compositors and data-generation pipelines.
+//
+// Contract: writeAovFile writes a scan-line OpenEXR file, data window = display window =
+// the whole image, row 0 on top (EXR's y grows downward, like the framebuffer), with FLOAT
+// channels (see docs/aovs.md for the full listing):
+//   R G B        the beauty exactly as the 8-bit image holds it, value / 255
+//   A            coverage: 1 where the surface was drawn, 0 on the background
+//   N.X N.Y N.Z  the unit normal used for lighting (eye space, or world space)
+//   Z            positive eye-space depth -P.z; background: options.depth_background
+//   depth.window the 24-bit z-buffer value / (2^24 - 1) as the depth test saw it
+//   P.X P.Y P.Z  eye-space position (GL eye space: camera at 0 looking down -z)
+//   uv.U uv.V    the surface parameters
+// A pixel is covered when its eye-space position is not (0, 0, 0) (the rasterizer leaves the
+// cleared AOV planes untouched elsewhere). Background: A = 0, N = P = uv = 0, depth.window
+// as the buffer holds it (1 after the clear). Attributes: worldToCamera and worldToNDC
+// (OpenEXR's conventions, see docs/aovs.md), "ffraster/near", "ffraster/far",
+// "ffraster/projection" ("perspective" or "orthographic"), then "ffraster/fovy" (vertical,
+// degrees) or "ffraster/orthoWindow" (box2f: left, bottom - right, top), and the scene as
+// "ffraster/scene" (scene_file.h's canonical JSON). Written to a temporary file
+// beside the target and renamed; errors throw ImageFileError naming the path. The
+// framebuffer must have its AOV planes (RenderOptions.aovs).
+#ifndef FFRASTER_SCENE_AOV_FILE_H
+#define FFRASTER_SCENE_AOV_FILE_H
+
+#include <raster/framebuffer.h>
+#include <scene/scene.h>
+
+#include <limits>
+#include <map>
+#include <string>
+
+namespace ffraster {
+
+enum class NormalSpace { kEye, kWorld };
+enum class ExrCompression { kNone, kRle, kZips, kZip, kPiz, kPxr24, kB44, kB44a, kDwaa, kDwab };
+
+struct AovFileOptions {
+  NormalSpace normal_space = NormalSpace::kEye;
+  float depth_background = std::numeric_limits<float>::infinity();
+  ExrCompression compression = ExrCompression::kZip;
+};
+
+// "none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab".
+const std::map<std::string, ExrCompression>& exrCompressionNames();
+
+// Refuses (ImageFileError) a path that does not end in .exr or whose directory is missing
+// or not writable.
+void checkAovOutputPath(const std::string& path);
+void writeAovFile(const std::string& path, const Scene& scene, const Framebuffer& framebuffer,
+                  const AovFileOptions& options = {});
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_SCENE_AOV_FILE_H
