@@ -57,3 +57,4 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ffrasterConfigVersi
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ffrasterConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/ffrasterConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ffraster)
+add_subdirectory(bench)  # benchmark harness; needs the oracle (FFRASTER_BUILD_ORACLE), see bench/CMakeLists.txt

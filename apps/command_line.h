@@ -23,6 +23,7 @@ struct CommandResult {
 int fail(int status, const std::string& message);
 
 void addRenderCommand(CLI::App& app, CommandResult& result);
+void addBenchCommand(CLI::App& app, CommandResult& result);
 void addDiffCommand(CLI::App& app, CommandResult& result);
 
 }  // namespace ffraster

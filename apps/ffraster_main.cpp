@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   CommandResult result;
   addRenderCommand(app, result);
+  addBenchCommand(app, result);
   addDiffCommand(app, result);
   try {
     app.parse(argc, argv);

@@ -20,7 +20,9 @@ namespace {
 
 constexpr std::size_t kBatchTriangles = 1 << 15;  // triangles per batch
 constexpr std::size_t kChunkTriangles = 1 << 10;  // setup/binning unit, fixed for determinism
-constexpr std::size_t kVertexGrain = 512;
+constexpr int kVertexBlockBits = 8;  // vertices are shaded in blocks of 256 indices
+constexpr std::size_t kVertexBlock = std::size_t(1) << kVertexBlockBits;
+constexpr std::uint32_t kNoSlot = ~std::uint32_t(0);
 constexpr int kTileSize = 64;
 
 using Clock = std::chrono::steady_clock;
@@ -80,20 +82,49 @@ class DrawContext {
   }
 
  private:
-  // Vertex stage for the index range this batch touches.
+  // Vertex stage for the vertices this batch references, in blocks of kVertexBlock
+  // consecutive indices. Shading a block-granular set rather than the [min, max] index
+  // range matters for closed surfaces: the torus' last rows reference row 0, so a range
+  // would shade (and allocate) the whole mesh once more for that batch.
   void shadeVertices(const std::uint32_t* indices, std::size_t triangle_count) {
-    const auto [lowest, highest] = std::minmax_element(indices, indices + triangle_count * 3);
-    first_vertex_ = *lowest;
-    const std::size_t count = std::size_t(*highest) - first_vertex_ + 1;
-    shaded_.resize(count);
-    vertices_.resize(count);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kVertexGrain),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        shader_.shade(first_vertex_ + r.begin(), r.size(), &shaded_[r.begin()]);
-                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                          vertices_[i] = toRasterVertex(shaded_[i], viewport_);
-                        }
-                      });
+    markReferencedBlocks(indices, triangle_count * 3);
+    vertices_.resize(used_blocks_.size() * kVertexBlock);
+    const std::size_t vertex_count = shader_.vertexCount();
+    tbb::parallel_for(std::size_t(0), used_blocks_.size(), [&](std::size_t slot) {
+      const std::size_t first = std::size_t(used_blocks_[slot]) * kVertexBlock;
+      const std::size_t end = std::min(first + kVertexBlock, vertex_count);
+      shadeRange(first, end, &vertices_[slot * kVertexBlock]);
+    });
+  }
+
+  // Gives every block the batch references a slot in vertices_, in first-use order.
+  void markReferencedBlocks(const std::uint32_t* indices, std::size_t index_count) {
+    for (std::uint32_t block : used_blocks_) block_slot_[block] = kNoSlot;
+    used_blocks_.clear();
+    for (std::size_t i = 0; i < index_count; ++i) {
+      const std::uint32_t block = indices[i] >> kVertexBlockBits;
+      if (block >= block_slot_.size()) block_slot_.resize(std::size_t(block) + 1, kNoSlot);
+      if (block_slot_[block] != kNoSlot) continue;
+      block_slot_[block] = std::uint32_t(used_blocks_.size());
+      used_blocks_.push_back(block);
+    }
+  }
+
+  // Shades [first, end) through a small stack buffer straight into raster vertices, so the
+  // ShadedVertex records never take batch-sized memory.
+  void shadeRange(std::size_t first, std::size_t end, RasterVertex* out) const {
+    constexpr std::size_t kStep = 64;
+    ShadedVertex shaded[kStep];
+    for (std::size_t begin = first; begin < end; begin += kStep) {
+      const std::size_t count = std::min(kStep, end - begin);
+      shader_.shade(begin, count, shaded);
+      for (std::size_t k = 0; k < count; ++k) *out++ = toRasterVertex(shaded[k], viewport_);
+    }
+  }
+
+  const RasterVertex& vertex(std::uint32_t index) const {
+    const std::size_t slot = block_slot_[index >> kVertexBlockBits];
+    return vertices_[slot * kVertexBlock + (index & (kVertexBlock - 1))];
   }
 
   void setupAndBin(const std::uint32_t* indices, std::size_t triangle_count) {
@@ -111,9 +142,9 @@ class DrawContext {
 
   // Primitive assembly: trivially accept, trivially reject, or clip, then set up and bin.
   void assembleTriangle(const std::uint32_t* tri, ChunkBins& chunk) {
-    const RasterVertex& a = vertices_[tri[0] - first_vertex_];
-    const RasterVertex& b = vertices_[tri[1] - first_vertex_];
-    const RasterVertex& c = vertices_[tri[2] - first_vertex_];
+    const RasterVertex& a = vertex(tri[0]);
+    const RasterVertex& b = vertex(tri[1]);
+    const RasterVertex& c = vertex(tri[2]);
     if ((a.clip_mask | b.clip_mask | c.clip_mask) == 0) {
       emit(a, b, c, c, chunk);
       return;
@@ -157,9 +188,9 @@ class DrawContext {
   Viewport viewport_;
   SetupContext setup_;
   FragmentState fragment_;
-  std::size_t first_vertex_ = 0;
-  std::vector<ShadedVertex> shaded_;
-  std::vector<RasterVertex> vertices_;
+  std::vector<RasterVertex> vertices_;     // the batch's shaded blocks, by slot
+  std::vector<std::uint32_t> block_slot_;  // per vertex block: its slot, or kNoSlot
+  std::vector<std::uint32_t> used_blocks_; // the batch's blocks, by slot
   std::vector<ChunkBins> chunks_;
 };
 

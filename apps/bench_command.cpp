@@ -1,0 +1,95 @@
+// `ffraster bench [SCENE] [--frames N] [--threads N]`: how fast ffraster draws a scene.
+//
+// Contract: builds the scene's mesh once (timed), then renders `frames` frames after one
+// warm-up frame, each being what a frame costs: clear the framebuffer and draw the
+// prepared mesh (the 8-bit image is then in memory). Prints one JSON line: the median
+// frame in ms, triangles, pixels, the mesh build in ms and, for the median frame, the
+// seconds per pipeline stage from DrawStatistics. No comparison with OpenGL here (the
+// product never links Mesa); bench/ffraster_bench does that.
+#include "command_line.h"
+
+#include <raster/pipeline.h>
+#include <raster/vertex_stage.h>
+#include <scene/default_scene.h>
+#include <scene/scene_file.h>
+#include <scene/scene_setup.h>
+#include <scene/surface.h>
+
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+namespace ffraster {
+
+namespace {
+
+struct BenchArguments {
+  std::string scene_path;  // empty: the embedded default scene
+  int frames = 10;
+  int threads = 0;
+};
+
+struct TimedFrame {
+  double ms;
+  DrawStatistics stats;
+};
+
+double msSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+int runBench(const BenchArguments& args) {
+  Scene scene;
+  try {
+    scene = args.scene_path.empty() ? defaultScene() : loadSceneFile(args.scene_path);
+  } catch (const SceneError& e) {
+    return fail(kExitBadInput, e.what());
+  }
+  const int threads = args.threads > 0 ? args.threads : tbb::this_task_arena::max_concurrency();
+  Mesh mesh;
+  auto start = std::chrono::steady_clock::now();
+  tbb::task_arena(threads).execute([&] { mesh = buildMesh(scene.object); });
+  const double mesh_ms = msSince(start);
+
+  const PipelineState state = pipelineStateFor(scene);
+  const FixedFunctionVertexShader shader(
+      state, VertexArrays{mesh.positions.data(), mesh.normals.data(),
+                          mesh.uvs.empty() ? nullptr : mesh.uvs.data(), mesh.vertexCount()});
+  Framebuffer framebuffer(scene.image.width, scene.image.height);
+  std::vector<TimedFrame> frames;
+  for (int f = 0; f <= args.frames; ++f) {  // frame 0 is the warm-up
+    start = std::chrono::steady_clock::now();
+    framebuffer.clear(scene.image.clear_color);
+    const DrawStatistics stats = drawTriangles(state, shader, mesh.indices.data(), mesh.indices.size(),
+                                               framebuffer, DrawOptions{threads});
+    if (f > 0) frames.push_back({msSince(start), stats});
+  }
+  std::sort(frames.begin(), frames.end(), [](const TimedFrame& a, const TimedFrame& b) { return a.ms < b.ms; });
+  const TimedFrame& m = frames[frames.size() / 2];
+  std::printf(
+      "{\"scene\": \"%s\", \"threads\": %d, \"frames\": %d, \"median_frame_ms\": %.3f, "
+      "\"triangles\": %llu, \"triangles_rasterized\": %llu, \"pixels\": %llu, "
+      "\"vertex_ms\": %.3f, \"setup_ms\": %.3f, \"raster_ms\": %.3f, \"mesh_build_ms\": %.3f}\n",
+      args.scene_path.empty() ? "default" : args.scene_path.c_str(), threads, args.frames, m.ms,
+      (unsigned long long)m.stats.triangles_in, (unsigned long long)m.stats.triangles_rasterized,
+      (unsigned long long)(std::uint64_t(scene.image.width) * scene.image.height),
+      m.stats.vertex_seconds * 1e3, m.stats.setup_seconds * 1e3, m.stats.raster_seconds * 1e3, mesh_ms);
+  return 0;
+}
+
+}  // namespace
+
+void addBenchCommand(CLI::App& app, CommandResult& result) {
+  auto args = std::make_shared<BenchArguments>();
+  CLI::App* command = app.add_subcommand("bench", "time clear + draw of a scene, print one JSON line");
+  command->add_option("scene", args->scene_path, "scene file (JSON); default: the built-in bumpy torus");
+  command->add_option("--frames", args->frames, "timed frames after one warm-up")->check(CLI::Range(1, 100000));
+  command->add_option("--threads", args->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  command->callback([args, &result] { result.exit_status = runBench(*args); });
+}
+
+}  // namespace ffraster

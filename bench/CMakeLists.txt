@@ -1,0 +1,15 @@
+# Benchmark: ffraster against Mesa llvmpipe on bench/*.json (test-only: links the oracle's
+# OSMesa context). Regenerate the documented table with
+#   build/bench/ffraster_bench --write docs/benchmarks.md
+# Only with the oracle (FFRASTER_BUILD_TESTS and FFRASTER_BUILD_ORACLE): it links Mesa.
+if(NOT TARGET ffraster_gl_oracle)
+  return()
+endif()
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(GLU REQUIRED IMPORTED_TARGET glu)
+add_executable(ffraster_bench bench_main.cpp gl_bench.cpp)
+target_include_directories(ffraster_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(ffraster_bench PRIVATE ffraster_gl_oracle ffraster_scene TBB::tbb
+  PkgConfig::OSMESA PkgConfig::GLU ffraster_fp_flags)
+target_compile_definitions(ffraster_bench PRIVATE FFRASTER_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
