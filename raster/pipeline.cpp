@@ -34,6 +34,7 @@ double secondsSince(Clock::time_point start) {
 struct ChunkBins {
   std::vector<TriangleSetup> setups;
   std::vector<std::vector<std::uint32_t>> tile_lists;  // per tile: indices into setups
+  TriangleSetup scratch;  // set-up target before a triangle is known to survive
 };
 
 struct TileGrid {
@@ -159,7 +160,10 @@ class DrawContext {
 
   void emit(const RasterVertex& a, const RasterVertex& b, const RasterVertex& c,
             const RasterVertex& provoking, ChunkBins& chunk) {
-    TriangleSetup setup;
+    // Set up into the chunk's scratch record: most triangles are culled or rejected, and
+    // a fresh TriangleSetup would zero ~300 bytes for each of them. Fields a rejected or
+    // earlier triangle left behind are never read (the layout is fixed per draw).
+    TriangleSetup& setup = chunk.scratch;
     if (!setupTriangle(setup_, a, b, c, provoking, setup)) return;
     const auto index = std::uint32_t(chunk.setups.size());
     chunk.setups.push_back(setup);

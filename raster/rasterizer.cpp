@@ -11,8 +11,11 @@ namespace ffraster {
 namespace {
 
 // The perspective-correct colour of one fragment, colour sum included, in 8 bits.
-void shadeColor(const TriangleSetup& setup, const InterpolationLayout& layout, float px, float py,
-                float w, std::uint8_t* rgba) {
+// The per-fragment helpers are always inlined so the FMA clone of rasterizeTriangle
+// evaluates their planes with FMA instructions instead of calls to libm's fmaf (same bits).
+[[gnu::always_inline]] inline void shadeColor(const TriangleSetup& setup,
+                                              const InterpolationLayout& layout, float px,
+                                              float py, float w, std::uint8_t* rgba) {
   for (int k = 0; k < 4; ++k) {
     float c = layout.flat ? setup.color[k].a0 : setup.color[k].at(px, py) * w;
     if (layout.separate_specular) {
@@ -23,8 +26,8 @@ void shadeColor(const TriangleSetup& setup, const InterpolationLayout& layout, f
   }
 }
 
-void writeAovs(const TriangleSetup& setup, float px, float py, float w, std::size_t index,
-               AovBuffers& aovs) {
+[[gnu::always_inline]] inline void writeAovs(const TriangleSetup& setup, float px, float py,
+                                             float w, std::size_t index, AovBuffers& aovs) {
   float values[kAovPlanes];
   for (int k = 0; k < kAovPlanes; ++k) values[k] = setup.aov[k].at(px, py) * w;
   glm::vec3 normal(values[0], values[1], values[2]);
