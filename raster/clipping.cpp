@@ -35,7 +35,7 @@ RasterVertex interpolate(const RasterVertex& out, const RasterVertex& in, float 
   for (int k = 0; k < varying::kCount; ++k) {
     r.varyings[k] = out.varyings[k] + t * (in.varyings[k] - out.varyings[k]);
   }
-  r.window = viewport.toWindow(r.clip);
+  r.window = viewport.toWindowUnfused(r.clip);
   return r;
 }
 

@@ -62,7 +62,7 @@ class DrawContext {
     layout.separate_specular =
         lighting.enabled && lighting.model.color_control == ColorControl::kSeparateSpecularColor;
     layout.two_sided = lighting.enabled && lighting.model.two_side;
-    layout.flat = state.raster.shade_model == ShadeModel::kFlat;
+    layout.flat = state.raster.shade_model == ShadeModel::kFlat || !lighting.enabled;
     layout.aovs = framebuffer.hasAovs();
     fragment_.depth_test = state.raster.depth_test;
     fragment_.layout = layout;

@@ -40,6 +40,12 @@ namespace {
 
 }  // namespace
 
+// The plane evaluations are std::fma calls; the "fma" clone inlines them as FMA
+// instructions, the default clone calls libm's correctly rounded fmaf: same bits, and the
+// dispatch is by CPU at load time.
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("fma", "default")))
+#endif
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
                        const PixelRect& tile, Framebuffer& framebuffer) {
   const int x_begin = std::max(setup.x_min, tile.x0), x_end = std::min(setup.x_max + 1, tile.x1);

@@ -11,7 +11,7 @@
 //  - three integer edge functions, inside positive, with samples exactly on a left edge or
 //    on a bottom edge owned by the triangle (GL's lower-left convention, as llvmpipe has it
 //    for window-system buffers), so triangles sharing an edge own each sample once;
-//  - planes a(px, py) = (a0 + dadx px) + dady py for window z, 1 / w and each varying,
+//  - planes a(px, py) = fma(dady, py, fma(dadx, px, a0)) for window z, 1 / w and each varying,
 //    computed in float from the unsnapped positions relative to vertex 0 minus the pixel
 //    centre, as llvmpipe's setup does; smooth varyings are planes of a / w (perspective),
 //    flat ones are the provoking vertex's values.
@@ -21,6 +21,7 @@
 #include <raster/pipeline_state.h>
 #include <raster/raster_vertex.h>
 
+#include <cmath>
 #include <cstdint>
 
 namespace ffraster {
@@ -38,14 +39,19 @@ struct AttributePlane {
   float a0 = 0.0f;
   float dadx = 0.0f;
   float dady = 0.0f;
-  float at(float px, float py) const { return (a0 + dadx * px) + dady * py; }
+  // Two fused multiply-adds, x term first: llvmpipe's fragment interpolation on a CPU with
+  // FMA. std::fma is correctly rounded on every platform, so this is deterministic.
+  [[gnu::always_inline]] float at(float px, float py) const { return std::fma(dady, py, std::fma(dadx, px, a0)); }
 };
 
 // Which values a draw interpolates, decided once per draw.
 struct InterpolationLayout {
   bool separate_specular = false;  // interpolate the secondary colour too
   bool two_sided = false;          // pick the back colours for back-facing triangles
-  bool flat = false;               // colours from the provoking vertex
+  // Colours constant over the triangle: GL_FLAT (the provoking vertex's), or lighting off,
+  // where Mesa's fixed-function program reads the current colour as a uniform that the
+  // linker propagates into the fragment shader, so it is never interpolated.
+  bool flat = false;
   bool aovs = false;               // interpolate eye normal, eye position and uv
 };
 

@@ -3,11 +3,16 @@
 // Contract: window x grows to the right and window y grows DOWN (row 0 is the top row),
 // the frame llvmpipe rasterizes a window-system buffer in; z maps [-1, 1] to [0, 1].
 // w of the result holds 1 / w_clip for perspective-correct interpolation. The operation
-// order is the draw module's: ndc = clip * (1 / w), then ndc * scale + translate.
+// order is the draw module's: ndc = clip * (1 / w), then ndc * scale + translate, which
+// llvmpipe's JIT fuses into one FMA for vertices from the vertex stage (toWindow) and its
+// C clipper computes as a multiply and an add for vertices it creates (toWindowUnfused).
+// std::fma is correctly rounded everywhere, so both are deterministic.
 #ifndef FFRASTER_RASTER_VIEWPORT_H
 #define FFRASTER_RASTER_VIEWPORT_H
 
 #include <glm/glm.hpp>
+
+#include <cmath>
 
 namespace ffraster {
 
@@ -17,11 +22,22 @@ struct Viewport {
 
   glm::vec4 toWindow(const glm::vec4& clip) const {
     const float one_over_w = 1.0f / clip.w;
-    const float scale_x = 0.5f * float(width), scale_y = -0.5f * float(height);
     const float x = clip.x * one_over_w, y = clip.y * one_over_w, z = clip.z * one_over_w;
-    return {x * scale_x + 0.5f * float(width), y * scale_y + 0.5f * float(height),
-            z * 0.5f + 0.5f, one_over_w};
+    return {std::fma(x, scaleX(), translateX()), std::fma(y, scaleY(), translateY()),
+            std::fma(z, 0.5f, 0.5f), one_over_w};
   }
+
+  glm::vec4 toWindowUnfused(const glm::vec4& clip) const {
+    const float one_over_w = 1.0f / clip.w;
+    const float x = clip.x * one_over_w, y = clip.y * one_over_w, z = clip.z * one_over_w;
+    return {x * scaleX() + translateX(), y * scaleY() + translateY(), z * 0.5f + 0.5f, one_over_w};
+  }
+
+ private:
+  float scaleX() const { return 0.5f * float(width); }
+  float scaleY() const { return -0.5f * float(height); }  // y down: row 0 on top
+  float translateX() const { return 0.5f * float(width); }
+  float translateY() const { return 0.5f * float(height); }
 };
 
 }  // namespace ffraster

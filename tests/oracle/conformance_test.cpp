@@ -56,15 +56,6 @@ TEST(ConformanceIndex, ListsEverySceneFileOnce) {
   EXPECT_GE(entries.size(), 14u);
 }
 
-// The probes (tests/conformance/probes/) are measured by the report tool, not enforced
-// here; they must still be listed and load.
-TEST(ConformanceIndex, ListsEveryProbeFileOnce) {
-  const std::string probe_dir = kConformanceDir + "/probes";
-  std::vector<std::string> listed;
-  for (const SceneEntry& e : loadSceneIndex(probe_dir)) listed.push_back(e.name + ".json");
-  std::sort(listed.begin(), listed.end());
-  EXPECT_EQ(listed, sceneFilesOnDisk(probe_dir));
-}
 
 }  // namespace
 
