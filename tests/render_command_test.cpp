@@ -22,7 +22,8 @@ namespace fs = std::filesystem;
 #ifdef FFRASTER_TOOL_PATH
 const std::string kTool = FFRASTER_TOOL_PATH;
 #else
-const std::string kTool = std::string(FFRASTER_TEST_OUTPUT_DIR) + "/../ffraster";
+// The tool lands beside test-output/ in the build directory (apps/CMakeLists.txt).
+const std::string kTool = (std::filesystem::path(FFRASTER_TEST_OUTPUT_DIR).parent_path() / "ffraster").string();
 #endif
 
 const std::string kSceneJson = R"({"version": 1, "image": {"width": 40, "height": 30},
