@@ -14,6 +14,7 @@ endif()
 
 option(FFRASTER_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FFRASTER_BUILD_ORACLE "Build the OpenGL (Mesa OSMesa) conformance oracle for the tests" ON)
+option(FFRASTER_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 # Determinism is a build setting: no FMA contraction, no fast-math, IEEE semantics everywhere.
 add_library(ffraster_fp_flags INTERFACE)
@@ -23,6 +24,7 @@ target_compile_options(ffraster_fp_flags INTERFACE
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(ffrasterSanitizers)  # FFRASTER_SANITIZE, and libFuzzer instrumentation for fuzz/
 include(ffrasterFindOpenImageIO)
 find_package(OpenEXR REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -31,6 +33,9 @@ find_package(CLI11 REQUIRED)
 add_subdirectory(raster)
 add_subdirectory(scene)
 add_subdirectory(apps)
+if(FFRASTER_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 if(FFRASTER_BUILD_TESTS)
   enable_testing()

@@ -102,6 +102,7 @@ class JsonStructureCheck final : public nlohmann::json_sax<Json> {
   bool leave();
   bool valueDone();
   std::string pathOfCurrentObject() const;
+  std::string pathOfCurrentValue() const;
 
   std::vector<Frame> frames_;
   std::string error_;
@@ -135,6 +136,15 @@ std::string JsonStructureCheck::pathOfCurrentObject() const {
   return path;
 }
 
+// The path of the value being read (where a syntax error, e.g. a number overflow, sits).
+std::string JsonStructureCheck::pathOfCurrentValue() const {
+  std::string path;
+  for (const Frame& frame : frames_) {
+    path = frame.is_array ? indexPath(path, frame.index) : keyPath(path, frame.key);
+  }
+  return path;
+}
+
 bool JsonStructureCheck::key(string_t& key) {
   Frame& object = frames_.back();
   if (!object.keys.insert(key).second) {
@@ -151,6 +161,11 @@ bool JsonStructureCheck::parse_error(std::size_t position, const std::string&,
   const std::size_t bracket = detail.find("] ");  // drop "[json.exception.parse_error.101] "
   if (bracket != std::string::npos) detail.erase(0, bracket + 2);
   error_ = "scene: not valid JSON at byte " + std::to_string(position) + ": " + detail;
+  // A number beyond a double's range (1e400) is valid JSON syntax that nlohmann cannot
+  // read: name the field too, and what it expects.
+  if (detail.find("number overflow") != std::string::npos && !frames_.empty()) {
+    error_ += " (at " + pathOfCurrentValue() + ", which expects a finite number)";
+  }
   return false;
 }
 
@@ -160,6 +175,15 @@ void checkJsonStructure(const std::string& text) {
   if (!ok || !check.error().empty()) {
     throw SceneError(check.error().empty() ? "scene: not valid JSON" : check.error());
   }
+}
+
+// nlohmann's reader stops at a NUL byte as if the text ended there, so `{...}\0garbage`
+// would be read as valid: JSON text never contains a raw NUL, so refuse it anywhere.
+void checkNoNulByte(const std::string& text) {
+  const std::size_t nul = text.find('\0');
+  if (nul == std::string::npos) return;
+  throw SceneError("scene: not valid JSON at byte " + std::to_string(nul + 1) +
+                   ": a NUL byte (JSON text cannot contain one)");
 }
 
 bool isBlank(const std::string& text) {
@@ -860,6 +884,7 @@ std::string readFileText(const std::string& path) {
 
 Scene parseScene(const std::string& json_text) {
   if (isBlank(json_text)) throw SceneError("scene: the text is empty");
+  checkNoNulByte(json_text);
   checkJsonStructure(json_text);
   Json root;
   try {

@@ -16,3 +16,7 @@ gtest_discover_tests(ffraster_tests WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISC
 if(FFRASTER_BUILD_ORACLE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/CMakeLists.txt)
   add_subdirectory(oracle)
 endif()
+
+# tests/bad_input_test.cpp runs the real tool.
+target_compile_definitions(ffraster_tests PRIVATE FFRASTER_TOOL_PATH="$<TARGET_FILE:ffraster>")
+add_dependencies(ffraster_tests ffraster)

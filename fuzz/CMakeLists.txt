@@ -1,0 +1,14 @@
+# libFuzzer targets (clang only; enabled with -DFFRASTER_BUILD_FUZZERS=ON, usually together
+# with -DFFRASTER_SANITIZE=ON so the libraries are built with ASan and UBSan too):
+#   scene_parser_fuzzer  parseScene on arbitrary bytes, plus the canonical round trip
+#   render_fuzzer        the whole render of a parsed scene, clamped to 64 x 64
+# The seed corpus is fuzz/corpus/scene/ (plus reference/*.json and tests/conformance/*.json,
+# which .ci/steps/30-fuzz.sh passes as extra seed directories). See docs/bad-input.md.
+set(FFRASTER_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+foreach(fuzzer scene_parser_fuzzer render_fuzzer)
+  add_executable(${fuzzer} ${fuzzer}.cpp)
+  target_link_libraries(${fuzzer} PRIVATE ffraster_scene)
+  target_compile_options(${fuzzer} PRIVATE ${FFRASTER_FUZZ_FLAGS})
+  target_link_options(${fuzzer} PRIVATE ${FFRASTER_FUZZ_FLAGS})
+  set_target_properties(${fuzzer} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+endforeach()

@@ -1,0 +1,67 @@
+// libFuzzer target: the whole render (scene/render.h) of a fuzzed scene at small size.
+//
+// Contract: every scene parseScene accepts must render without a crash, hang or sanitizer
+// report, and with no NaN or infinity in the AOV planes (eye normal, eye position, uv).
+// The scene is clamped AFTER parsing, so the parser sees the raw input: the image to at
+// most 64 x 64 pixels and the grid to at most 64 x 64 segments (clamping only lowers
+// sizes the parser accepted, so the scene stays one the renderer must draw). One thread,
+// so a report is deterministic and reproducible.
+#include <scene/render.h>
+#include <scene/scene_file.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+namespace {
+
+constexpr int kMaxImageSide = 64;
+constexpr int kMaxSegments = 64;
+
+void clampToSmallSize(ffraster::Scene& scene) {
+  scene.image.width = std::min(scene.image.width, kMaxImageSide);
+  scene.image.height = std::min(scene.image.height, kMaxImageSide);
+  scene.object.segments.x = std::min(scene.object.segments.x, kMaxSegments);
+  scene.object.segments.y = std::min(scene.object.segments.y, kMaxSegments);
+}
+
+template <typename Vec>
+bool allFinite(const Vec& v) {
+  for (int k = 0; k < Vec::length(); ++k) {
+    if (!std::isfinite(v[k])) return false;
+  }
+  return true;
+}
+
+void checkAovsFinite(const ffraster::Framebuffer& framebuffer, const std::string& scene_text) {
+  const ffraster::AovBuffers& aovs = framebuffer.aovs();
+  for (std::size_t i = 0; i < aovs.uv.size(); ++i) {
+    if (allFinite(aovs.eye_normal[i]) && allFinite(aovs.eye_position[i]) && allFinite(aovs.uv[i])) continue;
+    std::fprintf(stderr, "non-finite AOV at pixel %zu (x %zu, y %zu)\nscene: %s\n", i,
+                 i % std::size_t(framebuffer.width()), i / std::size_t(framebuffer.width()),
+                 scene_text.c_str());
+    std::abort();
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  ffraster::Scene scene;
+  try {
+    scene = ffraster::parseScene(text);
+  } catch (const ffraster::SceneError&) {
+    return 0;
+  }
+  clampToSmallSize(scene);
+  ffraster::RenderOptions options;
+  options.threads = 1;
+  options.aovs = true;
+  checkAovsFinite(ffraster::renderScene(scene, options), ffraster::sceneToJson(scene));
+  return 0;
+}

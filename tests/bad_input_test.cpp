@@ -1,0 +1,351 @@
+// Bad input through the real tool (build/ffraster, FFRASTER_TOOL_PATH): broken scene files,
+// cameras that define no view, bad command lines and output paths.
+//
+// Contract under test (README "Command line", docs/bad-input.md): every bad input makes
+// the tool exit with status 2 and print to stderr a message starting with
+// `ffraster: error:` that names the file, JSON path or option at fault; the output file
+// is neither created nor, when it already exists, touched (same bytes, same mtime).
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kToolPath = FFRASTER_TOOL_PATH;
+
+// A small valid scene (16 x 12, coarse torus) for the cases where only one thing is wrong.
+const std::string kSmallScene = R"({"version": 1, "image": {"width": 16, "height": 12},
+  "object": {"segments": [8, 16]}})";
+
+struct ToolRun {
+  int exit_status = -1;  // -1: did not exit normally
+  std::string error_output;
+};
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void writeFile(const fs::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// Runs the tool with `args` in `directory`, stderr captured to a file there.
+ToolRun runTool(const fs::path& directory, const std::vector<std::string>& args) {
+  const fs::path stderr_path = directory / "stderr.txt";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(directory.c_str()) != 0) _exit(127);
+    const int fd = open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int null_fd = open("/dev/null", O_WRONLY);
+    if (fd < 0 || null_fd < 0) _exit(127);
+    dup2(fd, STDERR_FILENO);
+    dup2(null_fd, STDOUT_FILENO);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(kToolPath.c_str()));
+    for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
+    argv.push_back(nullptr);
+    execv(kToolPath.c_str(), argv.data());
+    _exit(127);
+  }
+  ToolRun run;
+  int status = 0;
+  if (pid > 0 && waitpid(pid, &status, 0) == pid && WIFEXITED(status)) run.exit_status = WEXITSTATUS(status);
+  run.error_output = readFile(stderr_path);
+  fs::remove(stderr_path);
+  return run;
+}
+
+// The output file's bytes and modification time, to show that a refused run left it alone.
+struct FileSnapshot {
+  std::string bytes;
+  fs::file_time_type mtime;
+};
+
+FileSnapshot plantOutputFile(const fs::path& path) {
+  writeFile(path, "pre-existing output, must survive a refused run\n");
+  const auto old_time = fs::file_time_type::clock::now() - std::chrono::hours(24);
+  fs::last_write_time(path, old_time);
+  return FileSnapshot{readFile(path), fs::last_write_time(path)};
+}
+
+class BadInputTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / (std::string("ffraster_bad_input_") + info->name() + "_" +
+                                        std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add, ignored);
+    fs::remove_all(dir_, ignored);
+  }
+
+  fs::path write(const std::string& name, const std::string& bytes) const {
+    writeFile(dir_ / name, bytes);
+    return dir_ / name;
+  }
+
+  // Runs `args` with no output file: it must be refused with status 2 and a message that
+  // starts with "ffraster: error:" and contains `expected`, and `output` must not appear.
+  void expectRefused(const std::vector<std::string>& args, const std::string& expected,
+                     const std::string& output = "out.png") const {
+    SCOPED_TRACE("ffraster " + join(args));
+    fs::remove(dir_ / output);
+    expectRefusedOnce(args, expected);
+    EXPECT_FALSE(fs::exists(dir_ / output)) << output << " was created";
+    expectNoStrayFiles(output);
+  }
+
+  // Same, over a pre-existing output file, which must keep its bytes and mtime.
+  void expectRefusedLeavingOutputAlone(const std::vector<std::string>& args, const std::string& expected,
+                                       const std::string& output) const {
+    SCOPED_TRACE("ffraster " + join(args) + " (over an existing " + output + ")");
+    const FileSnapshot before = plantOutputFile(dir_ / output);
+    expectRefusedOnce(args, expected);
+    EXPECT_EQ(readFile(dir_ / output), before.bytes) << output << " was changed";
+    EXPECT_EQ(fs::last_write_time(dir_ / output), before.mtime) << output << " was touched";
+    fs::remove(dir_ / output);
+  }
+
+  void expectSceneRefused(const std::string& scene_text, const std::string& expected) const {
+    write("scene.json", scene_text);
+    expectRefused({"render", "scene.json", "-o", "out.png"}, expected);
+  }
+
+  const fs::path& dir() const { return dir_; }
+
+ private:
+  static std::string join(const std::vector<std::string>& args) {
+    std::ostringstream out;
+    for (const std::string& arg : args) out << (out.tellp() > 0 ? " " : "") << arg;
+    return out.str();
+  }
+
+  void expectRefusedOnce(const std::vector<std::string>& args, const std::string& expected) const {
+    const ToolRun run = runTool(dir_, args);
+    EXPECT_EQ(run.exit_status, 2) << run.error_output;
+    EXPECT_EQ(run.error_output.rfind("ffraster: error: ", 0), 0u) << run.error_output;
+    EXPECT_NE(run.error_output.find(expected), std::string::npos)
+        << "expected \"" << expected << "\" in: " << run.error_output;
+  }
+
+  // No temporary image may be left beside the target either.
+  void expectNoStrayFiles(const std::string& output) const {
+    for (const auto& entry : fs::directory_iterator(dir_)) {
+      const std::string name = entry.path().filename().string();
+      EXPECT_TRUE(name.rfind(fs::path(output).filename().string(), 0) != 0) << "stray file " << name;
+    }
+  }
+
+  fs::path dir_;
+};
+
+// Section: the tool itself works, so the refusals below are meaningful.
+
+TEST_F(BadInputTest, ValidSceneRendersAndWritesTheImage) {
+  write("scene.json", kSmallScene);
+  const ToolRun run = runTool(dir(), {"render", "scene.json", "-o", "out.png"});
+  EXPECT_EQ(run.exit_status, 0) << run.error_output;
+  EXPECT_TRUE(fs::is_regular_file(dir() / "out.png"));
+}
+
+TEST_F(BadInputTest, RefusalLeavesAnExistingOutputUntouched) {
+  write("bad.json", R"({"version": 1, "image": {"width": "big"}})");
+  write("no_view.json", R"({"version": 1, "camera": {"eye": [0, 0, 0], "center": [0, 0, 0]}})");
+  write("scene.json", kSmallScene);
+  expectRefusedLeavingOutputAlone({"render", "bad.json", "-o", "out.png"}, "image.width", "out.png");
+  expectRefusedLeavingOutputAlone({"render", "no_view.json", "-o", "out.png"}, "camera.eye", "out.png");
+  expectRefusedLeavingOutputAlone({"render", "scene.json", "-o", "out.png", "--bogus"}, "--bogus", "out.png");
+  expectRefusedLeavingOutputAlone({"render", "scene.json", "-o", "out.xyz"}, "'.xyz'", "out.xyz");
+}
+
+// Section: scene files that are not scenes.
+
+TEST_F(BadInputTest, EmptyFile) { expectSceneRefused("", "scene.json: the file is empty"); }
+
+TEST_F(BadInputTest, NotJson) { expectSceneRefused("hello, world", "scene.json: scene: not valid JSON at byte 1"); }
+
+TEST_F(BadInputTest, TruncatedJson) {
+  expectSceneRefused(R"({"version": 1, "image": {"width": 8)", "scene: not valid JSON at byte 36");
+}
+
+TEST_F(BadInputTest, BinaryGarbage) {
+  std::string garbage;
+  for (int i = 0; i < 512; ++i) garbage.push_back(static_cast<char>((i * 167 + 13) & 0xFF));
+  expectSceneRefused(garbage, "scene: not valid JSON");
+}
+
+TEST_F(BadInputTest, NulBytes) {
+  // The JSON reader would stop at a NUL as if the text ended there (regression test).
+  expectSceneRefused(kSmallScene + std::string("\0{\"x\": 1}", 9), "a NUL byte");
+  expectSceneRefused(std::string("{\"version\": 1\0", 15), "scene: not valid JSON at byte 14");
+}
+
+TEST_F(BadInputTest, TopLevelArray) {
+  expectSceneRefused("[1, 2]", "scene: expected a JSON object at the top level, got an array");
+}
+
+TEST_F(BadInputTest, WrongTypes) {
+  expectSceneRefused(R"({"version": 1, "image": {"width": "big"}})", "image.width: expected an integer");
+  expectSceneRefused(R"({"version": 1, "state": {"lighting": 1}})", "state.lighting");
+  expectSceneRefused(R"({"version": 1, "lights": {}})", "lights");
+}
+
+TEST_F(BadInputTest, WrongLengths) {
+  expectSceneRefused(R"({"version": 1, "camera": {"eye": [0, 1]}})",
+                     "camera.eye: expected an array of 3 numbers, got 2");
+  expectSceneRefused(R"({"version": 1, "material": {"diffuse": [1, 1, 1, 1, 1]}})", "material.diffuse");
+}
+
+TEST_F(BadInputTest, HugeNumbers) {
+  expectSceneRefused(R"({"version": 1, "camera": {"fovy": 1e39}})", "camera.fovy: 1e+39 is not a finite float");
+  // Beyond a double's range: the JSON reader sees infinity; the message still names the field.
+  expectSceneRefused(R"({"version": 1, "camera": {"fovy": 1e400}})", "camera.fovy");
+  expectSceneRefused(R"({"version": 1, "lights": [{"position": [0, 0, -1e999, 1]}]})", "lights[0].position[2]");
+}
+
+TEST_F(BadInputTest, NegativeZeroWhereZeroIsOutOfRange) {
+  expectSceneRefused(R"({"version": 1, "camera": {"near": -0.0}})", "camera.near: -0 is not > 0");
+  expectSceneRefused(R"({"version": 1, "image": {"width": -0}})", "image.width: 0 is not in [1, 16384]");
+}
+
+TEST_F(BadInputTest, TinyNumbersAreValidAndRender) {
+  // 1e-45 is the smallest float (a denormal): a valid value, so the scene renders.
+  write("scene.json", R"({"version": 1, "image": {"width": 16, "height": 12},
+    "object": {"segments": [8, 16]}, "camera": {"near": 1e-45}, "material": {"shininess": 1e-45}})");
+  const ToolRun run = runTool(dir(), {"render", "scene.json", "-o", "out.png"});
+  EXPECT_EQ(run.exit_status, 0) << run.error_output;
+  // Below the smallest denormal a float cannot hold it: near rounds to 0, which is refused.
+  expectSceneRefused(R"({"version": 1, "camera": {"near": 1e-46}})", "camera.near");
+}
+
+TEST_F(BadInputTest, UnknownKeys) {
+  expectSceneRefused(R"({"version": 1, "imagez": {}})", "imagez: unknown key");
+  expectSceneRefused(R"({"version": 1, "lights": [{}, {"colour": [1, 1, 1, 1]}]})", "lights[1].colour: unknown key");
+}
+
+TEST_F(BadInputTest, DuplicateKeys) {
+  expectSceneRefused(R"({"version": 1, "camera": {"fovy": 30, "fovy": 40}})", "camera.fovy: duplicate key");
+}
+
+TEST_F(BadInputTest, MoreThanEightLights) {
+  std::string lights = "{}";
+  for (int i = 1; i < 9; ++i) lights += ", {}";
+  expectSceneRefused(R"({"version": 1, "lights": [)" + lights + "]}", "lights: expected an array of at most 8 lights, got 9");
+}
+
+TEST_F(BadInputTest, DeepNesting) {
+  expectSceneRefused(std::string(100000, '[') + std::string(100000, ']'), "nested deeper than");
+  std::string objects;
+  for (int i = 0; i < 5000; ++i) objects += R"({"a": )";
+  expectSceneRefused(R"({"version": 1, "x": )" + objects, "nested deeper than");
+}
+
+TEST_F(BadInputTest, SceneFileIsADirectory) {
+  fs::create_directories(dir() / "scene_dir");
+  expectRefused({"render", "scene_dir", "-o", "out.png"}, "scene_dir: is a directory");
+}
+
+TEST_F(BadInputTest, SceneFileMissing) {
+  expectRefused({"render", "no_such_scene.json", "-o", "out.png"}, "no_such_scene.json");
+}
+
+TEST_F(BadInputTest, SceneFileUnreadable) {
+  const fs::path scene = write("scene.json", kSmallScene);
+  fs::permissions(scene, fs::perms::none);
+  if (std::ifstream(scene).good()) {
+    GTEST_SKIP() << "running as root (or with CAP_DAC_OVERRIDE): chmod 000 does not make "
+                    "a file unreadable here, so this case cannot be exercised";
+  }
+  expectRefused({"render", "scene.json", "-o", "out.png"}, "scene.json");
+}
+
+// Section: cameras that define no view.
+
+TEST_F(BadInputTest, EyeEqualsCenter) {
+  expectSceneRefused(R"({"version": 1, "camera": {"eye": [1, 2, 3], "center": [1, 2, 3]}})",
+                     "camera.eye: [1, 2, 3] equals camera.center");
+}
+
+TEST_F(BadInputTest, UpParallelToViewDirection) {
+  expectSceneRefused(R"({"version": 1, "camera": {"eye": [0, 0, 3], "center": [0, 0, 0], "up": [0, 0, 2]}})",
+                     "camera.up: [0, 0, 2] is zero or parallel");
+  expectSceneRefused(R"({"version": 1, "camera": {"eye": [0, 0, 3], "center": [0, 0, 0], "up": [0, 0, -1]}})",
+                     "camera.up");
+  expectSceneRefused(R"({"version": 1, "camera": {"up": [0, 0, 0]}})", "camera.up");
+}
+
+// Section: command lines.
+
+TEST_F(BadInputTest, UnknownOption) {
+  write("scene.json", kSmallScene);
+  expectRefused({"render", "scene.json", "-o", "out.png", "--bogus"}, "--bogus");
+}
+
+TEST_F(BadInputTest, UnknownSubcommandOrNone) {
+  expectRefused({"paint", "-o", "out.png"}, "ffraster: error:");
+  expectRefused({}, "subcommand");
+}
+
+TEST_F(BadInputTest, MissingValues) {
+  write("scene.json", kSmallScene);
+  expectRefused({"render", "scene.json", "-o"}, "--output");
+  expectRefused({"render", "scene.json"}, "--output is required");
+  expectRefused({"render", "scene.json", "-o", "out.png", "--threads"}, "--threads");
+  expectRefused({"render", "scene.json", "-o", "out.png", "--threads", "many"}, "--threads");
+  expectRefused({"render", "scene.json", "-o", "out.png", "--threads", "-1"}, "--threads");
+}
+
+TEST_F(BadInputTest, OutputInMissingDirectory) {
+  write("scene.json", kSmallScene);
+  expectRefused({"render", "scene.json", "-o", "missing/out.png"}, "directory missing does not exist",
+                "missing/out.png");
+  EXPECT_FALSE(fs::exists(dir() / "missing"));
+}
+
+TEST_F(BadInputTest, OutputInUnwritableDirectory) {
+  write("scene.json", kSmallScene);
+  fs::create_directories(dir() / "locked");
+  fs::permissions(dir() / "locked", fs::perms::owner_read | fs::perms::owner_exec);
+  if (access((dir() / "locked").c_str(), W_OK) == 0) {
+    fs::permissions(dir() / "locked", fs::perms::owner_all);
+    GTEST_SKIP() << "running as root: a mode 0500 directory is still writable here";
+  }
+  expectRefused({"render", "scene.json", "-o", "locked/out.png"}, "is not writable", "locked/out.png");
+}
+
+TEST_F(BadInputTest, OutputIsADirectory) {
+  write("scene.json", kSmallScene);
+  fs::create_directories(dir() / "out_dir.png");
+  const ToolRun run = runTool(dir(), {"render", "scene.json", "-o", "out_dir.png"});
+  EXPECT_EQ(run.exit_status, 2) << run.error_output;
+  EXPECT_EQ(run.error_output.rfind("ffraster: error: ", 0), 0u) << run.error_output;
+  EXPECT_TRUE(fs::is_directory(dir() / "out_dir.png"));
+}
+
+TEST_F(BadInputTest, UnknownOutputExtension) {
+  write("scene.json", kSmallScene);
+  expectRefused({"render", "scene.json", "-o", "out.xyz"}, "out.xyz: no image format is known for extension '.xyz'",
+                "out.xyz");
+  expectRefused({"render", "scene.json", "-o", "out"}, "out", "out");
+}
+
+}  // namespace
