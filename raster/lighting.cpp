@@ -14,8 +14,9 @@
 //   * spot direction    = normalised the same way; cos cutoff = float(cos(float(c*pi/180)))
 //                         (Mesa: cosf of the cutoff in radians; here detCos in double).
 // Per vertex and face, for each enabled light in index order (program arithmetic):
-//   DP3(a,b) = (az*bz + ay*by) + ax*bx   (NIR's scalar lowering of fdot3, last channel
-//   first); RSQ(x) = 1.0f / sqrt(|x|); RCP(x) = 1.0f / x; MAD(a,b,c) = a*b + c.
+//   DP3(a,b) = fma(ax, bx, fma(ay, by, az*bz))   (NIR's scalar lowering of fdot3, last
+//   channel first, fused as llvmpipe does on an FMA CPU); RSQ(x) = 1.0f / sqrt(|x|);
+//   RCP(x) = 1.0f / x; MAD(a,b,c) = fma(a, b, c).
 //   1. VP: directional -> the precomputed unit vector; positional -> VP = P - V,
 //      r = RSQ(DP3(VP,VP)), VP = VP * r.
 //   2. attenuation, present only for spotlights (cutoff != 180) and for positional lights
@@ -57,11 +58,11 @@ const glm::vec3 kEyeZ{0.0f, 0.0f, 1.0f};
 
 // --- The vertex program's arithmetic, one rounding per operation. ---
 
+// llvmpipe fuses the chain into FMAs on a CPU that has them (measured against the
+// oracle: conformance scenes with lighting agree on more pixels); std::fma is correctly
+// rounded everywhere, so this stays deterministic.
 float dp3(const glm::vec3& a, const glm::vec3& b) {
-  const float zz = a.z * b.z;
-  const float yy = a.y * b.y;
-  const float xx = a.x * b.x;
-  return (zz + yy) + xx;
+  return std::fma(a.x, b.x, std::fma(a.y, b.y, a.z * b.z));
 }
 
 float rsq(float x) { return 1.0f / std::sqrt(std::fabs(x)); }
@@ -69,8 +70,7 @@ float rsq(float x) { return 1.0f / std::sqrt(std::fabs(x)); }
 float rcp(float x) { return 1.0f / x; }
 
 glm::vec3 mad(float a, const glm::vec3& b, const glm::vec3& c) {
-  const glm::vec3 product = a * b;
-  return product + c;
+  return {std::fma(a, b.x, c.x), std::fma(a, b.y, c.y), std::fma(a, b.z, c.z)};
 }
 
 glm::vec3 normalizeInProgram(const glm::vec3& v) { return v * rsq(dp3(v, v)); }
