@@ -7,8 +7,6 @@
 // name is its file name without ".json". runScene loads the scene with loadSceneFile,
 // builds the mesh once with buildMesh and hands that same mesh to renderSceneMesh and
 // renderWithOpenGL. The thresholds are the and are not to be loosened.
-// tests/conformance/probes/ has an index of the same form for scenes that are measured
-// (by the report tool) but not enforced: colours on a rounding tie of x * 255.
 #ifndef FFRASTER_TESTS_ORACLE_CONFORMANCE_SUITE_H
 #define FFRASTER_TESTS_ORACLE_CONFORMANCE_SUITE_H
 

@@ -11,10 +11,14 @@
 #include <tests/oracle/conformance_suite.h>
 #include <tests/oracle/gl_context.h>
 #include <tests/oracle/gl_oracle.h>
+#include <scene/ply_file.h>
+#include <scene/scene_file.h>
+#include <scene/surface.h>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <array>
 #include <cstdint>
 #include <iostream>
@@ -45,6 +49,19 @@ TEST(ConformanceOracle, RunsOnLlvmpipe) {
   EXPECT_TRUE(isLlvmpipe(image.renderer)) << "GL_RENDERER is " << image.renderer;
   ASSERT_EQ(image.rgba.size(), 4u * 4u * 4u);
   EXPECT_TRUE(std::all_of(image.rgba.begin(), image.rgba.end(), [](auto v) { return v == 0; }));
+}
+
+// `--export-mesh` promises that feeding the PLY file to a GL program reproduces the
+// conformance results: draw the main scene from the mesh read back from its PLY file.
+TEST(ConformanceOracle, ExportedPlyMeshReproducesTheResults) {
+  const Scene scene = loadSceneFile(kConformanceDir + "/bumpy_torus.json");
+  const std::string path = (std::filesystem::temp_directory_path() / "ffraster_conformance.ply").string();
+  writePly(path, buildMesh(scene.object));
+  const SceneRun run = runMesh(scene, readPly(path));
+  std::filesystem::remove(path);
+  EXPECT_GE(run.comparison.percentIdentical(), kMinPercentIdentical);
+  EXPECT_GE(run.comparison.percentWithinOne(), kMinPercentWithinOne);
+  EXPECT_LE(run.comparison.percentCoverageMismatch(), kMaxPercentCoverageMismatch);
 }
 
 TEST(ConformanceIndex, ListsEverySceneFileOnce) {
