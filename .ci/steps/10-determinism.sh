@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# CI step: the determinism matrix (tools/determinism-check.sh): GCC Release, Clang Release
+# and GCC Debug (-O0) builds render every reference and conformance scene at --threads 1,
+# 2 and 3; any byte that differs fails the step. Installs clang on a fresh Debian 12
+# machine the way tools/setup.sh installs the rest (apt-get, as root or through sudo).
+# About 6-8 minutes on 2 cores, most of it the three builds.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+
+if ! command -v clang++ >/dev/null 2>&1; then
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends clang
+fi
+
+bash tools/determinism-check.sh
