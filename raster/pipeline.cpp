@@ -34,6 +34,7 @@ double secondsSince(Clock::time_point start) {
 struct ChunkBins {
   std::vector<TriangleSetup> setups;
   std::vector<std::vector<std::uint32_t>> tile_lists;  // per tile: indices into setups
+  std::vector<std::uint32_t> survivors;  // batch triangle indices that passed cullTriangles
   TriangleSetup scratch;  // set-up target before a triangle is known to survive
 };
 
@@ -70,10 +71,16 @@ class DrawContext {
 
   void drawBatch(const std::uint32_t* indices, std::size_t triangle_count, DrawStatistics& stats) {
     auto start = Clock::now();
-    shadeVertices(indices, triangle_count);
+    transformVertices(indices, triangle_count);
     stats.vertex_seconds += secondsSince(start);
     start = Clock::now();
-    setupAndBin(indices, triangle_count);
+    cullTriangles(indices, triangle_count);
+    stats.setup_seconds += secondsSince(start);
+    start = Clock::now();
+    shadeNeededVertices();
+    stats.vertex_seconds += secondsSince(start);
+    start = Clock::now();
+    setupAndBin(indices);
     stats.setup_seconds += secondsSince(start);
     start = Clock::now();
     rasterizeTiles();
@@ -83,18 +90,28 @@ class DrawContext {
   }
 
  private:
-  // Vertex stage for the vertices this batch references, in blocks of kVertexBlock
-  // consecutive indices. Shading a block-granular set rather than the [min, max] index
-  // range matters for closed surfaces: the torus' last rows reference row 0, so a range
-  // would shade (and allocate) the whole mesh once more for that batch.
-  void shadeVertices(const std::uint32_t* indices, std::size_t triangle_count) {
+  // Vertex stage, first half: clip and window coordinates of the vertices this batch
+  // references, in blocks of kVertexBlock consecutive indices. Shading a block-granular
+  // set rather than the [min, max] index range matters for closed surfaces: the torus'
+  // last rows reference row 0, so a range would shade (and allocate) the whole mesh once
+  // more for that batch.
+  void transformVertices(const std::uint32_t* indices, std::size_t triangle_count) {
     markReferencedBlocks(indices, triangle_count * 3);
     vertices_.resize(used_blocks_.size() * kVertexBlock);
+    needed_.resize(used_blocks_.size() * kVertexBlock);
     const std::size_t vertex_count = shader_.vertexCount();
     tbb::parallel_for(std::size_t(0), used_blocks_.size(), [&](std::size_t slot) {
       const std::size_t first = std::size_t(used_blocks_[slot]) * kVertexBlock;
       const std::size_t end = std::min(first + kVertexBlock, vertex_count);
-      shadeRange(first, end, &vertices_[slot * kVertexBlock]);
+      constexpr std::size_t kStep = 64;
+      glm::vec4 clip[kStep];
+      RasterVertex* out = &vertices_[slot * kVertexBlock];
+      std::fill_n(&needed_[slot * kVertexBlock], kVertexBlock, std::uint8_t(0));
+      for (std::size_t begin = first; begin < end; begin += kStep) {
+        const std::size_t count = std::min(kStep, end - begin);
+        shader_.positions(begin, count, clip);
+        for (std::size_t k = 0; k < count; ++k) setRasterPosition(clip[k], viewport_, *out++);
+      }
     });
   }
 
@@ -111,16 +128,61 @@ class DrawContext {
     }
   }
 
-  // Shades [first, end) through a small stack buffer straight into raster vertices, so the
-  // ShadedVertex records never take batch-sized memory.
-  void shadeRange(std::size_t first, std::size_t end, RasterVertex* out) const {
-    constexpr std::size_t kStep = 64;
-    ShadedVertex shaded[kStep];
-    for (std::size_t begin = first; begin < end; begin += kStep) {
-      const std::size_t count = std::min(kStep, end - begin);
-      shader_.shade(begin, count, shaded);
-      for (std::size_t k = 0; k < count; ++k) *out++ = toRasterVertex(shaded[k], viewport_);
-    }
+  // Keeps, per chunk and in primitive order, the triangles that may produce fragments:
+  // inside the frustum and accepted by setup's position tests, or to be clipped. Their
+  // vertices are marked as needing the attribute half of the vertex stage. (A vertex's
+  // flag is set by whichever chunk gets there; the union does not depend on the order.)
+  void cullTriangles(const std::uint32_t* indices, std::size_t triangle_count) {
+    const std::size_t chunk_count = (triangle_count + kChunkTriangles - 1) / kChunkTriangles;
+    chunks_.resize(chunk_count);
+    tbb::parallel_for(std::size_t(0), chunk_count, [&](std::size_t c) {
+      ChunkBins& chunk = chunks_[c];
+      chunk.survivors.clear();
+      const std::size_t end = std::min(triangle_count, (c + 1) * kChunkTriangles);
+      for (std::size_t t = c * kChunkTriangles; t < end; ++t) {
+        const std::uint32_t* tri = indices + 3 * t;
+        const RasterVertex& a = vertex(tri[0]);
+        const RasterVertex& b = vertex(tri[1]);
+        const RasterVertex& v2 = vertex(tri[2]);
+        if ((a.clip_mask | b.clip_mask | v2.clip_mask) == 0) {
+          if (!triangleSurvives(setup_, a.window, b.window, v2.window)) continue;
+        } else if (a.clip_mask & b.clip_mask & v2.clip_mask) {
+          continue;
+        }
+        chunk.survivors.push_back(std::uint32_t(t));
+        for (int k = 0; k < 3; ++k) __atomic_store_n(&needed_[slotOf(tri[k])], std::uint8_t(1), __ATOMIC_RELAXED);
+      }
+    });
+  }
+
+  // Vertex stage, second half: the full shader for the marked vertices only, in runs of
+  // consecutive indices through a small stack buffer.
+  void shadeNeededVertices() {
+    const std::size_t vertex_count = shader_.vertexCount();
+    tbb::parallel_for(std::size_t(0), used_blocks_.size(), [&](std::size_t slot) {
+      const std::size_t first = std::size_t(used_blocks_[slot]) * kVertexBlock;
+      const std::size_t count = std::min(first + kVertexBlock, vertex_count) - first;
+      const std::uint8_t* needed = &needed_[slot * kVertexBlock];
+      RasterVertex* out = &vertices_[slot * kVertexBlock];
+      constexpr std::size_t kStep = 64;
+      ShadedVertex shaded[kStep];
+      std::size_t k = 0;
+      while (k < count) {
+        if (!needed[k]) {
+          ++k;
+          continue;
+        }
+        std::size_t run = 1;
+        while (run < kStep && k + run < count && needed[k + run]) ++run;
+        shader_.shade(first + k, run, shaded);
+        for (std::size_t r = 0; r < run; ++r) setRasterVaryings(shaded[r], out[k + r]);
+        k += run;
+      }
+    });
+  }
+
+  std::size_t slotOf(std::uint32_t index) const {
+    return std::size_t(block_slot_[index >> kVertexBlockBits]) * kVertexBlock + (index & (kVertexBlock - 1));
   }
 
   const RasterVertex& vertex(std::uint32_t index) const {
@@ -128,16 +190,13 @@ class DrawContext {
     return vertices_[slot * kVertexBlock + (index & (kVertexBlock - 1))];
   }
 
-  void setupAndBin(const std::uint32_t* indices, std::size_t triangle_count) {
-    const std::size_t chunk_count = (triangle_count + kChunkTriangles - 1) / kChunkTriangles;
-    chunks_.resize(chunk_count);
-    tbb::parallel_for(std::size_t(0), chunk_count, [&](std::size_t c) {
+  void setupAndBin(const std::uint32_t* indices) {
+    tbb::parallel_for(std::size_t(0), chunks_.size(), [&](std::size_t c) {
       ChunkBins& chunk = chunks_[c];
       chunk.setups.clear();
       chunk.tile_lists.resize(grid_.count());
       for (auto& list : chunk.tile_lists) list.clear();
-      const std::size_t end = std::min(triangle_count, (c + 1) * kChunkTriangles);
-      for (std::size_t t = c * kChunkTriangles; t < end; ++t) assembleTriangle(indices + 3 * t, chunk);
+      for (std::uint32_t t : chunk.survivors) assembleTriangle(indices + 3 * std::size_t(t), chunk);
     });
   }
 
@@ -193,6 +252,7 @@ class DrawContext {
   SetupContext setup_;
   FragmentState fragment_;
   std::vector<RasterVertex> vertices_;     // the batch's shaded blocks, by slot
+  std::vector<std::uint8_t> needed_;       // by slot: the vertex needs its attributes
   std::vector<std::uint32_t> block_slot_;  // per vertex block: its slot, or kNoSlot
   std::vector<std::uint32_t> used_blocks_; // the batch's blocks, by slot
   std::vector<ChunkBins> chunks_;

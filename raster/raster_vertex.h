@@ -37,11 +37,15 @@ struct RasterVertex {
 
 std::uint32_t computeClipMask(const glm::vec4& clip);
 
-inline RasterVertex toRasterVertex(const ShadedVertex& v, const Viewport& viewport) {
-  RasterVertex r;
-  r.clip = v.clip;
-  r.clip_mask = computeClipMask(v.clip);
-  if (r.clip_mask == 0) r.window = viewport.toWindow(v.clip);
+// The position part of toRasterVertex: clip, clip mask and (inside the frustum) window.
+inline void setRasterPosition(const glm::vec4& clip, const Viewport& viewport, RasterVertex& r) {
+  r.clip = clip;
+  r.clip_mask = computeClipMask(clip);
+  if (r.clip_mask == 0) r.window = viewport.toWindow(clip);
+}
+
+// The varyings part of toRasterVertex.
+inline void setRasterVaryings(const ShadedVertex& v, RasterVertex& r) {
   const glm::vec4 colors[4] = {v.front.primary, v.front.secondary, v.back.primary, v.back.secondary};
   for (int c = 0; c < 4; ++c) {
     for (int k = 0; k < 4; ++k) r.varyings[c * 4 + k] = colors[c][k];
@@ -50,6 +54,12 @@ inline RasterVertex toRasterVertex(const ShadedVertex& v, const Viewport& viewpo
   for (int k = 0; k < 3; ++k) r.varyings[varying::kEyePosition + k] = v.eye_position[k];
   r.varyings[varying::kUv] = v.uv.x;
   r.varyings[varying::kUv + 1] = v.uv.y;
+}
+
+inline RasterVertex toRasterVertex(const ShadedVertex& v, const Viewport& viewport) {
+  RasterVertex r;
+  setRasterPosition(v.clip, viewport, r);
+  setRasterVaryings(v, r);
   return r;
 }
 

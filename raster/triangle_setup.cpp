@@ -43,7 +43,12 @@ EdgeFunction makeEdge(const FixedPoint& a, const FixedPoint& b) {
 }
 
 // Pixel bounds of the samples the snapped triangle can cover, clipped to the viewport.
-bool boundingBox(const FixedPoint p[3], int width, int height, TriangleSetup& out) {
+struct PixelBounds {
+  int x_min, y_min, x_max, y_max;
+};
+
+template <typename Out>
+bool boundingBox(const FixedPoint p[3], int width, int height, Out& out) {
   const std::int64_t min_x = std::min({p[0].x, p[1].x, p[2].x});
   const std::int64_t max_x = std::max({p[0].x, p[1].x, p[2].x});
   const std::int64_t min_y = std::min({p[0].y, p[1].y, p[2].y});
@@ -108,6 +113,18 @@ void setupColorPlanes(const SetupContext& context, const PlaneBuilder& builder,
 }
 
 }  // namespace
+
+bool triangleSurvives(const SetupContext& context, const glm::vec4& w0, const glm::vec4& w1,
+                      const glm::vec4& w2) {
+  const FixedPoint p[3] = {snap(w0), snap(w1), snap(w2)};
+  const std::int64_t area =
+      (p[0].x - p[1].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[0].y - p[1].y);
+  if (area == 0) return false;
+  const bool front_facing = (area > 0) == (context.raster.front_face == FrontFace::kCcw);
+  if (isCulled(context.raster.cull_mode, front_facing)) return false;
+  PixelBounds bounds;
+  return boundingBox(p, context.width, context.height, bounds);
+}
 
 bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
                    const RasterVertex& v2, const RasterVertex& provoking, TriangleSetup& out) {

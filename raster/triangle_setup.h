@@ -75,6 +75,12 @@ struct SetupContext {
   int height = 1;
 };
 
+// setupTriangle's rejection from window positions alone (zero snapped area, culled, or no
+// sample inside the viewport), for a triangle inside the frustum: true exactly when
+// setupTriangle would accept it. The pipeline uses it to cull before lighting.
+bool triangleSurvives(const SetupContext& context, const glm::vec4& w0, const glm::vec4& w1,
+                      const glm::vec4& w2);
+
 // Returns false if the triangle produces no fragments. `provoking` supplies flat colours.
 bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
                    const RasterVertex& v2, const RasterVertex& provoking, TriangleSetup& out);

@@ -1,7 +1,19 @@
 // Vertex stage (GL 2.1 sections 2.11, 2.14 and 2.15): see vertex_stage.h for the contract.
 #include <raster/vertex_stage.h>
 
+#include <algorithm>
+
 namespace ffraster {
+
+void VertexShader::positions(std::size_t first, std::size_t count, glm::vec4* clip) const {
+  constexpr std::size_t kStep = 16;
+  ShadedVertex shaded[kStep];
+  for (std::size_t done = 0; done < count; done += kStep) {
+    const std::size_t n = std::min(kStep, count - done);
+    shade(first + done, n, shaded);
+    for (std::size_t k = 0; k < n; ++k) clip[done + k] = shaded[k].clip;
+  }
+}
 
 FixedFunctionVertexProcessing::FixedFunctionVertexProcessing(const PipelineState& state)
     : transform_(state.transform),
@@ -39,6 +51,15 @@ void FixedFunctionVertexShader::shade(std::size_t first, std::size_t count,
     const glm::vec2 uv = arrays_.uvs ? arrays_.uvs[i] : glm::vec2(0.0f);
     out[k] = processing_.process(arrays_.positions[i], arrays_.normals[i], uv);
   }
+}
+
+}  // namespace ffraster
+
+namespace ffraster {
+
+void FixedFunctionVertexShader::positions(std::size_t first, std::size_t count,
+                                          glm::vec4* clip) const {
+  for (std::size_t k = 0; k < count; ++k) clip[k] = processing_.clipPosition(arrays_.positions[first + k]);
 }
 
 }  // namespace ffraster

@@ -6,6 +6,8 @@
 // records: clip coordinates, the lit colours of both faces, and the eye-space values that
 // later stages and the AOVs need. It must be a pure function of the index (it is called
 // from several threads and on overlapping ranges) so every path gives the same bits.
+// positions() gives exactly the clip coordinates shade() gives for the same indices; the
+// pipeline calls it first to cull, then shade() only for vertices of surviving triangles.
 #ifndef FFRASTER_RASTER_VERTEX_STAGE_H
 #define FFRASTER_RASTER_VERTEX_STAGE_H
 
@@ -34,6 +36,8 @@ class VertexShader {
   virtual ~VertexShader() = default;
   virtual std::size_t vertexCount() const = 0;
   virtual void shade(std::size_t first, std::size_t count, ShadedVertex* out) const = 0;
+  // Clip coordinates only; the default shades and keeps the clip coordinates.
+  virtual void positions(std::size_t first, std::size_t count, glm::vec4* clip) const;
 };
 
 // The fixed-function vertex built-ins a shader may call, as GLSL's ftransform(),
@@ -43,6 +47,10 @@ class FixedFunctionVertexProcessing {
   explicit FixedFunctionVertexProcessing(const PipelineState& state);
   ShadedVertex process(const glm::vec3& object_position, const glm::vec3& object_normal,
                        const glm::vec2& uv) const;
+  // process(p, ...).clip, without lighting.
+  glm::vec4 clipPosition(const glm::vec3& object_position) const {
+    return transform_.clipPosition(object_position);
+  }
 
  private:
   VertexTransform transform_;
@@ -65,6 +73,7 @@ class FixedFunctionVertexShader final : public VertexShader {
   FixedFunctionVertexShader(const PipelineState& state, const VertexArrays& arrays);
   std::size_t vertexCount() const override { return arrays_.count; }
   void shade(std::size_t first, std::size_t count, ShadedVertex* out) const override;
+  void positions(std::size_t first, std::size_t count, glm::vec4* clip) const override;
 
  private:
   FixedFunctionVertexProcessing processing_;

@@ -22,6 +22,7 @@ class SurfaceVertexShader final : public VertexShader {
                       const glm::vec2* parameters, std::size_t count);
   std::size_t vertexCount() const override { return count_; }
   void shade(std::size_t first, std::size_t count, ShadedVertex* out) const override;
+  void positions(std::size_t first, std::size_t count, glm::vec4* clip) const override;
 
  private:
   FixedFunctionVertexProcessing builtins_;
