@@ -15,6 +15,8 @@ double detSin(double x);  // defined in det_math_trig.cpp
 double detCos(double x);  // defined in det_math_trig.cpp
 // x^y for x >= 0 as GL's lighting uses it (0^0 = 1, 0^y = 0 for y > 0).
 float detPowf(float x, float y);  // defined in det_math_pow.cpp
+// The series detPowf is defined by (slower); detPowf returns exactly its bits.
+float detPowfReference(float x, float y);
 
 }  // namespace ffraster
 

@@ -10,6 +10,15 @@
 // Special values follow GL's lighting and C's pow: y == 0 or x == 1 gives 1 (0^0 = 1),
 // 0^y = 0 for y > 0 and +inf for y < 0, inf^y = inf / 0, NaN in gives NaN, and a
 // negative x (never produced by GL's lighting) gives NaN.
+//
+// Speed without changing a bit: detPowf first computes x^y by a short table-driven
+// log2/exp2 in double (tables built once from the reference routines below; error far
+// below 2^-40 relative). Both that value and the reference series' value are within
+// 2^-40 of the exact power, so when the fast value is farther than 2^-35 (relative) from
+// the midpoint between two floats, both round to the same float and the fast one is
+// returned; otherwise (about 1 call in 2^12), and for results outside the normal float
+// range, the reference series decides. detPowf therefore returns exactly what
+// detPowfReference returns, for every input.
 #include <raster/det_math.h>
 
 #include <cstdint>
@@ -89,9 +98,82 @@ float powPositiveFinite(float x, float y) {
   return static_cast<float>(exp2Bounded(t));
 }
 
+// Tables for the fast path, from exactly representable arguments through the reference
+// routines: inverse[j] ~ 1 / (1 + (j + 0.5) / 128) with 16 significant bits (so a float
+// mantissa times it is exact in double), minus_log2_inverse[j] = -log2(inverse[j]),
+// exp2_fraction[j] = 2^(j / 64).
+struct FastPowTables {
+  double inverse[128];
+  double minus_log2_inverse[128];
+  double exp2_fraction[64];
+  FastPowTables() {
+    for (int j = 0; j < 128; ++j) {
+      const double centre = 1.0 + (static_cast<double>(j) + 0.5) / 128.0;
+      const double scaled = 65536.0 / centre;  // in (32768, 65536]: 16 integer bits
+      const double rounded = (scaled + kRoundBias) - kRoundBias;
+      inverse[j] = rounded / 65536.0;  // exact
+      minus_log2_inverse[j] = -log2Positive(inverse[j]);
+    }
+    for (int j = 0; j < 64; ++j) exp2_fraction[j] = exp2Bounded(static_cast<double>(j) / 64.0);
+  }
+};
+
+const FastPowTables& fastPowTables() {
+  static const FastPowTables tables;
+  return tables;
+}
+
+constexpr double kInverseLn2 = 1.44269504088896340736;
+constexpr std::uint64_t kBelowFloatMask = (std::uint64_t(1) << 29) - 1;  // double bits a float drops
+constexpr std::uint64_t kFloatMidpoint = std::uint64_t(1) << 28;
+constexpr std::uint64_t kMidpointMargin = std::uint64_t(1) << 17;  // 2^-35 relative
+
+// x^y for finite normal x > 0, x != 1, finite y != 0: the fast value when it provably
+// rounds like the reference, else the reference.
+float powFast(float x, float y) {
+  const FastPowTables& tables = fastPowTables();
+  std::uint32_t xbits = 0;
+  std::memcpy(&xbits, &x, sizeof xbits);
+  const int exponent = static_cast<int>(xbits >> 23) - 127;
+  const int j = static_cast<int>((xbits >> 16) & 127);
+  const double mantissa = doubleFromBits((static_cast<std::uint64_t>(xbits & 0x7fffff) << 29) | kDoubleExponentOfOne);
+  const double r = mantissa * tables.inverse[j] - 1.0;  // both steps exact, |r| < 2^-7.9
+  // log(1 + r), |r|^8 / 8 < 1e-20.
+  const double log1p_r =
+      r * (1.0 + r * (-0.5 + r * (1.0 / 3.0 + r * (-0.25 + r * (0.2 + r * (-1.0 / 6.0 + r * (1.0 / 7.0)))))));
+  const double log2_x =
+      static_cast<double>(exponent) + (tables.minus_log2_inverse[j] + log1p_r * kInverseLn2);
+  const double t = static_cast<double>(y) * log2_x;
+  if (!(t > -125.5 && t < 127.5)) return powPositiveFinite(x, y);
+  const double scaled = (t * 64.0 + kRoundBias) - kRoundBias;  // nearest multiple of 1/64, times 64
+  const double f = t - scaled * (1.0 / 64.0);                  // |f| <= 1/128
+  const int n = static_cast<int>(scaled);
+  const int whole = n >> 6;  // floor(n / 64)
+  const int fraction = n & 63;
+  const double g = f * kLn2;  // |g| < 0.0055: |g|^7 / 7! < 1e-19
+  const double exp_g =
+      1.0 + g * (1.0 + g * (0.5 + g * (1.0 / 6.0 + g * (1.0 / 24.0 + g * (1.0 / 120.0 + g * (1.0 / 720.0))))));
+  const double value = tables.exp2_fraction[fraction] * exp_g * powerOfTwo(whole);
+  const std::uint64_t below = bitsOf(value) & kBelowFloatMask;
+  const std::uint64_t distance = below > kFloatMidpoint ? below - kFloatMidpoint : kFloatMidpoint - below;
+  if (distance <= kMidpointMargin) return powPositiveFinite(x, y);
+  return static_cast<float>(value);
+}
+
+bool isSpecial(float x, float y) {
+  constexpr float kInfinity = std::numeric_limits<float>::infinity();
+  return y == 0.0f || x == 1.0f || isNan(x) || isNan(y) || x < 0.0f || x == 0.0f ||
+         x == kInfinity || y == kInfinity || y == -kInfinity;
+}
+
 }  // namespace
 
 float detPowf(float x, float y) {
+  if (!isSpecial(x, y) && x >= std::numeric_limits<float>::min()) return powFast(x, y);
+  return detPowfReference(x, y);
+}
+
+float detPowfReference(float x, float y) {
   constexpr float kInfinity = std::numeric_limits<float>::infinity();
   if (y == 0.0f || x == 1.0f) return 1.0f;
   if (isNan(x) || isNan(y) || x < 0.0f) return std::numeric_limits<float>::quiet_NaN();
