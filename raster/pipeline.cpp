@@ -50,10 +50,25 @@ struct TileGrid {
   }
 };
 
+// The draw's buffers, kept from one drawTriangles call to the next on the calling thread
+// so that their pages are faulted in once, not every frame. Capacity only: every draw
+// overwrites what it reads (block_slot is all kNoSlot between batches once used_blocks'
+// entries are reset, which markReferencedBlocks does first).
+struct DrawWorkspace {
+  std::vector<RasterVertex> vertices;     // the batch's shaded blocks, by slot
+  std::vector<std::uint8_t> needed;       // by slot: the vertex needs its attributes
+  std::vector<std::uint32_t> block_slot;  // per vertex block: its slot, or kNoSlot
+  std::vector<std::uint32_t> used_blocks; // the batch's blocks, by slot
+  std::vector<ChunkBins> chunks;
+};
+
 class DrawContext {
  public:
-  DrawContext(const PipelineState& state, const VertexShader& shader, Framebuffer& framebuffer)
-      : shader_(shader), framebuffer_(framebuffer), grid_(framebuffer.width(), framebuffer.height()) {
+  DrawContext(const PipelineState& state, const VertexShader& shader, Framebuffer& framebuffer,
+              DrawWorkspace& workspace)
+      : shader_(shader), framebuffer_(framebuffer), grid_(framebuffer.width(), framebuffer.height()),
+        vertices_(workspace.vertices), needed_(workspace.needed), block_slot_(workspace.block_slot),
+        used_blocks_(workspace.used_blocks), chunks_(workspace.chunks) {
     viewport_ = {framebuffer.width(), framebuffer.height()};
     setup_.raster = state.raster;
     setup_.width = framebuffer.width();
@@ -251,11 +266,11 @@ class DrawContext {
   Viewport viewport_;
   SetupContext setup_;
   FragmentState fragment_;
-  std::vector<RasterVertex> vertices_;     // the batch's shaded blocks, by slot
-  std::vector<std::uint8_t> needed_;       // by slot: the vertex needs its attributes
-  std::vector<std::uint32_t> block_slot_;  // per vertex block: its slot, or kNoSlot
-  std::vector<std::uint32_t> used_blocks_; // the batch's blocks, by slot
-  std::vector<ChunkBins> chunks_;
+  std::vector<RasterVertex>& vertices_;
+  std::vector<std::uint8_t>& needed_;
+  std::vector<std::uint32_t>& block_slot_;
+  std::vector<std::uint32_t>& used_blocks_;
+  std::vector<ChunkBins>& chunks_;
 };
 
 }  // namespace
@@ -267,9 +282,10 @@ DrawStatistics drawTriangles(const PipelineState& state, const VertexShader& sha
   const std::size_t triangle_count = index_count / 3;
   if (triangle_count == 0) return stats;
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  thread_local DrawWorkspace workspace;
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    DrawContext context(state, shader, framebuffer);
+    DrawContext context(state, shader, framebuffer, workspace);
     for (std::size_t first = 0; first < triangle_count; first += kBatchTriangles) {
       const std::size_t count = std::min(kBatchTriangles, triangle_count - first);
       context.drawBatch(indices + 3 * first, count, stats);
