@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <utility>
 #include <vector>
 
 namespace ffraster {
@@ -23,6 +24,7 @@ constexpr std::size_t kChunkTriangles = 1 << 10;  // setup/binning unit, fixed f
 constexpr int kVertexBlockBits = 8;  // vertices are shaded in blocks of 256 indices
 constexpr std::size_t kVertexBlock = std::size_t(1) << kVertexBlockBits;
 constexpr std::uint32_t kNoSlot = ~std::uint32_t(0);
+constexpr std::uint32_t kMarked = kNoSlot - 1;  // referenced, slot not yet assigned
 constexpr int kTileSize = 64;
 
 using Clock = std::chrono::steady_clock;
@@ -32,10 +34,12 @@ double secondsSince(Clock::time_point start) {
 
 // What setup produced for one chunk of triangles, binned to tiles in primitive order.
 struct ChunkBins {
+  // setups[0, setup_count) are this batch's; entries beyond are capacity kept for reuse
+  // (set-up happens in place: no copy, no zero-initialisation per triangle).
   std::vector<TriangleSetup> setups;
+  std::size_t setup_count = 0;
   std::vector<std::vector<std::uint32_t>> tile_lists;  // per tile: indices into setups
   std::vector<std::uint32_t> survivors;  // batch triangle indices that passed cullTriangles
-  TriangleSetup scratch;  // set-up target before a triangle is known to survive
 };
 
 struct TileGrid {
@@ -101,7 +105,7 @@ class DrawContext {
     rasterizeTiles();
     stats.raster_seconds += secondsSince(start);
     stats.triangles_in += triangle_count;
-    for (const ChunkBins& chunk : chunks_) stats.triangles_rasterized += chunk.setups.size();
+    for (const ChunkBins& chunk : chunks_) stats.triangles_rasterized += chunk.setup_count;
   }
 
  private:
@@ -130,14 +134,44 @@ class DrawContext {
     });
   }
 
-  // Gives every block the batch references a slot in vertices_, in first-use order.
+  // Gives every block the batch references a slot in vertices_, in ascending block order
+  // (slots only place data in memory: the output does not depend on them). Blocks are
+  // marked in parallel over fixed ranges of indices, then numbered in one pass over the
+  // marked span.
   void markReferencedBlocks(const std::uint32_t* indices, std::size_t index_count) {
     for (std::uint32_t block : used_blocks_) block_slot_[block] = kNoSlot;
     used_blocks_.clear();
-    for (std::size_t i = 0; i < index_count; ++i) {
-      const std::uint32_t block = indices[i] >> kVertexBlockBits;
-      if (block >= block_slot_.size()) block_slot_.resize(std::size_t(block) + 1, kNoSlot);
-      if (block_slot_[block] != kNoSlot) continue;
+    const std::size_t known_blocks = (shader_.vertexCount() + kVertexBlock - 1) / kVertexBlock;
+    if (block_slot_.size() < known_blocks) block_slot_.resize(known_blocks, kNoSlot);
+    constexpr std::size_t kRange = 3 * kChunkTriangles;
+    const std::size_t range_count = (index_count + kRange - 1) / kRange;
+    range_spans_.resize(range_count);
+    const std::size_t size = block_slot_.size();
+    tbb::parallel_for(std::size_t(0), range_count, [&](std::size_t r) {
+      std::uint32_t low = ~std::uint32_t(0), high = 0;
+      const std::size_t end = std::min(index_count, (r + 1) * kRange);
+      for (std::size_t i = r * kRange; i < end; ++i) {
+        const std::uint32_t block = indices[i] >> kVertexBlockBits;
+        low = std::min(low, block);
+        high = std::max(high, block);
+        if (block < size) __atomic_store_n(&block_slot_[block], kMarked, __ATOMIC_RELAXED);
+      }
+      range_spans_[r] = {low, high};
+    });
+    std::uint32_t low = ~std::uint32_t(0), high = 0;
+    for (const auto& span : range_spans_) {
+      low = std::min(low, span.first);
+      high = std::max(high, span.second);
+    }
+    if (high >= size) {  // indices beyond the shader's vertices: mark the rest serially
+      block_slot_.resize(std::size_t(high) + 1, kNoSlot);
+      for (std::size_t i = 0; i < index_count; ++i) {
+        const std::uint32_t block = indices[i] >> kVertexBlockBits;
+        if (block >= size) block_slot_[block] = kMarked;
+      }
+    }
+    for (std::uint32_t block = low; block <= high; ++block) {
+      if (block_slot_[block] != kMarked) continue;
       block_slot_[block] = std::uint32_t(used_blocks_.size());
       used_blocks_.push_back(block);
     }
@@ -208,7 +242,7 @@ class DrawContext {
   void setupAndBin(const std::uint32_t* indices) {
     tbb::parallel_for(std::size_t(0), chunks_.size(), [&](std::size_t c) {
       ChunkBins& chunk = chunks_[c];
-      chunk.setups.clear();
+      chunk.setup_count = 0;
       chunk.tile_lists.resize(grid_.count());
       for (auto& list : chunk.tile_lists) list.clear();
       for (std::uint32_t t : chunk.survivors) assembleTriangle(indices + 3 * std::size_t(t), chunk);
@@ -234,13 +268,13 @@ class DrawContext {
 
   void emit(const RasterVertex& a, const RasterVertex& b, const RasterVertex& c,
             const RasterVertex& provoking, ChunkBins& chunk) {
-    // Set up into the chunk's scratch record: most triangles are culled or rejected, and
-    // a fresh TriangleSetup would zero ~300 bytes for each of them. Fields a rejected or
-    // earlier triangle left behind are never read (the layout is fixed per draw).
-    TriangleSetup& setup = chunk.scratch;
+    // Set up in place into the next record: a rejected triangle (only clipped pieces get
+    // here and fail) leaves it to be overwritten. Fields a rejected or earlier triangle
+    // left behind are never read (the layout is fixed per draw).
+    if (chunk.setup_count == chunk.setups.size()) chunk.setups.emplace_back();
+    TriangleSetup& setup = chunk.setups[chunk.setup_count];
     if (!setupTriangle(setup_, a, b, c, provoking, setup)) return;
-    const auto index = std::uint32_t(chunk.setups.size());
-    chunk.setups.push_back(setup);
+    const auto index = std::uint32_t(chunk.setup_count++);
     for (int ty = setup.y_min / kTileSize; ty <= setup.y_max / kTileSize; ++ty) {
       for (int tx = setup.x_min / kTileSize; tx <= setup.x_max / kTileSize; ++tx) {
         chunk.tile_lists[ty * grid_.columns + tx].push_back(index);
@@ -253,7 +287,7 @@ class DrawContext {
     tbb::parallel_for(0, grid_.count(), [&](int tile) {
       const PixelRect rect = grid_.rect(tile, width, height);
       for (const ChunkBins& chunk : chunks_) {
-        for (std::uint32_t index : chunk.tile_lists[tile]) {
+        for (std::uint32_t index : chunk.tile_lists[tile]) {  // all < setup_count
           rasterizeTriangle(chunk.setups[index], fragment_, rect, framebuffer_);
         }
       }
@@ -271,6 +305,7 @@ class DrawContext {
   std::vector<std::uint32_t>& block_slot_;
   std::vector<std::uint32_t>& used_blocks_;
   std::vector<ChunkBins>& chunks_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> range_spans_;  // per index range: min, max block
 };
 
 }  // namespace

@@ -13,11 +13,20 @@ struct FixedPoint {
   std::int64_t x, y;
 };
 
+// round-half-even(v) as std::nearbyint gives it in the default rounding mode: below 2^22
+// in magnitude, adding and subtracting 1.5 * 2^23 rounds to an integer (ties to even)
+// without a libm call; larger values (and NaN) take nearbyint itself.
+inline std::int64_t roundHalfEven(float v) {
+  constexpr float kBias = 12582912.0f;  // 1.5 * 2^23
+  if (std::fabs(v) < 4194304.0f) return std::int64_t((v + kBias) - kBias);
+  return std::int64_t(std::nearbyint(v));
+}
+
 // round-half-even((coordinate - 0.5) * 256) in float, as llvmpipe's SSE snapping does.
 FixedPoint snap(const glm::vec4& window) {
   const float sx = (window.x - 0.5f) * float(kSubpixelOne);
   const float sy = (window.y - 0.5f) * float(kSubpixelOne);
-  return {std::int64_t(std::nearbyint(sx)), std::int64_t(std::nearbyint(sy))};
+  return {roundHalfEven(sx), roundHalfEven(sy)};
 }
 
 bool isCulled(CullMode mode, bool front_facing) {
