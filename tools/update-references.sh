@@ -21,4 +21,4 @@ FFRASTER_UPDATE_REFERENCES=1 "$build_dir/tests/ffraster_tests" \
 echo "rewritten by this run:"
 grep '^updated reference' "$log" | sed 's/^updated reference /  reference\//' || echo "  none: every golden image already matches"
 echo "uncommitted reference images now (git status):"
-git status --short -- 'reference/*.png' | sed 's/^/  /'
+git status --short --untracked-files=all -- reference/ | grep '\.png$' | sed 's/^/  /' || echo "  none"
