@@ -1,6 +1,8 @@
 // Frame sequences: see frame_sequence.h for the contract.
 #include <scene/frame_sequence.h>
 
+#include <raster/det_math.h>
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -78,8 +80,9 @@ double orbitAngleDegrees(const FrameRange& range, double degrees, int frame) {
 }
 
 Camera orbitCamera(const Camera& camera, double angle_degrees) {
-  const double radians = angle_degrees * (M_PI / 180.0);
-  const double c = std::cos(radians), s = std::sin(radians);
+  // detCos/detSin, not libm: the orbit camera is part of the deterministic output.
+  const double radians = angle_degrees * (kPi / 180.0);
+  const double c = detCos(radians), s = detSin(radians);
   const auto turn = [c, s](const glm::dvec3& v) {
     return glm::dvec3(c * v.x - s * v.y, s * v.x + c * v.y, v.z);
   };
