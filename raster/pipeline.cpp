@@ -58,8 +58,15 @@ struct TileGrid {
 // so that their pages are faulted in once, not every frame. Capacity only: every draw
 // overwrites what it reads (block_slot is all kNoSlot between batches once used_blocks'
 // entries are reset, which markReferencedBlocks does first).
+// What culling reads of a vertex, compact: snapped window position and clip mask.
+struct CullVertex {
+  SnappedPosition snapped;  // valid when clip_mask == 0
+  std::uint32_t clip_mask = 0;
+};
+
 struct DrawWorkspace {
   std::vector<RasterVertex> vertices;     // the batch's shaded blocks, by slot
+  std::vector<CullVertex> cull_vertices;  // the same vertices' positions, by slot
   std::vector<std::uint8_t> needed;       // by slot: the vertex needs its attributes
   std::vector<std::uint32_t> block_slot;  // per vertex block: its slot, or kNoSlot
   std::vector<std::uint32_t> used_blocks; // the batch's blocks, by slot
@@ -71,7 +78,7 @@ class DrawContext {
   DrawContext(const PipelineState& state, const VertexShader& shader, Framebuffer& framebuffer,
               DrawWorkspace& workspace)
       : shader_(shader), framebuffer_(framebuffer), grid_(framebuffer.width(), framebuffer.height()),
-        vertices_(workspace.vertices), needed_(workspace.needed), block_slot_(workspace.block_slot),
+        vertices_(workspace.vertices), cull_vertices_(workspace.cull_vertices), needed_(workspace.needed), block_slot_(workspace.block_slot),
         used_blocks_(workspace.used_blocks), chunks_(workspace.chunks) {
     viewport_ = {framebuffer.width(), framebuffer.height()};
     setup_.raster = state.raster;
@@ -118,6 +125,7 @@ class DrawContext {
     markReferencedBlocks(indices, triangle_count * 3);
     vertices_.resize(used_blocks_.size() * kVertexBlock);
     needed_.resize(used_blocks_.size() * kVertexBlock);
+    cull_vertices_.resize(used_blocks_.size() * kVertexBlock);
     const std::size_t vertex_count = shader_.vertexCount();
     tbb::parallel_for(std::size_t(0), used_blocks_.size(), [&](std::size_t slot) {
       const std::size_t first = std::size_t(used_blocks_[slot]) * kVertexBlock;
@@ -125,11 +133,16 @@ class DrawContext {
       constexpr std::size_t kStep = 64;
       glm::vec4 clip[kStep];
       RasterVertex* out = &vertices_[slot * kVertexBlock];
+      CullVertex* cull = &cull_vertices_[slot * kVertexBlock];
       std::fill_n(&needed_[slot * kVertexBlock], kVertexBlock, std::uint8_t(0));
       for (std::size_t begin = first; begin < end; begin += kStep) {
         const std::size_t count = std::min(kStep, end - begin);
         shader_.positions(begin, count, clip);
-        for (std::size_t k = 0; k < count; ++k) setRasterPosition(clip[k], viewport_, *out++);
+        for (std::size_t k = 0; k < count; ++k, ++out, ++cull) {
+          setRasterPosition(clip[k], viewport_, *out);
+          cull->clip_mask = out->clip_mask;
+          if (out->clip_mask == 0) cull->snapped = snapWindow(out->window);
+        }
       }
     });
   }
@@ -190,11 +203,11 @@ class DrawContext {
       const std::size_t end = std::min(triangle_count, (c + 1) * kChunkTriangles);
       for (std::size_t t = c * kChunkTriangles; t < end; ++t) {
         const std::uint32_t* tri = indices + 3 * t;
-        const RasterVertex& a = vertex(tri[0]);
-        const RasterVertex& b = vertex(tri[1]);
-        const RasterVertex& v2 = vertex(tri[2]);
+        const CullVertex& a = cull_vertices_[slotOf(tri[0])];
+        const CullVertex& b = cull_vertices_[slotOf(tri[1])];
+        const CullVertex& v2 = cull_vertices_[slotOf(tri[2])];
         if ((a.clip_mask | b.clip_mask | v2.clip_mask) == 0) {
-          if (!triangleSurvives(setup_, a.window, b.window, v2.window)) continue;
+          if (!triangleSurvives(setup_, a.snapped, b.snapped, v2.snapped)) continue;
         } else if (a.clip_mask & b.clip_mask & v2.clip_mask) {
           continue;
         }
@@ -301,6 +314,7 @@ class DrawContext {
   SetupContext setup_;
   FragmentState fragment_;
   std::vector<RasterVertex>& vertices_;
+  std::vector<CullVertex>& cull_vertices_;
   std::vector<std::uint8_t>& needed_;
   std::vector<std::uint32_t>& block_slot_;
   std::vector<std::uint32_t>& used_blocks_;

@@ -123,9 +123,14 @@ void setupColorPlanes(const SetupContext& context, const PlaneBuilder& builder,
 
 }  // namespace
 
-bool triangleSurvives(const SetupContext& context, const glm::vec4& w0, const glm::vec4& w1,
-                      const glm::vec4& w2) {
-  const FixedPoint p[3] = {snap(w0), snap(w1), snap(w2)};
+SnappedPosition snapWindow(const glm::vec4& window) {
+  const FixedPoint p = snap(window);
+  return {p.x, p.y};
+}
+
+bool triangleSurvives(const SetupContext& context, const SnappedPosition& p0,
+                      const SnappedPosition& p1, const SnappedPosition& p2) {
+  const FixedPoint p[3] = {{p0.x, p0.y}, {p1.x, p1.y}, {p2.x, p2.y}};
   const std::int64_t area =
       (p[0].x - p[1].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[0].y - p[1].y);
   if (area == 0) return false;

@@ -75,11 +75,17 @@ struct SetupContext {
   int height = 1;
 };
 
-// setupTriangle's rejection from window positions alone (zero snapped area, culled, or no
+// A window position snapped as setupTriangle snaps it (1/256 pixel, pixel centre at 0).
+struct SnappedPosition {
+  std::int64_t x = 0, y = 0;
+};
+SnappedPosition snapWindow(const glm::vec4& window);
+
+// setupTriangle's rejection from snapped window positions alone (zero area, culled, or no
 // sample inside the viewport), for a triangle inside the frustum: true exactly when
 // setupTriangle would accept it. The pipeline uses it to cull before lighting.
-bool triangleSurvives(const SetupContext& context, const glm::vec4& w0, const glm::vec4& w1,
-                      const glm::vec4& w2);
+bool triangleSurvives(const SetupContext& context, const SnappedPosition& p0,
+                      const SnappedPosition& p1, const SnappedPosition& p2);
 
 // Returns false if the triangle produces no fragments. `provoking` supplies flat colours.
 bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
