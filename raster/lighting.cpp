@@ -61,19 +61,19 @@ const glm::vec3 kEyeZ{0.0f, 0.0f, 1.0f};
 // llvmpipe fuses the chain into FMAs on a CPU that has them (measured against the
 // oracle: conformance scenes with lighting agree on more pixels); std::fma is correctly
 // rounded everywhere, so this stays deterministic.
-float dp3(const glm::vec3& a, const glm::vec3& b) {
+[[gnu::always_inline]] inline float dp3(const glm::vec3& a, const glm::vec3& b) {
   return std::fma(a.x, b.x, std::fma(a.y, b.y, a.z * b.z));
 }
 
-float rsq(float x) { return 1.0f / std::sqrt(std::fabs(x)); }
+[[gnu::always_inline]] inline float rsq(float x) { return 1.0f / std::sqrt(std::fabs(x)); }
 
-float rcp(float x) { return 1.0f / x; }
+[[gnu::always_inline]] inline float rcp(float x) { return 1.0f / x; }
 
-glm::vec3 mad(float a, const glm::vec3& b, const glm::vec3& c) {
+[[gnu::always_inline]] inline glm::vec3 mad(float a, const glm::vec3& b, const glm::vec3& c) {
   return {std::fma(a, b.x, c.x), std::fma(a, b.y, c.y), std::fma(a, b.z, c.z)};
 }
 
-glm::vec3 normalizeInProgram(const glm::vec3& v) { return v * rsq(dp3(v, v)); }
+[[gnu::always_inline]] inline glm::vec3 normalizeInProgram(const glm::vec3& v) { return v * rsq(dp3(v, v)); }
 
 // --- Mesa's CPU-side state preparation (C float code). ---
 
@@ -104,12 +104,12 @@ bool hasDistanceAttenuation(const Light& light) {
          light.quadratic_attenuation != 0.0f;
 }
 
-float clampUnit(float x) {
+[[gnu::always_inline]] inline float clampUnit(float x) {
   if (!(x > 0.0f)) return 0.0f;  // also NaN
   return x < 1.0f ? x : 1.0f;
 }
 
-glm::vec4 clampUnit(const glm::vec4& colour) {
+[[gnu::always_inline]] inline glm::vec4 clampUnit(const glm::vec4& colour) {
   return {clampUnit(colour.x), clampUnit(colour.y), clampUnit(colour.z), clampUnit(colour.w)};
 }
 
@@ -120,7 +120,7 @@ struct LitWeights {
   float specular = 0.0f;
 };
 
-LitWeights lit(float n_dot_l, float n_dot_h, float exponent) {
+[[gnu::always_inline]] inline LitWeights lit(float n_dot_l, float n_dot_h, float exponent) {
   LitWeights weights;
   weights.diffuse = n_dot_l > 0.0f ? n_dot_l : 0.0f;
   if (n_dot_l > 0.0f) {
@@ -133,14 +133,14 @@ LitWeights lit(float n_dot_l, float n_dot_h, float exponent) {
 }
 
 // Mesa's emit_degenerate_lit, used when no shininess is in use and nothing attenuates.
-LitWeights degenerateLit(float n_dot_l) {
+[[gnu::always_inline]] inline LitWeights degenerateLit(float n_dot_l) {
   LitWeights weights;
   weights.diffuse = n_dot_l > 0.0f ? n_dot_l : 0.0f;
   weights.specular = n_dot_l > 0.0f ? 1.0f : 0.0f;
   return weights;
 }
 
-LitWeights attenuate(const LitWeights& weights, float attenuation) {
+[[gnu::always_inline]] inline LitWeights attenuate(const LitWeights& weights, float attenuation) {
   return {weights.ambient * attenuation, weights.diffuse * attenuation,
           weights.specular * attenuation};
 }
@@ -199,7 +199,7 @@ FaceColors VertexLighting::back(const glm::vec3& eye_position,
   return lightFace(1, eye_position, -eye_normal);
 }
 
-VertexLighting::LightVector VertexLighting::lightVector(const PreparedLight& light,
+[[gnu::always_inline]] inline VertexLighting::LightVector VertexLighting::lightVector(const PreparedLight& light,
                                                         const glm::vec3& eye_position) {
   LightVector result;
   if (!light.positional) {
@@ -212,7 +212,7 @@ VertexLighting::LightVector VertexLighting::lightVector(const PreparedLight& lig
   return result;
 }
 
-bool VertexLighting::attenuation(const PreparedLight& light, const LightVector& vp,
+[[gnu::always_inline]] inline bool VertexLighting::attenuation(const PreparedLight& light, const LightVector& vp,
                                  float* factor) {
   if (!light.spot && !light.distance_attenuated) return false;
   float spot_factor = 1.0f;
@@ -232,13 +232,19 @@ bool VertexLighting::attenuation(const PreparedLight& light, const LightVector& 
   return true;
 }
 
-glm::vec3 VertexLighting::halfVector(const PreparedLight& light, const LightVector& vp,
+[[gnu::always_inline]] inline glm::vec3 VertexLighting::halfVector(const PreparedLight& light, const LightVector& vp,
                                      const glm::vec3& eye_direction) const {
   if (local_viewer_) return normalizeInProgram(vp.unit - eye_direction);
   if (!light.positional) return light.half_infinite;
   return normalizeInProgram(vp.unit + kEyeZ);
 }
 
+// The std::fma calls above are inlined here; the "fma" clone turns them into FMA
+// instructions, the default clone calls libm's correctly rounded fmaf: same bits, and
+// the dispatch is by CPU at load time (as in rasterizer.cpp).
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("fma", "default")))
+#endif
 FaceColors VertexLighting::lightFace(int face, const glm::vec3& eye_position,
                                      const glm::vec3& normal) const {
   glm::vec3 col0 = rgb(scene_color_[face]);
