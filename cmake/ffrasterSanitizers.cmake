@@ -1,5 +1,5 @@
 # Sanitizer builds: FFRASTER_SANITIZE=ON compiles and links everything after this include
-# with AddressSanitizer and UndefinedBehaviorSanitizer, aborting on the first report
+# with AddressSanitizer and UndefinedBehaviorSanitizer (plus float-cast-overflow), aborting on the first report
 # (-fno-sanitize-recover=all). With FFRASTER_BUILD_FUZZERS=ON under clang, the libraries are
 # also instrumented for libFuzzer's coverage (-fsanitize=fuzzer-no-link); the fuzz targets
 # themselves add -fsanitize=fuzzer (fuzz/CMakeLists.txt). GCC and clang only.
@@ -9,7 +9,9 @@ if(FFRASTER_SANITIZE)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     message(FATAL_ERROR "FFRASTER_SANITIZE needs GCC or clang")
   endif()
-  set(FFRASTER_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
+  # float-cast-overflow (NaN or out-of-range float to int) is part of clang's "undefined"
+  # but not of GCC's, so it is named explicitly.
+  set(FFRASTER_SANITIZER_FLAGS -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
       -fno-omit-frame-pointer)
   add_compile_options(${FFRASTER_SANITIZER_FLAGS})
   add_link_options(${FFRASTER_SANITIZER_FLAGS})

@@ -200,6 +200,26 @@ TEST(HostileGeometry, HugeTriangleThroughTheView) {
   EXPECT_GT(renderText(sceneText(kSmallImage, camera, object)), 64 * 48 / 4);
 }
 
+// Found by fuzz/render_fuzzer (bump height 9999999999999999999990.06 in the default scene).
+TEST(HostileGeometry, HugeTrianglesCrossingTheNearPlane) {
+  // known bug: geometry of size ~1e9 and more that crosses the near plane reaches
+  // raster/triangle_setup.cpp snap() with NaN window coordinates, and
+  // std::int64_t(std::nearbyint(NaN)) is undefined behaviour (UBSan, clang or
+  // -fsanitize=float-cast-overflow: "triangle_setup.cpp:20:24: runtime error: -nan is
+  // outside the range of representable values of type 'long'"). 1e8 is fine. Likely the
+  // clipped vertices (raster/clipping.cpp) lose w to cancellation. Reported to the lead;
+  // remove this skip (and the exemption in fuzz/render_fuzzer.cpp) when fixed.
+  GTEST_SKIP() << "known bug: NaN window coordinates from huge triangles crossing the near plane";
+  const std::string camera = R"({"eye": [0, -3, 1], "center": [0, 0, 0], "up": [0, 0, 1], "far": 1e8})";
+  for (const char* object :
+       {R"({"segments": [16, 32], "bumps": {"height": 1e9}})", R"({"segments": [16, 32], "bumps": {"height": 1e22}})",
+        R"({"shape": "plane", "segments": [2, 2], "transform": [{"scale": [1e10, 1e10, 1]}, {"translate": [-0.5, -0.5, 0]}]})",
+        R"({"shape": "plane", "segments": [2, 2], "transform": [{"scale": [1e20, 1e20, 1]}, {"translate": [-0.5, -0.5, 0]}]})"}) {
+    SCOPED_TRACE(object);
+    renderText(sceneText(kSmallImage, camera, object));
+  }
+}
+
 // Section: tiny and degenerate triangles.
 
 TEST(HostileGeometry, SubPixelTriangles) {
