@@ -5,6 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define FFRASTER_HAVE_AVX2_RASTER 1
+#endif
 
 namespace ffraster {
 
@@ -38,6 +45,114 @@ namespace {
   aovs.uv[index] = glm::vec2(values[6], values[7]);
 }
 
+#if FFRASTER_HAVE_AVX2_RASTER
+// Eight pixels of a row at a time with AVX2 + FMA: the same IEEE operations per pixel as
+// the scalar loop below (vfmadd = correctly rounded fma per lane, exact division, round
+// to nearest even = nearbyint in the default mode, clampUnit as an ordered compare and a
+// min that maps NaN to 0), so the bytes are the same. Edge functions are stepped in
+// int32, which the caller has checked holds every value the rectangle needs.
+using V8f = __m256;
+using V8i = __m256i;
+
+__attribute__((target("avx2,fma"))) inline V8f planeAt8(const AttributePlane& p, V8f px, V8f py) {
+  return _mm256_fmadd_ps(_mm256_set1_ps(p.dady), py,
+                         _mm256_fmadd_ps(_mm256_set1_ps(p.dadx), px, _mm256_set1_ps(p.a0)));
+}
+
+__attribute__((target("avx2,fma"))) inline V8f clampUnit8(V8f c) {
+  const V8f positive = _mm256_cmp_ps(c, _mm256_setzero_ps(), _CMP_GT_OQ);  // false for NaN
+  return _mm256_and_ps(positive, _mm256_min_ps(c, _mm256_set1_ps(1.0f)));
+}
+
+__attribute__((target("avx2,fma"))) inline V8i toUnorm8(V8f c, float scale) {
+  const V8f scaled = _mm256_mul_ps(clampUnit8(c), _mm256_set1_ps(scale));
+  return _mm256_cvttps_epi32(_mm256_round_ps(scaled, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
+}
+
+__attribute__((target("avx2,fma"))) void rasterizeRect8(const TriangleSetup& setup,
+                                                        const FragmentState& state, int x_begin,
+                                                        int x_end, int y_begin, int y_end,
+                                                        const std::int32_t start[3],
+                                                        Framebuffer& framebuffer) {
+  const InterpolationLayout& layout = state.layout;
+  const V8i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  V8i step8[3], lane_offset[3];
+  std::int32_t row_step[3];
+  for (int i = 0; i < 3; ++i) {
+    const auto sx = std::int32_t(setup.edges[i].step_x);
+    step8[i] = _mm256_set1_epi32(sx * 8);
+    lane_offset[i] = _mm256_mullo_epi32(lane, _mm256_set1_epi32(sx));
+    row_step[i] = std::int32_t(setup.edges[i].step_y);
+  }
+  std::int32_t row_e[3] = {start[0], start[1], start[2]};
+  const V8i zero = _mm256_setzero_si256();
+  for (int py = y_begin; py < y_end; ++py) {
+    std::uint32_t* depth_row = framebuffer.depthRow(py);
+    std::uint8_t* color_row = framebuffer.colorRow(py);
+    const V8f fy = _mm256_set1_ps(float(py));
+    V8i e[3];
+    for (int i = 0; i < 3; ++i) e[i] = _mm256_add_epi32(_mm256_set1_epi32(row_e[i]), lane_offset[i]);
+    for (int px = x_begin; px < x_end; px += 8) {
+      const V8i xs = _mm256_add_epi32(_mm256_set1_epi32(px), lane);
+      V8i covered = _mm256_cmpgt_epi32(_mm256_set1_epi32(x_end), xs);
+      for (int i = 0; i < 3; ++i) {
+        covered = _mm256_and_si256(covered, _mm256_cmpgt_epi32(e[i], zero));
+        e[i] = _mm256_add_epi32(e[i], step8[i]);
+      }
+      if (_mm256_testz_si256(covered, covered)) continue;
+      const V8f fx = _mm256_cvtepi32_ps(xs);
+      const V8i depth = toUnorm8(planeAt8(setup.z, fx, fy), 16777215.0f);
+      int* depth_ptr = reinterpret_cast<int*>(depth_row + px);
+      V8i pass = covered;
+      if (state.depth_test) {
+        const V8i old = _mm256_maskload_epi32(depth_ptr, covered);
+        pass = _mm256_and_si256(covered, _mm256_cmpgt_epi32(old, depth));  // depth < old (24-bit)
+        if (_mm256_testz_si256(pass, pass)) continue;
+        _mm256_maskstore_epi32(depth_ptr, pass, depth);
+      }
+      const V8f w = _mm256_div_ps(_mm256_set1_ps(1.0f), planeAt8(setup.one_over_w, fx, fy));
+      V8i rgba = zero;
+      for (int k = 0; k < 4; ++k) {
+        V8f c = layout.flat ? _mm256_set1_ps(setup.color[k].a0)
+                            : _mm256_mul_ps(planeAt8(setup.color[k], fx, fy), w);
+        if (layout.separate_specular) {
+          const V8f sp = layout.flat ? _mm256_set1_ps(setup.color[k + 4].a0)
+                                     : _mm256_mul_ps(planeAt8(setup.color[k + 4], fx, fy), w);
+          c = _mm256_add_ps(c, sp);
+        }
+        rgba = _mm256_or_si256(rgba, _mm256_slli_epi32(toUnorm8(c, 255.0f), 8 * k));
+      }
+      _mm256_maskstore_epi32(reinterpret_cast<int*>(color_row + std::size_t(px) * 4), pass, rgba);
+    }
+    for (int i = 0; i < 3; ++i) row_e[i] += row_step[i];
+  }
+}
+
+bool cpuHasAvx2Fma() {
+  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return has;
+}
+
+// Edge values at (x_begin, y_begin) in int32 if every value over the rectangle (x up to
+// the last group of eight) fits: an edge function is linear, so its extremes are corners.
+bool edgesFitInt32(const TriangleSetup& setup, int x_begin, int x_last, int y_begin, int y_last,
+                   std::int32_t start[3]) {
+  constexpr std::int64_t kLimit = (std::int64_t(1) << 31) - 1;
+  for (int i = 0; i < 3; ++i) {
+    const EdgeFunction& edge = setup.edges[i];
+    const auto at = [&edge](int x, int y) { return edge.c + edge.step_x * x + edge.step_y * y; };
+    const std::int64_t corners[4] = {at(x_begin, y_begin), at(x_last, y_begin), at(x_begin, y_last),
+                                     at(x_last, y_last)};
+    for (std::int64_t v : corners) {
+      if (v > kLimit || v < -kLimit) return false;
+    }
+    if (std::abs(edge.step_x) * 8 > kLimit || std::abs(edge.step_y) > kLimit) return false;
+    start[i] = std::int32_t(corners[0]);
+  }
+  return true;
+}
+#endif
+
 }  // namespace
 
 // The plane evaluations are std::fma calls; the "fma" clone inlines them as FMA
@@ -51,6 +166,16 @@ void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
   const int x_begin = std::max(setup.x_min, tile.x0), x_end = std::min(setup.x_max + 1, tile.x1);
   const int y_begin = std::max(setup.y_min, tile.y0), y_end = std::min(setup.y_max + 1, tile.y1);
   if (x_begin >= x_end || y_begin >= y_end) return;
+#if FFRASTER_HAVE_AVX2_RASTER
+  if (!state.layout.aovs && cpuHasAvx2Fma()) {
+    const int x_last = x_begin + (x_end - x_begin + 7) / 8 * 8 - 1;
+    std::int32_t start[3];
+    if (edgesFitInt32(setup, x_begin, x_last, y_begin, y_end - 1, start)) {
+      rasterizeRect8(setup, state, x_begin, x_end, y_begin, y_end, start, framebuffer);
+      return;
+    }
+  }
+#endif
   const int width = framebuffer.width();
   for (int py = y_begin; py < y_end; ++py) {
     std::int64_t e[3];
