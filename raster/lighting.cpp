@@ -189,16 +189,6 @@ VertexLighting::VertexLighting(const LightingState& state)
   }
 }
 
-FaceColors VertexLighting::front(const glm::vec3& eye_position,
-                                 const glm::vec3& eye_normal) const {
-  return lightFace(0, eye_position, eye_normal);
-}
-
-FaceColors VertexLighting::back(const glm::vec3& eye_position,
-                                const glm::vec3& eye_normal) const {
-  return lightFace(1, eye_position, -eye_normal);
-}
-
 [[gnu::always_inline]] inline VertexLighting::LightVector VertexLighting::lightVector(const PreparedLight& light,
                                                         const glm::vec3& eye_position) {
   LightVector result;
@@ -284,6 +274,17 @@ FaceColors VertexLighting::lightFace(int face, const glm::vec3& eye_position,
   colors.primary = clampUnit(glm::vec4(col0, scene_color_[face].w));
   if (separate_specular_) colors.secondary = clampUnit(glm::vec4(col1, 0.0f));
   return colors;
+}
+
+// Defined after lightFace: a multiversioned function must be declared so before its first use.
+FaceColors VertexLighting::front(const glm::vec3& eye_position,
+                                 const glm::vec3& eye_normal) const {
+  return lightFace(0, eye_position, eye_normal);
+}
+
+FaceColors VertexLighting::back(const glm::vec3& eye_position,
+                                const glm::vec3& eye_normal) const {
+  return lightFace(1, eye_position, -eye_normal);
 }
 
 }  // namespace ffraster
