@@ -52,6 +52,8 @@ EdgeFunction makeEdge(const FixedPoint& a, const FixedPoint& b) {
 }
 
 // Pixel bounds of the samples the snapped triangle can cover, clipped to the viewport.
+constexpr int kSmallBoundsSamples = 16;
+
 struct PixelBounds {
   int x_min, y_min, x_max, y_max;
 };
@@ -137,7 +139,23 @@ bool triangleSurvives(const SetupContext& context, const SnappedPosition& p0,
   const bool front_facing = (area > 0) == (context.raster.front_face == FrontFace::kCcw);
   if (isCulled(context.raster.cull_mode, front_facing)) return false;
   PixelBounds bounds;
-  return boundingBox(p, context.width, context.height, bounds);
+  if (!boundingBox(p, context.width, context.height, bounds)) return false;
+  // Small bounds (dense meshes: most triangles are about a pixel): test the samples with
+  // setupTriangle's edge functions, so a triangle that covers none is dropped here, before
+  // its vertices are lit and its planes set up. Dropping it changes no pixel.
+  const int columns = bounds.x_max - bounds.x_min + 1, rows = bounds.y_max - bounds.y_min + 1;
+  if (columns * rows > kSmallBoundsSamples) return true;
+  FixedPoint q[3] = {p[0], p[1], p[2]};
+  if (area < 0) std::swap(q[0], q[1]);
+  const EdgeFunction edges[3] = {makeEdge(q[0], q[1]), makeEdge(q[1], q[2]), makeEdge(q[2], q[0])};
+  for (int py = bounds.y_min; py <= bounds.y_max; ++py) {
+    for (int px = bounds.x_min; px <= bounds.x_max; ++px) {
+      bool inside = true;
+      for (const EdgeFunction& e : edges) inside = inside && e.c + e.step_x * px + e.step_y * py > 0;
+      if (inside) return true;
+    }
+  }
+  return false;
 }
 
 bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,

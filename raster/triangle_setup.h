@@ -82,8 +82,10 @@ struct SnappedPosition {
 SnappedPosition snapWindow(const glm::vec4& window);
 
 // setupTriangle's rejection from snapped window positions alone (zero area, culled, or no
-// sample inside the viewport), for a triangle inside the frustum: true exactly when
-// setupTriangle would accept it. The pipeline uses it to cull before lighting.
+// sample inside the viewport), for a triangle inside the frustum; a triangle with small
+// bounds (at most 16 samples) is also rejected when its edge functions cover none of
+// them. False only for triangles that produce no fragment. The pipeline uses it to cull
+// before lighting.
 bool triangleSurvives(const SetupContext& context, const SnappedPosition& p0,
                       const SnappedPosition& p1, const SnappedPosition& p2);
 
