@@ -39,6 +39,7 @@
 //    first touched: page faults otherwise cost more than the geometry (1024 x 2048 torus:
 //    ~60 ms with the hint, ~300 ms without, on the 2-core development VM).
 #include <scene/surface.h>
+#include <scene/surface_vertex_shader.h>
 
 #include <raster/det_math.h>
 
@@ -48,6 +49,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #if defined(__linux__)
@@ -452,6 +454,47 @@ SurfaceVertex SurfaceEvaluator::vertexAtParameters(const glm::vec2& uv) const {
 
 glm::vec2 SurfaceEvaluator::parameters(int i, int j) const {
   return parametersOf(SurfaceModel(object_), i, j);
+}
+
+struct SurfaceTables::Impl {
+  SurfaceModel model;
+  std::vector<GridLine> linesU;
+  std::vector<GridLine> linesV;
+  explicit Impl(const SurfaceObject& object)
+      : model(object), linesU(tabulateU(model)), linesV(tabulateV(model)) {}
+
+  // evaluateVertex's point, with the lines from the tables (tabulateU/V call lineU/V).
+  SurfacePoint pointAt(const glm::ivec2& canonical) const {
+    return model.pointAt(linesU[static_cast<std::size_t>(canonical.x)],
+                         linesV[static_cast<std::size_t>(canonical.y)]);
+  }
+};
+
+SurfaceTables::SurfaceTables(const SurfaceObject& object) : impl_(std::make_unique<Impl>(object)) {}
+
+SurfaceTables::~SurfaceTables() = default;
+
+// evaluateVertex(model, grid.x, grid.y) as vertexAtParameters calls it, from the tables.
+SurfaceVertex SurfaceTables::vertexAtParameters(const glm::vec2& uv) const {
+  const SurfaceModel& model = impl_->model;
+  const glm::ivec2 nearest = model.gridPointNearest(uv);
+  const glm::ivec2 grid = model.canonical(nearest.x, nearest.y);
+  const SurfacePoint point = impl_->pointAt(grid);
+  dvec3 normal;
+  if (model.normalKind() == BumpNormals::kMesh) {
+    const auto bumpedAt = [this](int ni, int nj) { return impl_->pointAt({ni, nj}).bumped; };
+    normal = model.meshNormal(grid.x, grid.y, point, bumpedAt);
+  } else {
+    normal = model.localNormal(point, model.normalKind());
+  }
+  return toSurfaceVertex(model.vertexPosition(point), normal, parametersOf(model, nearest.x, nearest.y));
+}
+
+glm::vec3 SurfaceTables::positionAtParameters(const glm::vec2& uv) const {
+  const SurfaceModel& model = impl_->model;
+  const glm::ivec2 nearest = model.gridPointNearest(uv);
+  const SurfacePoint point = impl_->pointAt(model.canonical(nearest.x, nearest.y));
+  return glm::vec3(model.vertexPosition(point));
 }
 
 Mesh buildMesh(const SurfaceObject& object) {

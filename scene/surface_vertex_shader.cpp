@@ -16,8 +16,7 @@ void SurfaceVertexShader::shade(std::size_t first, std::size_t count, ShadedVert
 
 void SurfaceVertexShader::positions(std::size_t first, std::size_t count, glm::vec4* clip) const {
   for (std::size_t k = 0; k < count; ++k) {
-    const SurfaceVertex v = surface_.vertexAtParameters(parameters_[first + k]);
-    clip[k] = builtins_.clipPosition(v.position);
+    clip[k] = builtins_.clipPosition(surface_.positionAtParameters(parameters_[first + k]));
   }
 }
 

@@ -14,7 +14,27 @@
 
 #include <glm/glm.hpp>
 
+#include <memory>
+
 namespace ffraster {
+
+// The shader's "uniform" data: the surface's per-column and per-row values (sines,
+// cosines, cell offsets), tabulated once with the functions SurfaceEvaluator::vertex calls,
+// so a vertex costs what buildMesh pays for it and gives the same bits as
+// SurfaceEvaluator::vertexAtParameters. Defined in surface.cpp.
+class SurfaceTables {
+ public:
+  explicit SurfaceTables(const SurfaceObject& object);
+  ~SurfaceTables();
+  SurfaceTables(const SurfaceTables&) = delete;
+  SurfaceTables& operator=(const SurfaceTables&) = delete;
+  SurfaceVertex vertexAtParameters(const glm::vec2& uv) const;
+  glm::vec3 positionAtParameters(const glm::vec2& uv) const;  // vertexAtParameters(uv).position
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 class SurfaceVertexShader final : public VertexShader {
  public:
@@ -26,7 +46,7 @@ class SurfaceVertexShader final : public VertexShader {
 
  private:
   FixedFunctionVertexProcessing builtins_;
-  SurfaceEvaluator surface_;
+  SurfaceTables surface_;
   const glm::vec2* parameters_;
   std::size_t count_;
 };
