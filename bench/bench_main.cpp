@@ -2,7 +2,7 @@
 //
 // Contract: for each scene (bench/*.json, or the files given) builds the mesh once (timed:
 // buildMesh, and the vertex-shader path = parameter grid + SurfaceVertexShader over every
-// vertex), then renders frames alternating llvmpipe (clear + draw + glFinish on a kept
+// vertex, shaded block by block as the pipeline does), then renders frames alternating llvmpipe (clear + draw + glFinish on a kept
 // context with the mesh in VBOs), ffraster with --threads N and ffraster with 1 thread
 // (clear + drawTriangles into a kept Framebuffer: the 8-bit image is then in memory).
 // After `--warmup` frames of each it prints the median frame time of each, the ratio
@@ -23,7 +23,9 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -100,11 +102,28 @@ double vertexShaderPathMs(const Scene& scene, int threads) {
       const Mesh grid = buildParameterGrid(scene.object);
       const PipelineState state = pipelineStateFor(scene);
       const SurfaceVertexShader shader(state, scene.object, grid.uvs.data(), grid.uvs.size());
-      std::vector<ShadedVertex> out(grid.uvs.size());
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), 1024),
+      // Each task shades its range through a small buffer, as the pipeline consumes shaded
+      // vertices block by block (a mesh-sized ShadedVertex array would mostly time page
+      // faults); the checksum keeps the results alive.
+      std::atomic<std::uint32_t> checksum{0};
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.uvs.size(), 1024),
                         [&](const tbb::blocked_range<std::size_t>& r) {
-                          shader.shade(r.begin(), r.size(), &out[r.begin()]);
+                          constexpr std::size_t kStep = 256;
+                          ShadedVertex out[kStep];
+                          std::uint32_t sum = 0;
+                          for (std::size_t first = r.begin(); first < r.end(); first += kStep) {
+                            const std::size_t count = std::min(kStep, r.end() - first);
+                            shader.shade(first, count, out);
+                            for (std::size_t k = 0; k < count; ++k) {
+                              std::uint32_t bits = 0;
+                              std::memcpy(&bits, &out[k].front.primary.x, sizeof bits);
+                              sum += bits;
+                            }
+                          }
+                          checksum += sum;
                         });
+      volatile std::uint32_t sink = checksum.load();
+      (void)sink;
     });
   });
 }
