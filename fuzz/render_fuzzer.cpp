@@ -48,36 +48,6 @@ void checkAovsFinite(const ffraster::Framebuffer& framebuffer, const std::string
   }
 }
 
-// known bug (tests/hostile_geometry_test.cpp SingularNormalMatrixGivesFiniteNormals): a
-// scale with a zero component makes the normal matrix the inverse of a singular matrix
-// (raster/vertex_transform.cpp), so the eye normals are NaN. Until it is fixed, such
-// scenes are still rendered (crashes and sanitizer reports count) but their AOVs are not
-// checked. Remove this exemption with the fix.
-bool hasZeroScale(const ffraster::Scene& scene) {
-  for (const ffraster::TransformOp& op : scene.object.transform) {
-    if (op.kind != ffraster::TransformOp::Kind::kScale) continue;
-    if (op.values.x == 0.0f || op.values.y == 0.0f || op.values.z == 0.0f) return true;
-  }
-  return false;
-}
-
-// known bug (tests/hostile_geometry_test.cpp HugeTrianglesCrossingTheNearPlane): geometry
-// about 1e9 or more in size that crosses the near plane reaches triangle setup with NaN
-// window coordinates (raster/triangle_setup.cpp snap() casts NaN to int64: UB). Until it
-// is fixed, such scenes are not rendered here. A rough bound of the object's extent in
-// world units: scales times (radii + bump height), plus translations. Remove with the fix.
-bool hasHugeGeometry(const ffraster::Scene& scene) {
-  const ffraster::SurfaceObject& object = scene.object;
-  double extent = std::fabs(object.major_radius) + std::fabs(object.minor_radius) +
-                  (object.bumps.present ? std::fabs(object.bumps.height) + 1.0 : 0.0);
-  for (const ffraster::TransformOp& op : object.transform) {
-    const glm::dvec3 v(op.values.x, op.values.y, op.values.z);
-    if (op.kind == ffraster::TransformOp::Kind::kScale) extent *= std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
-    if (op.kind == ffraster::TransformOp::Kind::kTranslate) extent += std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z);
-  }
-  return !(extent < 1e8);
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -89,11 +59,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   clampToSmallSize(scene);
-  if (hasHugeGeometry(scene)) return 0;
   ffraster::RenderOptions options;
   options.threads = 1;
   options.aovs = true;
   const ffraster::Framebuffer framebuffer = ffraster::renderScene(scene, options);
-  if (!hasZeroScale(scene)) checkAovsFinite(framebuffer, ffraster::sceneToJson(scene));
+  checkAovsFinite(framebuffer, ffraster::sceneToJson(scene));
   return 0;
 }

@@ -2,6 +2,7 @@
 #include <raster/triangle_setup.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <utility>
 
@@ -13,13 +14,28 @@ struct FixedPoint {
   std::int64_t x, y;
 };
 
+// Snapped coordinates are bounded by 2^29 (2^21 pixels; clipped geometry lies within the
+// 16384-pixel viewport), so areas and edge constants cannot overflow 64 bits. Anything
+// larger, infinite or NaN (numerical garbage from huge geometry) snaps to kInvalidFixed
+// and its triangle is rejected.
+constexpr float kMaxSnapped = 536870912.0f;  // 2^29
+constexpr std::int64_t kInvalidFixed = INT64_MIN;
+
 // round-half-even(v) as std::nearbyint gives it in the default rounding mode: below 2^22
 // in magnitude, adding and subtracting 1.5 * 2^23 rounds to an integer (ties to even)
-// without a libm call; larger values (and NaN) take nearbyint itself.
+// without a libm call; larger values take nearbyint itself.
 inline std::int64_t roundHalfEven(float v) {
   constexpr float kBias = 12582912.0f;  // 1.5 * 2^23
   if (std::fabs(v) < 4194304.0f) return std::int64_t((v + kBias) - kBias);
+  if (!(std::fabs(v) <= kMaxSnapped)) return kInvalidFixed;
   return std::int64_t(std::nearbyint(v));
+}
+
+bool isValid(const std::int64_t (&coordinates)[6]) {
+  for (std::int64_t c : coordinates) {
+    if (c == kInvalidFixed) return false;
+  }
+  return true;
 }
 
 // round-half-even((coordinate - 0.5) * 256) in float, as llvmpipe's SSE snapping does.
@@ -133,6 +149,7 @@ SnappedPosition snapWindow(const glm::vec4& window) {
 bool triangleSurvives(const SetupContext& context, const SnappedPosition& p0,
                       const SnappedPosition& p1, const SnappedPosition& p2) {
   const FixedPoint p[3] = {{p0.x, p0.y}, {p1.x, p1.y}, {p2.x, p2.y}};
+  if (!isValid({p0.x, p0.y, p1.x, p1.y, p2.x, p2.y})) return false;
   const std::int64_t area =
       (p[0].x - p[1].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[0].y - p[1].y);
   if (area == 0) return false;
@@ -162,6 +179,7 @@ bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const Ra
                    const RasterVertex& v2, const RasterVertex& provoking, TriangleSetup& out) {
   const RasterVertex* v[3] = {&v0, &v1, &v2};
   FixedPoint p[3] = {snap(v0.window), snap(v1.window), snap(v2.window)};
+  if (!isValid({p[0].x, p[0].y, p[1].x, p[1].y, p[2].x, p[2].y})) return false;
   std::int64_t area = (p[0].x - p[1].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[0].y - p[1].y);
   if (area == 0) return false;
   const bool counter_clockwise = area > 0;

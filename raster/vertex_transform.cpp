@@ -34,10 +34,20 @@ glm::mat4 multiplyMatrices(const glm::mat4& a, const glm::mat4& b) {
 
 namespace {
 
-// Inverse transpose of the upper 3x3, in double, rounded once to float.
+// Inverse transpose of the upper 3x3, in double, rounded once to float. A singular
+// modelview (a zero scale) has no inverse: like Mesa (m_matrix.c, matrix_invert) use the
+// identity instead of letting NaN normals through.
 glm::mat3 normalMatrix(const glm::mat4& modelview) {
   const glm::dmat3 upper{glm::dmat4(modelview)};
-  return glm::mat3(glm::transpose(glm::inverse(upper)));
+  const double determinant = glm::determinant(upper);
+  if (determinant == 0.0 || !std::isfinite(determinant)) return glm::mat3(1.0f);
+  const glm::mat3 result(glm::transpose(glm::inverse(upper)));
+  for (int c = 0; c < 3; ++c) {
+    for (int r = 0; r < 3; ++r) {
+      if (!std::isfinite(result[c][r])) return glm::mat3(1.0f);
+    }
+  }
+  return result;
 }
 
 // GL_RESCALE_NORMAL's factor (2.11.3): 1 / |third row of the inverse's upper 3x3|, which is

@@ -131,12 +131,8 @@ TEST(HostileGeometry, ZeroScaleCollapsesTheObject) {
 // One axis scaled to zero: a flat ring, seen at an angle, so it covers pixels while its
 // modelview, and so the normal matrix, is singular.
 TEST(HostileGeometry, SingularNormalMatrixGivesFiniteNormals) {
-  // known bug: raster/vertex_transform.cpp normalMatrix() takes glm::inverse of a singular
-  // upper 3x3 (scale [1, 1, 0]), so every eye normal is NaN: NaN reaches the eye_normal
-  // AOV (956 of 3072 pixels here) and the lit colour (clamped to 0, black). Mesa
-  // (math/m_matrix.c, matrix_invert) falls back to the identity when the inverse does
-  // not exist. Reported to the lead; remove this skip when fixed.
-  GTEST_SKIP() << "known bug: singular model transform gives NaN eye normals (raster/vertex_transform.cpp)";
+  // Was a bug: glm::inverse of the singular upper 3x3 gave NaN normals; now the identity
+  // is used, as Mesa does (math/m_matrix.c, matrix_invert).
   for (const char* state : {"{}", R"({"normalize": true})", R"({"rescale_normal": true})"}) {
     for (const char* scale : {"[1, 1, 0]", "[1, 0, 1]"}) {
       SCOPED_TRACE(std::string(state) + " scale " + scale);
@@ -202,14 +198,9 @@ TEST(HostileGeometry, HugeTriangleThroughTheView) {
 
 // Found by fuzz/render_fuzzer (bump height 9999999999999999999990.06 in the default scene).
 TEST(HostileGeometry, HugeTrianglesCrossingTheNearPlane) {
-  // known bug: geometry of size ~1e9 and more that crosses the near plane reaches
-  // raster/triangle_setup.cpp snap() with NaN window coordinates, and
-  // std::int64_t(std::nearbyint(NaN)) is undefined behaviour (UBSan, clang or
-  // -fsanitize=float-cast-overflow: "triangle_setup.cpp:20:24: runtime error: -nan is
-  // outside the range of representable values of type 'long'"). 1e8 is fine. Likely the
-  // clipped vertices (raster/clipping.cpp) lose w to cancellation. Reported to the lead;
-  // remove this skip (and the exemption in fuzz/render_fuzzer.cpp) when fixed.
-  GTEST_SKIP() << "known bug: NaN window coordinates from huge triangles crossing the near plane";
+  // Was a bug: geometry of size ~1e9 and more crossing the near plane reached snap()
+  // with NaN window coordinates (UB in the float-to-int64 cast). Such coordinates now
+  // snap to an invalid marker and the triangle is rejected.
   const std::string camera = R"({"eye": [0, -3, 1], "center": [0, 0, 0], "up": [0, 0, 1], "far": 1e8})";
   for (const char* object :
        {R"({"segments": [16, 32], "bumps": {"height": 1e9}})", R"({"segments": [16, 32], "bumps": {"height": 1e22}})",
