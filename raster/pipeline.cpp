@@ -161,10 +161,12 @@ class DrawContext {
     range_spans_.resize(range_count);
     const std::size_t size = block_slot_.size();
     tbb::parallel_for(std::size_t(0), range_count, [&](std::size_t r) {
-      std::uint32_t low = ~std::uint32_t(0), high = 0;
+      std::uint32_t low = ~std::uint32_t(0), high = 0, previous = ~std::uint32_t(0);
       const std::size_t end = std::min(index_count, (r + 1) * kRange);
       for (std::size_t i = r * kRange; i < end; ++i) {
         const std::uint32_t block = indices[i] >> kVertexBlockBits;
+        if (block == previous) continue;  // neighbouring indices mostly share a block
+        previous = block;
         low = std::min(low, block);
         high = std::max(high, block);
         if (block < size) __atomic_store_n(&block_slot_[block], kMarked, __ATOMIC_RELAXED);
