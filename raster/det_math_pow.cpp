@@ -99,22 +99,22 @@ float powPositiveFinite(float x, float y) {
 }
 
 // Tables for the fast path, from exactly representable arguments through the reference
-// routines: inverse[j] ~ 1 / (1 + (j + 0.5) / 128) with 16 significant bits (so a float
+// routines: inverse[j] ~ 1 / (1 + (j + 0.5) / 256) with 16 significant bits (so a float
 // mantissa times it is exact in double), minus_log2_inverse[j] = -log2(inverse[j]),
-// exp2_fraction[j] = 2^(j / 64).
+// exp2_fraction[j] = 2^(j / 256).
 struct FastPowTables {
-  double inverse[128];
-  double minus_log2_inverse[128];
-  double exp2_fraction[64];
+  double inverse[256];
+  double minus_log2_inverse[256];
+  double exp2_fraction[256];
   FastPowTables() {
-    for (int j = 0; j < 128; ++j) {
-      const double centre = 1.0 + (static_cast<double>(j) + 0.5) / 128.0;
+    for (int j = 0; j < 256; ++j) {
+      const double centre = 1.0 + (static_cast<double>(j) + 0.5) / 256.0;
       const double scaled = 65536.0 / centre;  // in (32768, 65536]: 16 integer bits
       const double rounded = (scaled + kRoundBias) - kRoundBias;
       inverse[j] = rounded / 65536.0;  // exact
       minus_log2_inverse[j] = -log2Positive(inverse[j]);
     }
-    for (int j = 0; j < 64; ++j) exp2_fraction[j] = exp2Bounded(static_cast<double>(j) / 64.0);
+    for (int j = 0; j < 256; ++j) exp2_fraction[j] = exp2Bounded(static_cast<double>(j) / 256.0);
   }
 };
 
@@ -135,24 +135,24 @@ float powFast(float x, float y) {
   std::uint32_t xbits = 0;
   std::memcpy(&xbits, &x, sizeof xbits);
   const int exponent = static_cast<int>(xbits >> 23) - 127;
-  const int j = static_cast<int>((xbits >> 16) & 127);
+  const int j = static_cast<int>((xbits >> 15) & 255);
   const double mantissa = doubleFromBits((static_cast<std::uint64_t>(xbits & 0x7fffff) << 29) | kDoubleExponentOfOne);
-  const double r = mantissa * tables.inverse[j] - 1.0;  // both steps exact, |r| < 2^-7.9
-  // log(1 + r), |r|^8 / 8 < 1e-20.
-  const double log1p_r =
-      r * (1.0 + r * (-0.5 + r * (1.0 / 3.0 + r * (-0.25 + r * (0.2 + r * (-1.0 / 6.0 + r * (1.0 / 7.0)))))));
+  const double r = mantissa * tables.inverse[j] - 1.0;  // both steps exact, |r| < 2^-8.9
+  // log(1 + r) = r - r^2/2 + ... + r^5/5, |r|^6 / 6 < 1e-17; in two halves for latency.
+  const double r2 = r * r;
+  const double log1p_r = (r - 0.5 * r2) + r2 * r * ((1.0 / 3.0 - 0.25 * r) + 0.2 * r2);
   const double log2_x =
       static_cast<double>(exponent) + (tables.minus_log2_inverse[j] + log1p_r * kInverseLn2);
   const double t = static_cast<double>(y) * log2_x;
   if (!(t > -125.5 && t < 127.5)) return powPositiveFinite(x, y);
-  const double scaled = (t * 64.0 + kRoundBias) - kRoundBias;  // nearest multiple of 1/64, times 64
-  const double f = t - scaled * (1.0 / 64.0);                  // |f| <= 1/128
+  const double scaled = (t * 256.0 + kRoundBias) - kRoundBias;  // nearest multiple of 1/256, times 256
+  const double f = t - scaled * (1.0 / 256.0);                  // |f| <= 1/512
   const int n = static_cast<int>(scaled);
-  const int whole = n >> 6;  // floor(n / 64)
-  const int fraction = n & 63;
-  const double g = f * kLn2;  // |g| < 0.0055: |g|^7 / 7! < 1e-19
-  const double exp_g =
-      1.0 + g * (1.0 + g * (0.5 + g * (1.0 / 6.0 + g * (1.0 / 24.0 + g * (1.0 / 120.0 + g * (1.0 / 720.0))))));
+  const int whole = n >> 8;  // floor(n / 256)
+  const int fraction = n & 255;
+  const double g = f * kLn2;  // |g| < 0.0014: |g|^5 / 5! < 1e-16 * 2^-8
+  const double g2 = g * g;
+  const double exp_g = (1.0 + g) + g2 * ((0.5 + g * (1.0 / 6.0)) + g2 * (1.0 / 24.0));
   const double value = tables.exp2_fraction[fraction] * exp_g * powerOfTwo(whole);
   const std::uint64_t below = bitsOf(value) & kBelowFloatMask;
   const std::uint64_t distance = below > kFloatMidpoint ? below - kFloatMidpoint : kFloatMidpoint - below;
