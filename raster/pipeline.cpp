@@ -73,6 +73,21 @@ struct DrawWorkspace {
   std::vector<ChunkBins> chunks;
 };
 
+// Clip mask, window position and snapped position of transformed vertices. The viewport
+// transform's std::fma calls are inlined: the "fma" clone makes them FMA instructions, the
+// default clone calls libm's correctly rounded fmaf (same bits, dispatch by CPU).
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("fma", "default")))
+#endif
+void placeVertices(const glm::vec4* clip, std::size_t count, const Viewport& viewport,
+                   RasterVertex* out, CullVertex* cull) {
+  for (std::size_t k = 0; k < count; ++k) {
+    setRasterPosition(clip[k], viewport, out[k]);
+    cull[k].clip_mask = out[k].clip_mask;
+    if (out[k].clip_mask == 0) cull[k].snapped = snapWindow(out[k].window);
+  }
+}
+
 class DrawContext {
  public:
   DrawContext(const PipelineState& state, const VertexShader& shader, Framebuffer& framebuffer,
@@ -138,11 +153,9 @@ class DrawContext {
       for (std::size_t begin = first; begin < end; begin += kStep) {
         const std::size_t count = std::min(kStep, end - begin);
         shader_.positions(begin, count, clip);
-        for (std::size_t k = 0; k < count; ++k, ++out, ++cull) {
-          setRasterPosition(clip[k], viewport_, *out);
-          cull->clip_mask = out->clip_mask;
-          if (out->clip_mask == 0) cull->snapped = snapWindow(out->window);
-        }
+        placeVertices(clip, count, viewport_, out, cull);
+        out += count;
+        cull += count;
       }
     });
   }
