@@ -49,6 +49,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -387,11 +388,24 @@ void adviseHugePages(void* data, std::size_t bytes) {
 #endif
 }
 
-// resize() of a large, not yet touched buffer, after the huge-page hint.
+// Touches [data, data + bytes) from all threads (zeroing it), so the page faults of a
+// fresh buffer are taken in parallel rather than by resize()'s single-threaded fill.
+void faultInParallel(void* data, std::size_t bytes) {
+  constexpr std::size_t kGrain = std::size_t{2} << 20;
+  auto* bytes_begin = static_cast<unsigned char*>(data);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bytes, kGrain),
+                    [bytes_begin](const tbb::blocked_range<std::size_t>& range) {
+                      std::memset(bytes_begin + range.begin(), 0, range.size());
+                    });
+}
+
+// resize() of a large, not yet touched buffer, after the huge-page hint and a parallel
+// first touch of its storage.
 template <typename T>
 void allocateLarge(std::vector<T>& buffer, std::size_t count) {
   buffer.reserve(count);
   adviseHugePages(buffer.data(), count * sizeof(T));
+  faultInParallel(buffer.data(), count * sizeof(T));
   buffer.resize(count);
 }
 
