@@ -12,6 +12,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Before the subdirectories: their targets' install interface uses CMAKE_INSTALL_INCLUDEDIR.
+include(GNUInstallDirs)
+
 option(FFRASTER_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FFRASTER_BUILD_ORACLE "Build the OpenGL (Mesa OSMesa) conformance oracle for the tests" ON)
 option(FFRASTER_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
@@ -44,7 +47,6 @@ if(FFRASTER_BUILD_TESTS)
 endif()
 
 # Install: library, headers, tool and a CMake package for find_package(ffraster).
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS ffraster_raster ffraster_scene ffraster_fp_flags EXPORT ffrasterTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
