@@ -7,3 +7,10 @@ target_include_directories(ffraster_raster PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ffraster>)
 target_link_libraries(ffraster_raster PUBLIC glm::glm ffraster_fp_flags PRIVATE TBB::tbb)
 target_compile_definitions(ffraster_raster PUBLIC GLM_ENABLE_EXPERIMENTAL)
+
+# Only the portable code paths (no FMA clones, no AVX2 loop): same bytes, slower. The
+# determinism matrix builds it to prove the portable paths agree on an FMA/AVX2 machine.
+option(FFRASTER_PORTABLE "Build without CPU-dispatched FMA/AVX2 code paths" OFF)
+if(FFRASTER_PORTABLE)
+  target_compile_definitions(ffraster_raster PRIVATE FFRASTER_NO_CPU_DISPATCH)
+endif()

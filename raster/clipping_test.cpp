@@ -159,3 +159,21 @@ TEST(ShadeModel, SmoothInterpolatesBetweenTheVertices) {
 
 }  // namespace
 }  // namespace ffraster
+
+namespace ffraster {
+namespace {
+
+// An index past the vertex arrays is refused before anything is drawn.
+TEST(Pipeline, IndexPastTheVerticesThrows) {
+  PipelineState state;
+  const ListShader shader({coloured(-0.9f, -0.9f, {1, 0, 0, 1}), coloured(0.9f, -0.9f, {0, 1, 0, 1}),
+                           coloured(0.0f, 0.9f, {0, 0, 1, 1})});
+  Framebuffer framebuffer(8, 8);
+  framebuffer.clear(glm::vec4(0.0f));
+  const std::uint32_t indices[3] = {0, 1, 3};
+  EXPECT_THROW(drawTriangles(state, shader, indices, 3, framebuffer), std::out_of_range);
+  for (std::uint8_t byte : framebuffer.color()) EXPECT_EQ(byte, 0);
+}
+
+}  // namespace
+}  // namespace ffraster

@@ -45,6 +45,8 @@
 // GL_LIGHTING itself is not looked at here: the caller decides whether to light.
 #include <raster/lighting.h>
 
+#include <raster/cpu_dispatch.h>
+
 #include <raster/det_math.h>
 
 #include <cmath>
@@ -232,9 +234,7 @@ VertexLighting::VertexLighting(const LightingState& state)
 // The std::fma calls above are inlined here; the "fma" clone turns them into FMA
 // instructions, the default clone calls libm's correctly rounded fmaf: same bits, and
 // the dispatch is by CPU at load time (as in rasterizer.cpp).
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target_clones("fma", "default")))
-#endif
+FFRASTER_FMA_CLONES
 FaceColors VertexLighting::lightFace(int face, const glm::vec3& eye_position,
                                      const glm::vec3& normal) const {
   glm::vec3 col0 = rgb(scene_color_[face]);

@@ -1,17 +1,23 @@
 // Pipeline (the GL 2.1 pipeline as stages): see pipeline.h for the contract.
 #include <raster/pipeline.h>
 
+#include <raster/cpu_dispatch.h>
+
 #include <raster/clipping.h>
 #include <raster/raster_vertex.h>
 #include <raster/rasterizer.h>
 #include <raster/triangle_setup.h>
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -76,9 +82,7 @@ struct DrawWorkspace {
 // Clip mask, window position and snapped position of transformed vertices. The viewport
 // transform's std::fma calls are inlined: the "fma" clone makes them FMA instructions, the
 // default clone calls libm's correctly rounded fmaf (same bits, dispatch by CPU).
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target_clones("fma", "default")))
-#endif
+FFRASTER_FMA_CLONES
 void placeVertices(const glm::vec4* clip, std::size_t count, const Viewport& viewport,
                    RasterVertex* out, CullVertex* cull) {
   for (std::size_t k = 0; k < count; ++k) {
@@ -337,6 +341,22 @@ class DrawContext {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> range_spans_;  // per index range: min, max block
 };
 
+// An index past the shader's vertices would read outside the vertex arrays: refuse the
+// draw (a max reduction, exact in any order, so it does not depend on the threads).
+void checkIndices(const std::uint32_t* indices, std::size_t index_count, std::size_t vertex_count) {
+  const std::uint32_t highest = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, index_count, 1 << 16), std::uint32_t(0),
+      [indices](const tbb::blocked_range<std::size_t>& r, std::uint32_t high) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) high = std::max(high, indices[i]);
+        return high;
+      },
+      [](std::uint32_t a, std::uint32_t b) { return std::max(a, b); });
+  if (std::size_t(highest) >= vertex_count) {
+    throw std::out_of_range("drawTriangles: index " + std::to_string(highest) +
+                            " is past the last of " + std::to_string(vertex_count) + " vertices");
+  }
+}
+
 }  // namespace
 
 DrawStatistics drawTriangles(const PipelineState& state, const VertexShader& shader,
@@ -346,9 +366,15 @@ DrawStatistics drawTriangles(const PipelineState& state, const VertexShader& sha
   const std::size_t triangle_count = index_count / 3;
   if (triangle_count == 0) return stats;
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  // oneTBB caps its workers at the core count unless told otherwise: without this,
+  // --threads 3 on two cores would quietly run two, and the determinism tests would not
+  // test what they say.
+  tbb::global_control allow_threads(tbb::global_control::max_allowed_parallelism,
+                                    std::size_t(std::max(threads, 1)));
   thread_local DrawWorkspace workspace;
   tbb::task_arena arena(threads);
   arena.execute([&] {
+    checkIndices(indices, index_count, shader.vertexCount());
     DrawContext context(state, shader, framebuffer, workspace);
     for (std::size_t first = 0; first < triangle_count; first += kBatchTriangles) {
       const std::size_t count = std::min(kBatchTriangles, triangle_count - first);

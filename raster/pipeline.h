@@ -3,7 +3,8 @@
 // primitive assembly and clipping (clipping.h), facing, culling and setup
 // (triangle_setup.h), rasterization with depth test and colour write (rasterizer.h).
 //
-// Contract: drawTriangles reads `indices` (three per triangle) into vertices produced by
+// Contract: drawTriangles reads `indices` (three per triangle; one past the shader's
+// vertices throws std::out_of_range before anything is drawn) into vertices produced by
 // `shader`, and renders them into `framebuffer` (not cleared here). Work is split into
 // batches of triangles; each batch is shaded in parallel, its triangles are set up in
 // fixed chunks and binned to screen tiles in primitive order, and tiles are rasterized

@@ -8,9 +8,10 @@
 #include <cstdint>
 #include <cstdlib>
 
-#if defined(__x86_64__) && defined(__GNUC__)
+#include <raster/cpu_dispatch.h>
+
+#if FFRASTER_HAVE_AVX2_RASTER
 #include <immintrin.h>
-#define FFRASTER_HAVE_AVX2_RASTER 1
 #endif
 
 namespace ffraster {
@@ -158,9 +159,7 @@ bool edgesFitInt32(const TriangleSetup& setup, int x_begin, int x_last, int y_be
 // The plane evaluations are std::fma calls; the "fma" clone inlines them as FMA
 // instructions, the default clone calls libm's correctly rounded fmaf: same bits, and the
 // dispatch is by CPU at load time.
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target_clones("fma", "default")))
-#endif
+FFRASTER_FMA_CLONES
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
                        const PixelRect& tile, Framebuffer& framebuffer) {
   const int x_begin = std::max(setup.x_min, tile.x0), x_end = std::min(setup.x_max + 1, tile.x1);

@@ -8,7 +8,8 @@
 #
 # Usage: tools/determinism-check.sh            (from anywhere; needs gcc, clang, cmake)
 #   FFRASTER_DET_DIR     work directory, default build-det/ (builds and renders go there)
-#   FFRASTER_DET_BUILDS  which builds, default "gcc-release clang-release gcc-debug"
+#   FFRASTER_DET_BUILDS  which builds, default "gcc-release clang-release gcc-debug gcc-portable"
+#                        (gcc-portable: -DFFRASTER_PORTABLE=ON, no FMA clones, no AVX2 loop)
 #   FFRASTER_DET_THREADS thread counts, default "1 2 3"
 # Note: TBB never runs more threads than there are cores, so on a 2-core machine
 # --threads 3 runs 2 (TBB prints a warning, shown once per build).
@@ -17,27 +18,28 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 work=${FFRASTER_DET_DIR:-$root/build-det}
-builds=(${FFRASTER_DET_BUILDS:-gcc-release clang-release gcc-debug})
+builds=(${FFRASTER_DET_BUILDS:-gcc-release clang-release gcc-debug gcc-portable})
 threads=(${FFRASTER_DET_THREADS:-1 2 3})
 jobs=$(nproc)
 
 # name -> "CC CXX CMAKE_BUILD_TYPE"
 build_settings() {
   case "$1" in
-    gcc-release) echo "gcc g++ Release" ;;
-    clang-release) echo "clang clang++ Release" ;;
-    gcc-debug) echo "gcc g++ Debug" ;;
-    clang-debug) echo "clang clang++ Debug" ;;
+    gcc-release) echo "gcc g++ Release OFF" ;;
+    gcc-portable) echo "gcc g++ Release ON" ;;
+    clang-release) echo "clang clang++ Release OFF" ;;
+    gcc-debug) echo "gcc g++ Debug OFF" ;;
+    clang-debug) echo "clang clang++ Debug OFF" ;;
     *) echo "determinism-check: unknown build '$1'" >&2; return 2 ;;
   esac
 }
 
 # Configures and builds only the tool (no tests, no oracle) into $work/<name>.
 build_tool() {
-  local name=$1 cc cxx type
-  read -r cc cxx type <<<"$(build_settings "$name")"
-  echo "--- build $name ($cxx, $type)"
-  CC=$cc CXX=$cxx cmake -S "$root" -B "$work/$name" -DCMAKE_BUILD_TYPE="$type" \
+  local name=$1 cc cxx type portable
+  read -r cc cxx type portable <<<"$(build_settings "$name")"
+  echo "--- build $name ($cxx, $type, portable paths only: $portable)"
+  CC=$cc CXX=$cxx cmake -S "$root" -B "$work/$name" -DCMAKE_BUILD_TYPE="$type" -DFFRASTER_PORTABLE="$portable" \
     -DFFRASTER_BUILD_TESTS=OFF -DFFRASTER_BUILD_ORACLE=OFF >"$work/$name.configure.log" ||
     { cat "$work/$name.configure.log"; return 2; }
   cmake --build "$work/$name" --target ffraster -j "$jobs" >"$work/$name.build.log" 2>&1 ||
