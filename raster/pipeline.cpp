@@ -287,7 +287,14 @@ class DrawContext {
     const RasterVertex& b = vertex(tri[1]);
     const RasterVertex& c = vertex(tri[2]);
     if ((a.clip_mask | b.clip_mask | c.clip_mask) == 0) {
-      emit(a, b, c, c, chunk);
+      // Inside the frustum: the position pass snapped these windows already.
+      if (chunk.setup_count == chunk.setups.size()) chunk.setups.emplace_back();
+      TriangleSetup& setup = chunk.setups[chunk.setup_count];
+      if (setupTriangle(setup_, a, b, c, c, cull_vertices_[slotOf(tri[0])].snapped,
+                        cull_vertices_[slotOf(tri[1])].snapped, cull_vertices_[slotOf(tri[2])].snapped,
+                        setup)) {
+        bin(setup, chunk);
+      }
       return;
     }
     if (a.clip_mask & b.clip_mask & c.clip_mask) return;
@@ -305,7 +312,11 @@ class DrawContext {
     // left behind are never read (the layout is fixed per draw).
     if (chunk.setup_count == chunk.setups.size()) chunk.setups.emplace_back();
     TriangleSetup& setup = chunk.setups[chunk.setup_count];
-    if (!setupTriangle(setup_, a, b, c, provoking, setup)) return;
+    if (setupTriangle(setup_, a, b, c, provoking, setup)) bin(setup, chunk);
+  }
+
+  // Appends the set-up at chunk.setup_count to the lists of the tiles its bounds touch.
+  void bin(const TriangleSetup& setup, ChunkBins& chunk) {
     const auto index = std::uint32_t(chunk.setup_count++);
     for (int ty = setup.y_min / kTileSize; ty <= setup.y_max / kTileSize; ++ty) {
       for (int tx = setup.x_min / kTileSize; tx <= setup.x_max / kTileSize; ++tx) {

@@ -175,10 +175,12 @@ bool triangleSurvives(const SetupContext& context, const SnappedPosition& p0,
   return false;
 }
 
-bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
-                   const RasterVertex& v2, const RasterVertex& provoking, TriangleSetup& out) {
+namespace {
+
+bool setupFromSnapped(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
+                      const RasterVertex& v2, const RasterVertex& provoking, FixedPoint (&p)[3],
+                      TriangleSetup& out) {
   const RasterVertex* v[3] = {&v0, &v1, &v2};
-  FixedPoint p[3] = {snap(v0.window), snap(v1.window), snap(v2.window)};
   if (!isValid({p[0].x, p[0].y, p[1].x, p[1].y, p[2].x, p[2].y})) return false;
   std::int64_t area = (p[0].x - p[1].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[0].y - p[1].y);
   if (area == 0) return false;
@@ -201,6 +203,21 @@ bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const Ra
     for (int k = 0; k < kAovPlanes; ++k) out.aov[k] = builder.perspectivePlane(v, varying::kEyeNormal + k);
   }
   return true;
+}
+
+}  // namespace
+
+bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
+                   const RasterVertex& v2, const RasterVertex& provoking, TriangleSetup& out) {
+  FixedPoint p[3] = {snap(v0.window), snap(v1.window), snap(v2.window)};
+  return setupFromSnapped(context, v0, v1, v2, provoking, p, out);
+}
+
+bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
+                   const RasterVertex& v2, const RasterVertex& provoking, const SnappedPosition& s0,
+                   const SnappedPosition& s1, const SnappedPosition& s2, TriangleSetup& out) {
+  FixedPoint p[3] = {{s0.x, s0.y}, {s1.x, s1.y}, {s2.x, s2.y}};
+  return setupFromSnapped(context, v0, v1, v2, provoking, p, out);
 }
 
 }  // namespace ffraster

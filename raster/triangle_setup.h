@@ -92,6 +92,11 @@ bool triangleSurvives(const SetupContext& context, const SnappedPosition& p0,
 // Returns false if the triangle produces no fragments. `provoking` supplies flat colours.
 bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
                    const RasterVertex& v2, const RasterVertex& provoking, TriangleSetup& out);
+// The same with the vertices' window positions already snapped (snapWindow of v0, v1, v2
+// .window, e.g. by the pipeline's position pass): identical result, no second snapping.
+bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
+                   const RasterVertex& v2, const RasterVertex& provoking, const SnappedPosition& s0,
+                   const SnappedPosition& s1, const SnappedPosition& s2, TriangleSetup& out);
 
 }  // namespace ffraster
 
