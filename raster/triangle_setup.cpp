@@ -14,22 +14,7 @@ struct FixedPoint {
   std::int64_t x, y;
 };
 
-// Snapped coordinates are bounded by 2^29 (2^21 pixels; clipped geometry lies within the
-// 16384-pixel viewport), so areas and edge constants cannot overflow 64 bits. Anything
-// larger, infinite or NaN (numerical garbage from huge geometry) snaps to kInvalidFixed
-// and its triangle is rejected.
-constexpr float kMaxSnapped = 536870912.0f;  // 2^29
-constexpr std::int64_t kInvalidFixed = INT64_MIN;
-
-// round-half-even(v) as std::nearbyint gives it in the default rounding mode: below 2^22
-// in magnitude, adding and subtracting 1.5 * 2^23 rounds to an integer (ties to even)
-// without a libm call; larger values take nearbyint itself.
-inline std::int64_t roundHalfEven(float v) {
-  constexpr float kBias = 12582912.0f;  // 1.5 * 2^23
-  if (std::fabs(v) < 4194304.0f) return std::int64_t((v + kBias) - kBias);
-  if (!(std::fabs(v) <= kMaxSnapped)) return kInvalidFixed;
-  return std::int64_t(std::nearbyint(v));
-}
+using triangle_detail::kInvalidFixed;
 
 bool isValid(const std::int64_t (&coordinates)[6]) {
   for (std::int64_t c : coordinates) {
@@ -38,11 +23,9 @@ bool isValid(const std::int64_t (&coordinates)[6]) {
   return true;
 }
 
-// round-half-even((coordinate - 0.5) * 256) in float, as llvmpipe's SSE snapping does.
 FixedPoint snap(const glm::vec4& window) {
-  const float sx = (window.x - 0.5f) * float(kSubpixelOne);
-  const float sy = (window.y - 0.5f) * float(kSubpixelOne);
-  return {roundHalfEven(sx), roundHalfEven(sy)};
+  const SnappedPosition p = snapWindow(window);
+  return {p.x, p.y};
 }
 
 bool isCulled(CullMode mode, bool front_facing) {
@@ -140,11 +123,6 @@ void setupColorPlanes(const SetupContext& context, const PlaneBuilder& builder,
 }
 
 }  // namespace
-
-SnappedPosition snapWindow(const glm::vec4& window) {
-  const FixedPoint p = snap(window);
-  return {p.x, p.y};
-}
 
 bool triangleSurvives(const SetupContext& context, const SnappedPosition& p0,
                       const SnappedPosition& p1, const SnappedPosition& p2) {

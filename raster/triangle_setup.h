@@ -79,7 +79,33 @@ struct SetupContext {
 struct SnappedPosition {
   std::int64_t x = 0, y = 0;
 };
-SnappedPosition snapWindow(const glm::vec4& window);
+
+namespace triangle_detail {
+// Snapped coordinates are bounded by 2^29 (2^21 pixels; clipped geometry lies within the
+// 16384-pixel viewport), so areas and edge constants cannot overflow 64 bits. Anything
+// larger, infinite or NaN (numerical garbage from huge geometry) snaps to kInvalidFixed
+// and its triangle is rejected.
+inline constexpr float kMaxSnapped = 536870912.0f;  // 2^29
+inline constexpr std::int64_t kInvalidFixed = INT64_MIN;
+
+// round-half-even(v) as std::nearbyint gives it in the default rounding mode: below 2^22
+// in magnitude, adding and subtracting 1.5 * 2^23 rounds to an integer (ties to even)
+// without a libm call; larger values take nearbyint itself.
+[[gnu::always_inline]] inline std::int64_t roundHalfEven(float v) {
+  constexpr float kBias = 12582912.0f;  // 1.5 * 2^23
+  if (std::fabs(v) < 4194304.0f) return std::int64_t((v + kBias) - kBias);
+  if (!(std::fabs(v) <= kMaxSnapped)) return kInvalidFixed;
+  return std::int64_t(std::nearbyint(v));
+}
+}  // namespace triangle_detail
+
+// round-half-even((coordinate - 0.5) * 256) in float, as llvmpipe's SSE snapping does.
+// Inline: the pipeline's position pass snaps every vertex it transforms.
+[[gnu::always_inline]] inline SnappedPosition snapWindow(const glm::vec4& window) {
+  const float sx = (window.x - 0.5f) * float(kSubpixelOne);
+  const float sy = (window.y - 0.5f) * float(kSubpixelOne);
+  return {triangle_detail::roundHalfEven(sx), triangle_detail::roundHalfEven(sy)};
+}
 
 // setupTriangle's rejection from snapped window positions alone (zero area, culled, or no
 // sample inside the viewport), for a triangle inside the frustum; a triangle with small
