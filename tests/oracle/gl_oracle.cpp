@@ -21,9 +21,12 @@ void setEnabled(GLenum cap, bool on) {
   }
 }
 
-void clearBuffers(const ImageSettings& image) {
+void setViewport(const ImageSettings& image) {
   glViewport(0, 0, image.width, image.height);
   glDepthRange(0.0, 1.0);
+}
+
+void clearBuffers(const ImageSettings& image) {
   glClearColor(image.clear_color.x, image.clear_color.y, image.clear_color.z,
                image.clear_color.w);
   glClearDepth(1.0);
@@ -173,10 +176,8 @@ void throwOnGlError(const char* where) {
 
 }  // namespace
 
-OracleImage renderWithOpenGL(const Scene& scene, const Mesh& mesh,
-                             const OracleOptions& options) {
-  GlContext context(scene.image.width, scene.image.height, options.verbose);
-  clearBuffers(scene.image);
+void setFixedFunctionState(const Scene& scene) {
+  setViewport(scene.image);
   loadProjection(scene);
   loadView(scene.camera);
   setLights(scene.lights);
@@ -184,6 +185,13 @@ OracleImage renderWithOpenGL(const Scene& scene, const Mesh& mesh,
   setLighting(scene);
   setRasterState(scene.state);
   throwOnGlError("state set-up");
+}
+
+OracleImage renderWithOpenGL(const Scene& scene, const Mesh& mesh,
+                             const OracleOptions& options) {
+  GlContext context(scene.image.width, scene.image.height, options.verbose);
+  clearBuffers(scene.image);
+  setFixedFunctionState(scene);
   drawMesh(mesh);
   throwOnGlError("glDrawElements");
   OracleImage image;

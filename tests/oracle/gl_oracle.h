@@ -37,6 +37,11 @@ struct OracleOptions {
 OracleImage renderWithOpenGL(const Scene& scene, const Mesh& mesh,
                              const OracleOptions& options = {});
 
+// The state part of renderWithOpenGL for the current context: viewport, projection,
+// view, lights, model transform, materials, light model and raster state; no clear, no
+// draw. The benchmark harness uses it to set up a context it keeps across frames.
+void setFixedFunctionState(const Scene& scene);
+
 }  // namespace ffraster::oracle
 
 #endif  // FFRASTER_TESTS_ORACLE_GL_ORACLE_H
