@@ -5,18 +5,6 @@
 
 namespace ffraster {
 
-// NaN coordinates count as outside (the comparisons are written so NaN fails them).
-std::uint32_t computeClipMask(const glm::vec4& c) {
-  std::uint32_t mask = 0;
-  if (!(c.x <= c.w)) mask |= clip_plane::kRight;
-  if (!(c.x + c.w >= 0.0f)) mask |= clip_plane::kLeft;
-  if (!(c.y <= c.w)) mask |= clip_plane::kTop;
-  if (!(c.y + c.w >= 0.0f)) mask |= clip_plane::kBottom;
-  if (!(c.z + c.w >= 0.0f)) mask |= clip_plane::kNear;
-  if (!(c.z <= c.w)) mask |= clip_plane::kFar;
-  return mask;
-}
-
 namespace {
 
 // Signed distance of a clip position to plane p (>= 0 inside), as an ordered dot4.

@@ -18,15 +18,7 @@
 
 namespace ffraster {
 
-namespace clip_plane {
-inline constexpr std::uint32_t kRight = 1u << 0;   // x > w
-inline constexpr std::uint32_t kLeft = 1u << 1;    // x < -w
-inline constexpr std::uint32_t kTop = 1u << 2;     // y > w
-inline constexpr std::uint32_t kBottom = 1u << 3;  // y < -w
-inline constexpr std::uint32_t kNear = 1u << 4;    // z < -w
-inline constexpr std::uint32_t kFar = 1u << 5;     // z > w
-inline constexpr int kCount = 6;
-}  // namespace clip_plane
+// clip_plane bits and computeClipMask: raster/raster_vertex.h.
 
 // A convex polygon after clipping: at most 3 + 6 vertices.
 struct ClippedPolygon {

@@ -35,7 +35,28 @@ struct RasterVertex {
   float varyings[varying::kCount] = {};
 };
 
-std::uint32_t computeClipMask(const glm::vec4& clip);
+namespace clip_plane {
+inline constexpr std::uint32_t kRight = 1u << 0;   // x > w
+inline constexpr std::uint32_t kLeft = 1u << 1;    // x < -w
+inline constexpr std::uint32_t kTop = 1u << 2;     // y > w
+inline constexpr std::uint32_t kBottom = 1u << 3;  // y < -w
+inline constexpr std::uint32_t kNear = 1u << 4;    // z < -w
+inline constexpr std::uint32_t kFar = 1u << 5;     // z > w
+inline constexpr int kCount = 6;
+}  // namespace clip_plane
+
+// Which clip planes a clip position is outside of. NaN coordinates count as outside (the
+// comparisons are written so NaN fails them). Inline: the position pass calls it per vertex.
+inline std::uint32_t computeClipMask(const glm::vec4& c) {
+  std::uint32_t mask = 0;
+  if (!(c.x <= c.w)) mask |= clip_plane::kRight;
+  if (!(c.x + c.w >= 0.0f)) mask |= clip_plane::kLeft;
+  if (!(c.y <= c.w)) mask |= clip_plane::kTop;
+  if (!(c.y + c.w >= 0.0f)) mask |= clip_plane::kBottom;
+  if (!(c.z + c.w >= 0.0f)) mask |= clip_plane::kNear;
+  if (!(c.z <= c.w)) mask |= clip_plane::kFar;
+  return mask;
+}
 
 // The position part of toRasterVertex: clip, clip mask and (inside the frustum) window.
 inline void setRasterPosition(const glm::vec4& clip, const Viewport& viewport, RasterVertex& r) {
