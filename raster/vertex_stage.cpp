@@ -59,7 +59,7 @@ namespace ffraster {
 
 void FixedFunctionVertexShader::positions(std::size_t first, std::size_t count,
                                           glm::vec4* clip) const {
-  for (std::size_t k = 0; k < count; ++k) clip[k] = processing_.clipPosition(arrays_.positions[first + k]);
+  processing_.clipPositions(&arrays_.positions[first], count, clip);
 }
 
 }  // namespace ffraster

@@ -51,6 +51,9 @@ class FixedFunctionVertexProcessing {
   glm::vec4 clipPosition(const glm::vec3& object_position) const {
     return transform_.clipPosition(object_position);
   }
+  void clipPositions(const glm::vec3* object_positions, std::size_t count, glm::vec4* clip) const {
+    transform_.clipPositions(object_positions, count, clip);
+  }
 
  private:
   VertexTransform transform_;

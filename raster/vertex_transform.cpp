@@ -77,6 +77,10 @@ glm::vec4 VertexTransform::clipPosition(const glm::vec3& p) const {
   return transformPoint(modelview_projection_, glm::vec4(p, 1.0f));
 }
 
+void VertexTransform::clipPositions(const glm::vec3* p, std::size_t count, glm::vec4* clip) const {
+  for (std::size_t k = 0; k < count; ++k) clip[k] = transformPoint(modelview_projection_, glm::vec4(p[k], 1.0f));
+}
+
 glm::vec3 VertexTransform::eyeNormal(const glm::vec3& n) const {
   glm::vec3 eye = transformDirection(normal_matrix_, n);
   if (rescale_) eye = eye * rescale_factor_;

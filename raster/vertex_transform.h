@@ -12,6 +12,8 @@
 
 #include <glm/glm.hpp>
 
+#include <cstddef>
+
 namespace ffraster {
 
 class VertexTransform {
@@ -19,6 +21,8 @@ class VertexTransform {
   explicit VertexTransform(const TransformState& state);
   glm::vec4 eyePosition(const glm::vec3& object_position) const;
   glm::vec4 clipPosition(const glm::vec3& object_position) const;
+  // clipPosition of count consecutive positions (one call for a run of vertices).
+  void clipPositions(const glm::vec3* object_positions, std::size_t count, glm::vec4* clip) const;
   glm::vec3 eyeNormal(const glm::vec3& object_normal) const;
 
  private:
