@@ -20,9 +20,13 @@ option(FFRASTER_BUILD_ORACLE "Build the OpenGL (Mesa OSMesa) conformance oracle 
 option(FFRASTER_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 # Determinism is a build setting: no FMA contraction, no fast-math, IEEE semantics everywhere.
+# The FP flags are part of the interface on purpose: a user's translation unit that
+# instantiates ffraster's inline header code must compile it the same way ffraster does.
 add_library(ffraster_fp_flags INTERFACE)
 target_compile_options(ffraster_fp_flags INTERFACE
-  $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-ffp-contract=off -fno-fast-math -Wall -Wextra>)
+  $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-ffp-contract=off -fno-fast-math>)
+# Warnings are ffraster's own business and are not passed on to users of the package.
+add_compile_options("$<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall;-Wextra>")
 
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)

@@ -173,7 +173,9 @@ TEST(HostileGeometry, ObjectFarOutOfView) {
     SCOPED_TRACE(translate);
     const std::string object = std::string(R"({"segments": [16, 32], "transform": [{"translate": )") + translate + "}]}";
     const int drawn = renderText(sceneText(kSmallImage, kDefaultCamera, object));
-    if (std::string(translate) != "[0, -3.2, 2.2]") EXPECT_EQ(drawn, 0);
+    if (std::string(translate) != "[0, -3.2, 2.2]") {
+      EXPECT_EQ(drawn, 0);
+    }
   }
 }
 

@@ -256,7 +256,9 @@ TEST(Watertight, ClosedTorusSeenAlongItsAxis) {
         if (counts.frontAt(x, y) > 1 || counts.backAt(x, y) > 1) ++wrong;
       }
     }
-    if (segments.x >= 16) EXPECT_EQ(wrong, 0);
+    if (segments.x >= 16) {
+      EXPECT_EQ(wrong, 0);
+    }
   }
 }
 
