@@ -132,5 +132,35 @@ TEST(DetPowf, GlSpecialValues) {
   EXPECT_TRUE(std::isnan(detPowf(-0.5f, 2.0f)));
 }
 
+// The table-driven fast path must return exactly the reference series' bits.
+TEST(DetPowfFastPath, IsBitIdenticalToTheReferenceSeries) {
+  std::mt19937 random(12345);
+  const float fixed_exponents[] = {1.0f, 2.0f, 5.0f, 10.0f, 20.0f, 40.0f, 64.0f, 128.0f, 0.5f, -3.0f};
+  int mismatches = 0;
+  for (int i = 0; i < 2000000; ++i) {
+    const float x = i % 4 == 3 ? unitFloat(random) * 8.0f : unitFloat(random);
+    const float y = i % 2 ? unitFloat(random) * 256.0f - 128.0f : fixed_exponents[i % 10];
+    if (floatBits(detPowf(x, y)) != floatBits(detPowfReference(x, y))) ++mismatches;
+  }
+  // Every float just below 1 with the common specular exponents, and near-1 bases.
+  for (std::uint32_t b = floatBits(0.9f); b < floatBits(1.0f); b += 7) {
+    float x = 0.0f;
+    std::memcpy(&x, &b, sizeof x);
+    for (float y : {10.0f, 40.0f, 128.0f}) {
+      if (floatBits(detPowf(x, y)) != floatBits(detPowfReference(x, y))) ++mismatches;
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
+TEST(DetPowfFastPath, SpecialValues) {
+  EXPECT_EQ(detPowf(0.0f, 0.0f), 1.0f);
+  EXPECT_EQ(detPowf(0.0f, 3.0f), 0.0f);
+  EXPECT_EQ(detPowf(1.0f, 100.0f), 1.0f);
+  EXPECT_EQ(detPowf(1e-30f, 128.0f), 0.0f);
+  EXPECT_EQ(detPowf(0.5f, 2.0f), 0.25f);
+  EXPECT_EQ(floatBits(detPowf(1e-40f, 0.5f)), floatBits(detPowfReference(1e-40f, 0.5f)));
+}
+
 }  // namespace
 }  // namespace ffraster
