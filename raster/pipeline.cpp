@@ -4,6 +4,7 @@
 #include <raster/cpu_dispatch.h>
 
 #include <raster/clipping.h>
+#include <raster/face_culling.h>
 #include <raster/raster_vertex.h>
 #include <raster/rasterizer.h>
 #include <raster/triangle_setup.h>
@@ -64,12 +65,6 @@ struct TileGrid {
 // so that their pages are faulted in once, not every frame. Capacity only: every draw
 // overwrites what it reads (block_slot is all kNoSlot between batches once used_blocks'
 // entries are reset, which markReferencedBlocks does first).
-// What culling reads of a vertex, compact: snapped window position and clip mask.
-struct CullVertex {
-  SnappedPosition snapped;  // valid when clip_mask == 0
-  std::uint32_t clip_mask = 0;
-};
-
 struct DrawWorkspace {
   std::vector<RasterVertex> vertices;     // the batch's shaded blocks, by slot
   std::vector<CullVertex> cull_vertices;  // the same vertices' positions, by slot
@@ -87,8 +82,7 @@ void placeVertices(const glm::vec4* clip, std::size_t count, const Viewport& vie
                    RasterVertex* out, CullVertex* cull) {
   for (std::size_t k = 0; k < count; ++k) {
     setRasterPosition(clip[k], viewport, out[k]);
-    cull[k].clip_mask = out[k].clip_mask;
-    if (out[k].clip_mask == 0) cull[k].snapped = snapWindow(out[k].window);
+    cull[k] = makeCullVertex(out[k].clip_mask, out[k].window);
   }
 }
 
@@ -216,21 +210,14 @@ class DrawContext {
   void cullTriangles(const std::uint32_t* indices, std::size_t triangle_count) {
     const std::size_t chunk_count = (triangle_count + kChunkTriangles - 1) / kChunkTriangles;
     chunks_.resize(chunk_count);
+    const CullInput input{indices, block_slot_.data(), kVertexBlockBits, cull_vertices_.data()};
     tbb::parallel_for(std::size_t(0), chunk_count, [&](std::size_t c) {
       ChunkBins& chunk = chunks_[c];
       chunk.survivors.clear();
       const std::size_t end = std::min(triangle_count, (c + 1) * kChunkTriangles);
-      for (std::size_t t = c * kChunkTriangles; t < end; ++t) {
-        const std::uint32_t* tri = indices + 3 * t;
-        const CullVertex& a = cull_vertices_[slotOf(tri[0])];
-        const CullVertex& b = cull_vertices_[slotOf(tri[1])];
-        const CullVertex& v2 = cull_vertices_[slotOf(tri[2])];
-        if ((a.clip_mask | b.clip_mask | v2.clip_mask) == 0) {
-          if (!triangleSurvives(setup_, a.snapped, b.snapped, v2.snapped)) continue;
-        } else if (a.clip_mask & b.clip_mask & v2.clip_mask) {
-          continue;
-        }
-        chunk.survivors.push_back(std::uint32_t(t));
+      ffraster::cullTriangles(setup_, input, c * kChunkTriangles, end, chunk.survivors);
+      for (std::uint32_t t : chunk.survivors) {
+        const std::uint32_t* tri = indices + 3 * std::size_t(t);
         for (int k = 0; k < 3; ++k) __atomic_store_n(&needed_[slotOf(tri[k])], std::uint8_t(1), __ATOMIC_RELAXED);
       }
     });
@@ -290,9 +277,9 @@ class DrawContext {
       // Inside the frustum: the position pass snapped these windows already.
       if (chunk.setup_count == chunk.setups.size()) chunk.setups.emplace_back();
       TriangleSetup& setup = chunk.setups[chunk.setup_count];
-      if (setupTriangle(setup_, a, b, c, c, cull_vertices_[slotOf(tri[0])].snapped,
-                        cull_vertices_[slotOf(tri[1])].snapped, cull_vertices_[slotOf(tri[2])].snapped,
-                        setup)) {
+      if (setupTriangle(setup_, a, b, c, c, snappedPosition(cull_vertices_[slotOf(tri[0])]),
+                        snappedPosition(cull_vertices_[slotOf(tri[1])]),
+                        snappedPosition(cull_vertices_[slotOf(tri[2])]), setup)) {
         bin(setup, chunk);
       }
       return;

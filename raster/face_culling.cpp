@@ -1,0 +1,235 @@
+// Face culling before lighting (GL 2.1 section 3.5.1): see face_culling.h for the contract.
+#include <raster/face_culling.h>
+
+#include <raster/cpu_dispatch.h>
+
+#if FFRASTER_HAVE_AVX2_RASTER
+#include <immintrin.h>
+#endif
+
+namespace ffraster {
+
+bool triangleMayProduceFragments(const SetupContext& context, const CullVertex& a,
+                                 const CullVertex& b, const CullVertex& c) {
+  const std::uint32_t any = a.flags | b.flags | c.flags;
+  if ((any & kClipMaskBits) != 0) return (a.flags & b.flags & c.flags & kClipMaskBits) == 0;
+  if (any & kSnapInvalid) return false;  // setup rejects a position that is not a number
+  return triangleSurvives(context, snappedPosition(a), snappedPosition(b), snappedPosition(c));
+}
+
+namespace {
+
+const CullVertex& lookUp(const CullInput& input, std::uint32_t index) {
+  const std::uint32_t low_mask = (1u << input.block_bits) - 1;
+  const std::size_t slot = input.block_slot[index >> input.block_bits];
+  return input.vertices[(slot << input.block_bits) + (index & low_mask)];
+}
+
+bool survivesAt(const SetupContext& context, const CullInput& input, std::size_t t) {
+  const std::uint32_t* tri = input.indices + 3 * t;
+  return triangleMayProduceFragments(context, lookUp(input, tri[0]), lookUp(input, tri[1]),
+                                     lookUp(input, tri[2]));
+}
+
+#if FFRASTER_HAVE_AVX2_RASTER
+using V8i = __m256i;
+
+bool cpuHasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+struct Positions8 {
+  V8i x[3], y[3];
+  V8i flags;  // or of the three vertices' flags
+};
+
+// The three vertices of triangles t .. t + 7, gathered through the slot table.
+__attribute__((target("avx2"))) Positions8 gatherTriangles8(const CullInput& input, std::size_t t) {
+  const int* indices = reinterpret_cast<const int*>(input.indices + 3 * t);
+  const int* block_slot = reinterpret_cast<const int*>(input.block_slot);
+  const int* vertices = reinterpret_cast<const int*>(input.vertices);
+  const V8i three = _mm256_set1_epi32(3);
+  const V8i low_mask = _mm256_set1_epi32((1 << input.block_bits) - 1);
+  const __m128i bits = _mm_cvtsi32_si128(input.block_bits);
+  // Deinterleave the 24 indices with blends and permutes (cheaper than gathers).
+  const V8i a = _mm256_loadu_si256(reinterpret_cast<const V8i*>(indices));
+  const V8i b = _mm256_loadu_si256(reinterpret_cast<const V8i*>(indices + 8));
+  const V8i c = _mm256_loadu_si256(reinterpret_cast<const V8i*>(indices + 16));
+  const V8i corner[3] = {
+      _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x92), c, 0x24),
+                                  _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5)),
+      _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x24), c, 0x49),
+                                  _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6)),
+      _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x49), c, 0x92),
+                                  _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7))};
+  Positions8 p;
+  p.flags = _mm256_setzero_si256();
+  for (int k = 0; k < 3; ++k) {
+    const V8i index = corner[k];
+    const V8i block = _mm256_srl_epi32(index, bits);
+    const V8i slot = _mm256_add_epi32(_mm256_sll_epi32(_mm256_i32gather_epi32(block_slot, block, 4), bits),
+                                      _mm256_and_si256(index, low_mask));
+    const V8i record = _mm256_mullo_epi32(slot, three);  // CullVertex is three 32-bit words
+    p.x[k] = _mm256_i32gather_epi32(vertices, record, 4);
+    p.y[k] = _mm256_i32gather_epi32(vertices + 1, record, 4);
+    p.flags = _mm256_or_si256(p.flags, _mm256_i32gather_epi32(vertices + 2, record, 4));
+  }
+  return p;
+}
+
+__attribute__((target("avx2"))) inline V8i min3(V8i a, V8i b, V8i c) {
+  return _mm256_min_epi32(a, _mm256_min_epi32(b, c));
+}
+__attribute__((target("avx2"))) inline V8i max3(V8i a, V8i b, V8i c) {
+  return _mm256_max_epi32(a, _mm256_max_epi32(b, c));
+}
+
+// One edge of the sample test, as makeEdge builds it from a to b (triangle_setup.cpp),
+// evaluated at the bounds' first sample: dcdx (a.x - 256 x) - dcdy (a.y - 256 y) + bias,
+// which is makeEdge's c + step_x x + step_y y rearranged (exact integers). Every value
+// fits 32 bits because both extents are below 2^14.
+struct Edge8 {
+  V8i value, step_x, step_y;
+};
+
+__attribute__((target("avx2"))) Edge8 edge8(V8i ax, V8i ay, V8i bx, V8i by, V8i x0, V8i y0) {
+  const V8i zero = _mm256_setzero_si256();
+  const V8i dcdx = _mm256_sub_epi32(ay, by);
+  const V8i dcdy = _mm256_sub_epi32(ax, bx);
+  const V8i left = _mm256_cmpgt_epi32(zero, dcdx);
+  const V8i bottom = _mm256_and_si256(_mm256_cmpeq_epi32(dcdx, zero), _mm256_cmpgt_epi32(zero, dcdy));
+  const V8i bias = _mm256_srli_epi32(_mm256_or_si256(left, bottom), 31);  // 1 where owned
+  const V8i rx = _mm256_sub_epi32(ax, _mm256_slli_epi32(x0, kSubpixelBits));
+  const V8i ry = _mm256_sub_epi32(ay, _mm256_slli_epi32(y0, kSubpixelBits));
+  Edge8 e;
+  e.value = _mm256_add_epi32(_mm256_sub_epi32(_mm256_mullo_epi32(dcdx, rx), _mm256_mullo_epi32(dcdy, ry)), bias);
+  e.step_x = _mm256_sub_epi32(zero, _mm256_slli_epi32(dcdx, kSubpixelBits));
+  e.step_y = _mm256_slli_epi32(dcdy, kSubpixelBits);
+  return e;
+}
+
+// Lanes (in `candidates`) with a sample inside, over bounds of at most 4 x 4 samples.
+__attribute__((target("avx2"))) V8i coversSample8(const Positions8& p, V8i swap, V8i x0, V8i y0,
+                                                 V8i columns, V8i rows, V8i candidates) {
+  // Positive area: swap vertices 0 and 1 where the snapped area is negative, as setup does.
+  const V8i qx0 = _mm256_blendv_epi8(p.x[0], p.x[1], swap), qx1 = _mm256_blendv_epi8(p.x[1], p.x[0], swap);
+  const V8i qy0 = _mm256_blendv_epi8(p.y[0], p.y[1], swap), qy1 = _mm256_blendv_epi8(p.y[1], p.y[0], swap);
+  const Edge8 edges[3] = {edge8(qx0, qy0, qx1, qy1, x0, y0), edge8(qx1, qy1, p.x[2], p.y[2], x0, y0),
+                          edge8(p.x[2], p.y[2], qx0, qy0, x0, y0)};
+  const V8i zero = _mm256_setzero_si256();
+  V8i covered = zero;
+  V8i row_value[3] = {edges[0].value, edges[1].value, edges[2].value};
+  for (int dy = 0; dy < 4; ++dy) {
+    const V8i row_ok = _mm256_and_si256(candidates, _mm256_cmpgt_epi32(rows, _mm256_set1_epi32(dy)));
+    if (_mm256_testz_si256(row_ok, row_ok)) break;
+    V8i value[3] = {row_value[0], row_value[1], row_value[2]};
+    for (int dx = 0; dx < 4; ++dx) {
+      V8i inside = _mm256_and_si256(row_ok, _mm256_cmpgt_epi32(columns, _mm256_set1_epi32(dx)));
+      for (int i = 0; i < 3; ++i) {
+        inside = _mm256_and_si256(inside, _mm256_cmpgt_epi32(value[i], zero));
+        value[i] = _mm256_add_epi32(value[i], edges[i].step_x);
+      }
+      covered = _mm256_or_si256(covered, inside);
+    }
+    for (int i = 0; i < 3; ++i) row_value[i] = _mm256_add_epi32(row_value[i], edges[i].step_y);
+  }
+  return covered;
+}
+
+// Eight triangles: a bit per lane that may produce fragments. Lanes the integer path
+// cannot decide exactly (clip flags, large extents, sample bounds beyond 4 x 4 with at
+// most 16 samples) take the scalar test.
+__attribute__((target("avx2"))) unsigned survivors8(const SetupContext& context, const CullInput& input,
+                                                   std::size_t t) {
+  const Positions8 p = gatherTriangles8(input, t);
+  const V8i zero = _mm256_setzero_si256();
+  const V8i min_x = min3(p.x[0], p.x[1], p.x[2]), max_x = max3(p.x[0], p.x[1], p.x[2]);
+  const V8i min_y = min3(p.y[0], p.y[1], p.y[2]), max_y = max3(p.y[0], p.y[1], p.y[2]);
+  const V8i extent_limit = _mm256_set1_epi32((1 << 14) - 1);
+  const V8i small = _mm256_andnot_si256(
+      _mm256_or_si256(_mm256_cmpgt_epi32(_mm256_sub_epi32(max_x, min_x), extent_limit),
+                      _mm256_cmpgt_epi32(_mm256_sub_epi32(max_y, min_y), extent_limit)),
+      _mm256_cmpeq_epi32(p.flags, zero));
+  // Snapped area in 32 bits (|factors| < 2^14), its sign and facing.
+  const V8i area = _mm256_sub_epi32(
+      _mm256_mullo_epi32(_mm256_sub_epi32(p.x[0], p.x[1]), _mm256_sub_epi32(p.y[2], p.y[0])),
+      _mm256_mullo_epi32(_mm256_sub_epi32(p.x[2], p.x[0]), _mm256_sub_epi32(p.y[0], p.y[1])));
+  const V8i counter_clockwise = _mm256_cmpgt_epi32(area, zero);
+  const V8i front = context.raster.front_face == FrontFace::kCcw
+                        ? counter_clockwise
+                        : _mm256_xor_si256(counter_clockwise, _mm256_set1_epi32(-1));
+  V8i kept = _mm256_xor_si256(_mm256_cmpeq_epi32(area, zero), _mm256_set1_epi32(-1));
+  switch (context.raster.cull_mode) {
+    case CullMode::kNone: break;
+    case CullMode::kBack: kept = _mm256_and_si256(kept, front); break;
+    case CullMode::kFront: kept = _mm256_andnot_si256(front, kept); break;
+    case CullMode::kFrontAndBack: kept = zero; break;
+  }
+  // Sample bounds: ceil of the minimum, floor of the maximum, clipped to the viewport.
+  const V8i x0 = _mm256_max_epi32(_mm256_srai_epi32(_mm256_add_epi32(min_x, _mm256_set1_epi32(kSubpixelOne - 1)), kSubpixelBits), zero);
+  const V8i y0 = _mm256_max_epi32(_mm256_srai_epi32(_mm256_add_epi32(min_y, _mm256_set1_epi32(kSubpixelOne - 1)), kSubpixelBits), zero);
+  const V8i x1 = _mm256_min_epi32(_mm256_srai_epi32(max_x, kSubpixelBits), _mm256_set1_epi32(context.width - 1));
+  const V8i y1 = _mm256_min_epi32(_mm256_srai_epi32(max_y, kSubpixelBits), _mm256_set1_epi32(context.height - 1));
+  const V8i one = _mm256_set1_epi32(1);
+  const V8i columns = _mm256_add_epi32(_mm256_sub_epi32(x1, x0), one);
+  const V8i rows = _mm256_add_epi32(_mm256_sub_epi32(y1, y0), one);
+  kept = _mm256_and_si256(kept, _mm256_and_si256(_mm256_cmpgt_epi32(columns, zero), _mm256_cmpgt_epi32(rows, zero)));
+  const V8i many_samples = _mm256_cmpgt_epi32(_mm256_mullo_epi32(columns, rows), _mm256_set1_epi32(16));
+  const V8i four = _mm256_set1_epi32(4);
+  const V8i within_4x4 = _mm256_andnot_si256(
+      _mm256_or_si256(_mm256_cmpgt_epi32(columns, four), _mm256_cmpgt_epi32(rows, four)), kept);
+  const V8i test_samples = _mm256_andnot_si256(many_samples, within_4x4);
+  V8i result = _mm256_and_si256(kept, many_samples);
+  if (!_mm256_testz_si256(test_samples, test_samples)) {
+    const V8i swap = _mm256_cmpgt_epi32(zero, area);
+    result = _mm256_or_si256(result, coversSample8(p, swap, x0, y0, columns, rows, test_samples));
+  }
+  // Undecided: not small, or kept with at most 16 samples in bounds wider than 4 x 4.
+  const V8i undecided = _mm256_or_si256(
+      _mm256_andnot_si256(small, _mm256_set1_epi32(-1)),
+      _mm256_andnot_si256(_mm256_or_si256(many_samples, within_4x4), kept));
+  unsigned bits = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(result, small))));
+  unsigned scalar = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(undecided)));
+  while (scalar) {
+    const int lane = __builtin_ctz(scalar);
+    scalar &= scalar - 1;
+    bits &= ~(1u << lane);
+    if (survivesAt(context, input, t + lane)) bits |= 1u << lane;
+  }
+  return bits;
+}
+
+__attribute__((target("avx2"))) void cullTriangles8(const SetupContext& context, const CullInput& input,
+                                                    std::size_t first, std::size_t end,
+                                                    std::vector<std::uint32_t>& survivors) {
+  std::size_t t = first;
+  for (; t + 8 <= end; t += 8) {
+    unsigned bits = survivors8(context, input, t);
+    while (bits) {
+      survivors.push_back(std::uint32_t(t + __builtin_ctz(bits)));
+      bits &= bits - 1;
+    }
+  }
+  for (; t < end; ++t) {
+    if (survivesAt(context, input, t)) survivors.push_back(std::uint32_t(t));
+  }
+}
+#endif
+
+}  // namespace
+
+void cullTriangles(const SetupContext& context, const CullInput& input, std::size_t first,
+                   std::size_t end, std::vector<std::uint32_t>& survivors) {
+#if FFRASTER_HAVE_AVX2_RASTER
+  if (cpuHasAvx2()) {
+    cullTriangles8(context, input, first, end, survivors);
+    return;
+  }
+#endif
+  for (std::size_t t = first; t < end; ++t) {
+    if (survivesAt(context, input, t)) survivors.push_back(std::uint32_t(t));
+  }
+}
+
+}  // namespace ffraster

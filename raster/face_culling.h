@@ -1,0 +1,74 @@
+// Face culling before lighting: GL 2.1 section 3.5.1 (facing and culling) and the part of
+// polygon rasterization that decides whether a triangle covers any sample, evaluated on
+// snapped window positions only, so that the pipeline lights and sets up only triangles
+// that can produce fragments.
+//
+// Contract: cullTriangles reads triangles [first, end) of an index list, looks their
+// vertices up through a block-slot table (vertex i lives at
+// block_slot[i >> block_bits] * 2^block_bits + (i & (2^block_bits - 1))) in CullVertex
+// records, and appends to `survivors`, in primitive order, every triangle that is
+//   - inside the frustum and accepted by triangleSurvives (triangle_setup.h: non-zero
+//     area, not culled, covers a sample or has bounds of more than 16 samples), or
+//   - partly outside the frustum but not wholly outside one clip plane (to be clipped).
+// The result does not depend on the code path: an AVX2 path tests eight triangles at a
+// time in exact 32-bit integer arithmetic where the triangle is small enough for it
+// (both extents below 2^14 in 1/256 pixel), and hands every other triangle to the
+// scalar test.
+#ifndef FFRASTER_RASTER_FACE_CULLING_H
+#define FFRASTER_RASTER_FACE_CULLING_H
+
+#include <raster/raster_vertex.h>
+#include <raster/triangle_setup.h>
+
+#include <glm/glm.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace ffraster {
+
+// What culling reads of a vertex: its snapped window position (snapWindow; it fits 32
+// bits inside the frustum) and its clip mask, with kSnapInvalid added when the vertex is
+// inside the frustum but its window position is not a number (w = 0).
+struct CullVertex {
+  std::int32_t x = 0, y = 0;
+  std::uint32_t flags = 0;
+};
+
+inline constexpr std::uint32_t kClipMaskBits = (1u << clip_plane::kCount) - 1;
+inline constexpr std::uint32_t kSnapInvalid = 1u << clip_plane::kCount;
+
+inline CullVertex makeCullVertex(std::uint32_t clip_mask, const glm::vec4& window) {
+  CullVertex v;
+  v.flags = clip_mask;
+  if (clip_mask != 0) return v;
+  const SnappedPosition p = snapWindow(window);
+  if (p.x == triangle_detail::kInvalidFixed || p.y == triangle_detail::kInvalidFixed) {
+    v.flags = kSnapInvalid;
+    return v;
+  }
+  v.x = std::int32_t(p.x);
+  v.y = std::int32_t(p.y);
+  return v;
+}
+
+inline SnappedPosition snappedPosition(const CullVertex& v) { return {v.x, v.y}; }
+
+struct CullInput {
+  const std::uint32_t* indices = nullptr;     // three per triangle
+  const std::uint32_t* block_slot = nullptr;  // per vertex block: its slot
+  int block_bits = 0;
+  const CullVertex* vertices = nullptr;       // by slot
+};
+
+void cullTriangles(const SetupContext& context, const CullInput& input, std::size_t first,
+                   std::size_t end, std::vector<std::uint32_t>& survivors);
+
+// The scalar decision for one triangle (what every path must agree with).
+bool triangleMayProduceFragments(const SetupContext& context, const CullVertex& a,
+                                 const CullVertex& b, const CullVertex& c);
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_RASTER_FACE_CULLING_H

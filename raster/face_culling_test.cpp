@@ -1,0 +1,139 @@
+// Tests of culling before lighting: the dispatched path (eight triangles at a time on AVX2
+// CPUs) keeps exactly the triangles the scalar test keeps, in primitive order, for every
+// cull mode and winding, on small, sub-pixel, degenerate, huge, clipped and invalid input.
+#include <raster/face_culling.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+namespace ffraster {
+namespace {
+
+constexpr int kBlockBits = 4;
+
+struct Scene {
+  std::vector<CullVertex> vertices;      // by slot: blocks stored in reverse order
+  std::vector<std::uint32_t> block_slot;
+  std::vector<std::uint32_t> indices;
+  CullInput input() const { return {indices.data(), block_slot.data(), kBlockBits, vertices.data()}; }
+};
+
+// Vertices of every size class: clustered within a few pixels (dense meshes), spread
+// over the viewport, on the sample grid, beyond 2^14 subpixels apart, outside the frustum, or not a number.
+Scene randomScene(std::mt19937& random, int width, int height, std::size_t triangles) {
+  Scene scene;
+  const std::size_t vertex_count = 3 * triangles;
+  const std::size_t blocks = (vertex_count >> kBlockBits) + 1;
+  scene.block_slot.resize(blocks);
+  for (std::size_t b = 0; b < blocks; ++b) scene.block_slot[b] = std::uint32_t(blocks - 1 - b);
+  scene.vertices.resize(blocks << kBlockBits);
+  std::uniform_int_distribution<int> kind(0, 99), jitter(-3 * 256, 3 * 256);
+  std::uniform_int_distribution<int> anywhere_x(-128, width * 256), anywhere_y(-128, height * 256);
+  for (std::size_t t = 0; t < triangles; ++t) {
+    const int cx = anywhere_x(random), cy = anywhere_y(random);
+    const int k = kind(random);
+    for (int corner = 0; corner < 3; ++corner) {
+      CullVertex v;
+      if (k < 45) {
+        v.x = cx + jitter(random);
+        v.y = cy + jitter(random);
+      } else if (k < 70) {  // on the sample grid: edges through samples, axis-aligned edges
+        v.x = (cx + jitter(random)) / 256 * 256;
+        v.y = (cy + jitter(random)) / 256 * 256;
+      } else if (k < 90) {
+        v.x = anywhere_x(random);
+        v.y = anywhere_y(random);
+      } else if (k < 94) {
+        v.x = cx + (corner == 1 ? 0 : (corner == 0 ? 256 : 512));  // collinear: zero area
+        v.y = cy;
+      } else if (k < 97) {
+        v.flags = corner == 0 ? clip_plane::kLeft : (corner == 1 ? clip_plane::kLeft : 0);
+        v.x = cx;
+        v.y = cy;
+      } else if (k < 99) {
+        v.flags = clip_plane::kNear;  // wholly outside one plane
+      } else {
+        v.flags = corner == 2 ? kSnapInvalid : 0;
+      }
+      const std::uint32_t index = std::uint32_t(3 * t + corner);
+      const std::uint32_t slot = scene.block_slot[index >> kBlockBits];
+      scene.vertices[(std::size_t(slot) << kBlockBits) + (index & ((1u << kBlockBits) - 1))] = v;
+      scene.indices.push_back(index);
+    }
+  }
+  return scene;
+}
+
+std::vector<std::uint32_t> scalarSurvivors(const SetupContext& context, const Scene& scene) {
+  std::vector<std::uint32_t> kept;
+  const std::size_t triangles = scene.indices.size() / 3;
+  for (std::size_t t = 0; t < triangles; ++t) {
+    const auto at = [&](int corner) {
+      const std::uint32_t index = scene.indices[3 * t + corner];
+      const std::size_t slot = scene.block_slot[index >> kBlockBits];
+      return scene.vertices[(slot << kBlockBits) + (index & ((1u << kBlockBits) - 1))];
+    };
+    if (triangleMayProduceFragments(context, at(0), at(1), at(2))) kept.push_back(std::uint32_t(t));
+  }
+  return kept;
+}
+
+TEST(FaceCulling, DispatchedPathKeepsWhatTheScalarTestKeeps) {
+  std::mt19937 random(20261212);
+  for (CullMode mode : {CullMode::kNone, CullMode::kBack, CullMode::kFront, CullMode::kFrontAndBack}) {
+    for (FrontFace face : {FrontFace::kCcw, FrontFace::kCw}) {
+      SetupContext context;
+      context.width = 97;
+      context.height = 61;
+      context.raster.cull_mode = mode;
+      context.raster.front_face = face;
+      const Scene scene = randomScene(random, context.width, context.height, 20003);
+      std::vector<std::uint32_t> kept;
+      cullTriangles(context, scene.input(), 0, scene.indices.size() / 3, kept);
+      EXPECT_EQ(kept, scalarSurvivors(context, scene));
+      if (mode == CullMode::kNone) {
+        EXPECT_GT(kept.size(), 5000u);
+      }
+    }
+  }
+}
+
+TEST(FaceCulling, SubrangesAppendInPrimitiveOrder) {
+  std::mt19937 random(7);
+  SetupContext context;
+  context.width = 64;
+  context.height = 64;
+  const Scene scene = randomScene(random, context.width, context.height, 1001);
+  std::vector<std::uint32_t> pieces;
+  for (std::size_t first = 0; first < 1001; first += 13) {
+    cullTriangles(context, scene.input(), first, std::min<std::size_t>(first + 13, 1001), pieces);
+  }
+  EXPECT_EQ(pieces, scalarSurvivors(context, scene));
+}
+
+// A sliver whose bounds hold two samples it misses, next to a triangle that covers one.
+TEST(FaceCulling, DropsTrianglesThatMissTheirOnlySample) {
+  Scene scene;
+  scene.block_slot = {0};
+  // Samples (2, 1) and (2, 2) sit at (512, 256) and (512, 512) in snapped coordinates; the
+  // sliver spans y in [370, 412] at x = 512.
+  const CullVertex misses[3] = {{300, 200, 0}, {700, 600, 0}, {700, 520, 0}};
+  const CullVertex covers[3] = {{500, 500, 0}, {500, 560, 0}, {560, 500, 0}};
+  for (const CullVertex& v : misses) scene.vertices.push_back(v);
+  for (const CullVertex& v : covers) scene.vertices.push_back(v);
+  scene.vertices.resize(1 << kBlockBits);
+  scene.indices = {0, 1, 2, 3, 4, 5};
+  SetupContext context;
+  context.width = 8;
+  context.height = 8;
+  std::vector<std::uint32_t> kept;
+  cullTriangles(context, scene.input(), 0, 2, kept);
+  EXPECT_EQ(kept, scalarSurvivors(context, scene));
+  EXPECT_EQ(kept, std::vector<std::uint32_t>{1});
+}
+
+}  // namespace
+}  // namespace ffraster
