@@ -14,6 +14,7 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <chrono>
@@ -71,7 +72,7 @@ struct DrawWorkspace {
   std::vector<std::uint8_t> needed;       // by slot: the vertex needs its attributes
   std::vector<std::uint32_t> block_slot;  // per vertex block: its slot, or kNoSlot
   std::vector<std::uint32_t> used_blocks; // the batch's blocks, by slot
-  std::vector<ChunkBins> chunks;
+  std::vector<ChunkBins> chunk_sets[2];  // one batch is set up while the previous rasterizes
 };
 
 // Clip mask, window position and snapped position of transformed vertices. The viewport
@@ -92,7 +93,7 @@ class DrawContext {
               DrawWorkspace& workspace)
       : shader_(shader), framebuffer_(framebuffer), grid_(framebuffer.width(), framebuffer.height()),
         vertices_(workspace.vertices), cull_vertices_(workspace.cull_vertices), needed_(workspace.needed), block_slot_(workspace.block_slot),
-        used_blocks_(workspace.used_blocks), chunks_(workspace.chunks) {
+        used_blocks_(workspace.used_blocks), chunk_sets_(workspace.chunk_sets) {
     viewport_ = {framebuffer.width(), framebuffer.height()};
     setup_.raster = state.raster;
     setup_.width = framebuffer.width();
@@ -108,7 +109,10 @@ class DrawContext {
     fragment_.layout = layout;
   }
 
-  void drawBatch(const std::uint32_t* indices, std::size_t triangle_count, DrawStatistics& stats) {
+  // Vertex stage, culling, set-up and binning of one batch into chunk set `set`.
+  void prepareBatch(const std::uint32_t* indices, std::size_t triangle_count, int set,
+                    DrawStatistics& stats) {
+    chunks_ = &chunk_sets_[set];
     auto start = Clock::now();
     transformVertices(indices, triangle_count);
     stats.vertex_seconds += secondsSince(start);
@@ -121,11 +125,16 @@ class DrawContext {
     start = Clock::now();
     setupAndBin(indices);
     stats.setup_seconds += secondsSince(start);
-    start = Clock::now();
-    rasterizeTiles();
-    stats.raster_seconds += secondsSince(start);
     stats.triangles_in += triangle_count;
-    for (const ChunkBins& chunk : chunks_) stats.triangles_rasterized += chunk.setup_count;
+    for (const ChunkBins& chunk : *chunks_) stats.triangles_rasterized += chunk.setup_count;
+  }
+
+  // Rasterization of a prepared chunk set, tiles in parallel. It reads only the set's
+  // set-ups, so it may run while the next batch is prepared into the other set.
+  void rasterizeBatch(int set, double& seconds) {
+    const auto start = Clock::now();
+    rasterizeTiles(chunk_sets_[set]);
+    seconds += secondsSince(start);
   }
 
  private:
@@ -209,10 +218,10 @@ class DrawContext {
   // flag is set by whichever chunk gets there; the union does not depend on the order.)
   void cullTriangles(const std::uint32_t* indices, std::size_t triangle_count) {
     const std::size_t chunk_count = (triangle_count + kChunkTriangles - 1) / kChunkTriangles;
-    chunks_.resize(chunk_count);
+    chunks_->resize(chunk_count);
     const CullInput input{indices, block_slot_.data(), kVertexBlockBits, cull_vertices_.data()};
     tbb::parallel_for(std::size_t(0), chunk_count, [&](std::size_t c) {
-      ChunkBins& chunk = chunks_[c];
+      ChunkBins& chunk = (*chunks_)[c];
       chunk.survivors.clear();
       const std::size_t end = std::min(triangle_count, (c + 1) * kChunkTriangles);
       ffraster::cullTriangles(setup_, input, c * kChunkTriangles, end, chunk.survivors);
@@ -259,8 +268,8 @@ class DrawContext {
   }
 
   void setupAndBin(const std::uint32_t* indices) {
-    tbb::parallel_for(std::size_t(0), chunks_.size(), [&](std::size_t c) {
-      ChunkBins& chunk = chunks_[c];
+    tbb::parallel_for(std::size_t(0), chunks_->size(), [&](std::size_t c) {
+      ChunkBins& chunk = (*chunks_)[c];
       chunk.setup_count = 0;
       chunk.tile_lists.resize(grid_.count());
       for (auto& list : chunk.tile_lists) list.clear();
@@ -312,11 +321,11 @@ class DrawContext {
     }
   }
 
-  void rasterizeTiles() {
+  void rasterizeTiles(const std::vector<ChunkBins>& chunks) {
     const int width = framebuffer_.width(), height = framebuffer_.height();
     tbb::parallel_for(0, grid_.count(), [&](int tile) {
       const PixelRect rect = grid_.rect(tile, width, height);
-      for (const ChunkBins& chunk : chunks_) {
+      for (const ChunkBins& chunk : chunks) {
         for (std::uint32_t index : chunk.tile_lists[tile]) {  // all < setup_count
           rasterizeTriangle(chunk.setups[index], fragment_, rect, framebuffer_);
         }
@@ -335,7 +344,8 @@ class DrawContext {
   std::vector<std::uint8_t>& needed_;
   std::vector<std::uint32_t>& block_slot_;
   std::vector<std::uint32_t>& used_blocks_;
-  std::vector<ChunkBins>& chunks_;
+  std::vector<ChunkBins> (&chunk_sets_)[2];
+  std::vector<ChunkBins>* chunks_ = nullptr;  // the set prepareBatch fills
   std::vector<std::pair<std::uint32_t, std::uint32_t>> range_spans_;  // per index range: min, max block
 };
 
@@ -374,10 +384,20 @@ DrawStatistics drawTriangles(const PipelineState& state, const VertexShader& sha
   arena.execute([&] {
     checkIndices(indices, index_count, shader.vertexCount());
     DrawContext context(state, shader, framebuffer, workspace);
+    // Batch n + 1 is prepared while batch n rasterizes (its tasks fill the threads the
+    // front end's phases leave idle); batches rasterize one after another, in order.
+    tbb::task_group rasterizing;
+    double raster_seconds = 0.0;
+    int set = 0;
     for (std::size_t first = 0; first < triangle_count; first += kBatchTriangles) {
       const std::size_t count = std::min(kBatchTriangles, triangle_count - first);
-      context.drawBatch(indices + 3 * first, count, stats);
+      context.prepareBatch(indices + 3 * first, count, set, stats);
+      rasterizing.wait();
+      rasterizing.run([&context, &raster_seconds, set] { context.rasterizeBatch(set, raster_seconds); });
+      set ^= 1;
     }
+    rasterizing.wait();
+    stats.raster_seconds = raster_seconds;
   });
   return stats;
 }
