@@ -163,7 +163,7 @@ TEST(ShadeModel, SmoothInterpolatesBetweenTheVertices) {
 namespace ffraster {
 namespace {
 
-// An index past the vertex arrays is refused before anything is drawn.
+// An index past the vertex arrays is refused before anything of its batch is drawn.
 TEST(Pipeline, IndexPastTheVerticesThrows) {
   PipelineState state;
   const ListShader shader({coloured(-0.9f, -0.9f, {1, 0, 0, 1}), coloured(0.9f, -0.9f, {0, 1, 0, 1}),

@@ -9,9 +9,7 @@
 #include <raster/rasterizer.h>
 #include <raster/triangle_setup.h>
 
-#include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
-#include <tbb/parallel_reduce.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
@@ -85,6 +83,47 @@ void placeVertices(const glm::vec4* clip, std::size_t count, const Viewport& vie
     setRasterPosition(clip[k], viewport, out[k]);
     cull[k] = makeCullVertex(out[k].clip_mask, out[k].window);
   }
+}
+
+// What markBlocks saw of a range of indices.
+struct BlockSpan {
+  std::uint32_t low = ~std::uint32_t(0), high = 0;  // lowest and highest block referenced
+  std::uint32_t highest_index = 0;
+};
+
+// Marks (kMarked) the blocks that indices [begin, end) reference, where they are below
+// `size`, and returns their span and the highest index. A grid mesh's triangles
+// reference two rows at a time, so the two most recently marked blocks are remembered;
+// a group of eight indices in those two is skipped with a test the compiler vectorises.
+BlockSpan markBlocks(const std::uint32_t* indices, std::size_t begin, std::size_t end,
+                     std::uint32_t* block_slot, std::size_t size) {
+  BlockSpan span;
+  std::uint32_t recent[2] = {~std::uint32_t(0), ~std::uint32_t(0)};
+  const auto mark = [&](std::uint32_t block) {
+    if (block == recent[0] || block == recent[1]) return;
+    recent[1] = recent[0];
+    recent[0] = block;
+    span.low = std::min(span.low, block);
+    span.high = std::max(span.high, block);
+    if (block < size) __atomic_store_n(&block_slot[block], kMarked, __ATOMIC_RELAXED);
+  };
+  std::size_t i = begin;
+  for (; i + 8 <= end; i += 8) {
+    std::uint32_t outside = 0, highest = span.highest_index;
+    for (int k = 0; k < 8; ++k) {
+      const std::uint32_t block = indices[i + k] >> kVertexBlockBits;
+      outside |= std::uint32_t(block != recent[0]) & std::uint32_t(block != recent[1]);
+      highest = std::max(highest, indices[i + k]);
+    }
+    span.highest_index = highest;
+    if (outside == 0) continue;
+    for (int k = 0; k < 8; ++k) mark(indices[i + k] >> kVertexBlockBits);
+  }
+  for (; i < end; ++i) {
+    mark(indices[i] >> kVertexBlockBits);
+    span.highest_index = std::max(span.highest_index, indices[i]);
+  }
+  return span;
 }
 
 class DrawContext {
@@ -170,7 +209,8 @@ class DrawContext {
   // Gives every block the batch references a slot in vertices_, in ascending block order
   // (slots only place data in memory: the output does not depend on them). Blocks are
   // marked in parallel over fixed ranges of indices, then numbered in one pass over the
-  // marked span.
+  // marked span. An index past the shader's vertices would read outside its arrays: the
+  // batch is refused (std::out_of_range) before any of it is drawn.
   void markReferencedBlocks(const std::uint32_t* indices, std::size_t index_count) {
     for (std::uint32_t block : used_blocks_) block_slot_[block] = kNoSlot;
     used_blocks_.clear();
@@ -181,29 +221,20 @@ class DrawContext {
     range_spans_.resize(range_count);
     const std::size_t size = block_slot_.size();
     tbb::parallel_for(std::size_t(0), range_count, [&](std::size_t r) {
-      std::uint32_t low = ~std::uint32_t(0), high = 0, previous = ~std::uint32_t(0);
       const std::size_t end = std::min(index_count, (r + 1) * kRange);
-      for (std::size_t i = r * kRange; i < end; ++i) {
-        const std::uint32_t block = indices[i] >> kVertexBlockBits;
-        if (block == previous) continue;  // neighbouring indices mostly share a block
-        previous = block;
-        low = std::min(low, block);
-        high = std::max(high, block);
-        if (block < size) __atomic_store_n(&block_slot_[block], kMarked, __ATOMIC_RELAXED);
-      }
-      range_spans_[r] = {low, high};
+      range_spans_[r] = markBlocks(indices, r * kRange, end, block_slot_.data(), size);
     });
-    std::uint32_t low = ~std::uint32_t(0), high = 0;
-    for (const auto& span : range_spans_) {
-      low = std::min(low, span.first);
-      high = std::max(high, span.second);
+    std::uint32_t low = ~std::uint32_t(0), high = 0, highest_index = 0;
+    for (const BlockSpan& span : range_spans_) {
+      low = std::min(low, span.low);
+      high = std::max(high, span.high);
+      highest_index = std::max(highest_index, span.highest_index);
     }
-    if (high >= size) {  // indices beyond the shader's vertices: mark the rest serially
-      block_slot_.resize(std::size_t(high) + 1, kNoSlot);
-      for (std::size_t i = 0; i < index_count; ++i) {
-        const std::uint32_t block = indices[i] >> kVertexBlockBits;
-        if (block >= size) block_slot_[block] = kMarked;
-      }
+    if (std::size_t(highest_index) >= shader_.vertexCount()) {
+      for (std::uint32_t block = low; block <= high && block < size; ++block) block_slot_[block] = kNoSlot;
+      throw std::out_of_range("drawTriangles: index " + std::to_string(highest_index) +
+                              " is past the last of " + std::to_string(shader_.vertexCount()) +
+                              " vertices");
     }
     for (std::uint32_t block = low; block <= high; ++block) {
       if (block_slot_[block] != kMarked) continue;
@@ -346,24 +377,8 @@ class DrawContext {
   std::vector<std::uint32_t>& used_blocks_;
   std::vector<ChunkBins> (&chunk_sets_)[2];
   std::vector<ChunkBins>* chunks_ = nullptr;  // the set prepareBatch fills
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> range_spans_;  // per index range: min, max block
+  std::vector<BlockSpan> range_spans_;  // per index range
 };
-
-// An index past the shader's vertices would read outside the vertex arrays: refuse the
-// draw (a max reduction, exact in any order, so it does not depend on the threads).
-void checkIndices(const std::uint32_t* indices, std::size_t index_count, std::size_t vertex_count) {
-  const std::uint32_t highest = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, index_count, 1 << 16), std::uint32_t(0),
-      [indices](const tbb::blocked_range<std::size_t>& r, std::uint32_t high) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) high = std::max(high, indices[i]);
-        return high;
-      },
-      [](std::uint32_t a, std::uint32_t b) { return std::max(a, b); });
-  if (std::size_t(highest) >= vertex_count) {
-    throw std::out_of_range("drawTriangles: index " + std::to_string(highest) +
-                            " is past the last of " + std::to_string(vertex_count) + " vertices");
-  }
-}
 
 }  // namespace
 
@@ -382,19 +397,23 @@ DrawStatistics drawTriangles(const PipelineState& state, const VertexShader& sha
   thread_local DrawWorkspace workspace;
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    checkIndices(indices, index_count, shader.vertexCount());
     DrawContext context(state, shader, framebuffer, workspace);
     // Batch n + 1 is prepared while batch n rasterizes (its tasks fill the threads the
     // front end's phases leave idle); batches rasterize one after another, in order.
     tbb::task_group rasterizing;
     double raster_seconds = 0.0;
     int set = 0;
-    for (std::size_t first = 0; first < triangle_count; first += kBatchTriangles) {
-      const std::size_t count = std::min(kBatchTriangles, triangle_count - first);
-      context.prepareBatch(indices + 3 * first, count, set, stats);
-      rasterizing.wait();
-      rasterizing.run([&context, &raster_seconds, set] { context.rasterizeBatch(set, raster_seconds); });
-      set ^= 1;
+    try {
+      for (std::size_t first = 0; first < triangle_count; first += kBatchTriangles) {
+        const std::size_t count = std::min(kBatchTriangles, triangle_count - first);
+        context.prepareBatch(indices + 3 * first, count, set, stats);
+        rasterizing.wait();
+        rasterizing.run([&context, &raster_seconds, set] { context.rasterizeBatch(set, raster_seconds); });
+        set ^= 1;
+      }
+    } catch (...) {
+      rasterizing.wait();  // the previous batch reads the workspace: let it finish
+      throw;
     }
     rasterizing.wait();
     stats.raster_seconds = raster_seconds;

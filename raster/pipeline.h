@@ -3,13 +3,15 @@
 // primitive assembly and clipping (clipping.h), facing, culling and setup
 // (triangle_setup.h), rasterization with depth test and colour write (rasterizer.h).
 //
-// Contract: drawTriangles reads `indices` (three per triangle; one past the shader's
-// vertices throws std::out_of_range before anything is drawn) into vertices produced by
+// Contract: drawTriangles reads `indices` (three per triangle) into vertices produced by
 // `shader`, and renders them into `framebuffer` (not cleared here). Work is split into
-// batches of triangles; each batch is shaded in parallel, its triangles are set up in
+// batches of 32K triangles; each batch is shaded in parallel, its triangles are set up in
 // fixed chunks and binned to screen tiles in primitive order, and tiles are rasterized
-// in parallel. Chunk boundaries never depend on the thread count, so the output is the
-// same bytes for any `threads` value.
+// in parallel, while the next batch is prepared. Chunk boundaries never depend on the
+// thread count, so the output is the same bytes for any `threads` value. An index past
+// the shader's vertices throws std::out_of_range before any triangle of its batch is
+// drawn (the check rides on the batch's pass over its indices; earlier batches of the
+// draw may be in the framebuffer already, so its contents are then unspecified).
 #ifndef FFRASTER_RASTER_PIPELINE_H
 #define FFRASTER_RASTER_PIPELINE_H
 

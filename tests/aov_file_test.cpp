@@ -16,9 +16,11 @@
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
+#include <string>
 #include <optional>
 
 namespace ffraster {
@@ -62,7 +64,7 @@ std::string writeAovsOf(const Scene& scene, const std::string& name, Framebuffer
   RenderOptions render_options;
   render_options.aovs = true;
   const Framebuffer framebuffer = renderScene(scene, render_options);
-  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  const std::string path = (std::filesystem::temp_directory_path() / (std::to_string(getpid()) + "_" + name)).string();
   writeAovFile(path, scene, framebuffer, options);
   if (framebuffer_out) *framebuffer_out = framebuffer;
   return path;

@@ -3,9 +3,11 @@
 #include <scene/surface.h>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
+#include <string>
 #include <fstream>
 
 namespace ffraster {
@@ -18,7 +20,8 @@ TEST(PlyFile, RoundTripIsBitExact) {
   object.bumps.u = 3;
   object.bumps.v = 5;
   const Mesh mesh = buildMesh(object);
-  const std::string path = (std::filesystem::temp_directory_path() / "ffraster_ply_test.ply").string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                                 ("ffraster_ply_test_" + std::to_string(getpid()) + ".ply")).string();
   writePly(path, mesh);
   const Mesh back = readPly(path);
   ASSERT_EQ(back.vertexCount(), mesh.vertexCount());

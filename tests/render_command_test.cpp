@@ -7,10 +7,12 @@
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <sys/wait.h>
 
 #include <filesystem>
+#include <string>
 #include <fstream>
 #include <iterator>
 
@@ -36,7 +38,8 @@ std::string readFile(const fs::path& path) {
 
 // A fresh directory holding scene.json.
 fs::path freshDirectory(const std::string& name, const std::string& scene_json = kSceneJson) {
-  const fs::path directory = fs::temp_directory_path() / ("ffraster_render_cli_" + name);
+  const fs::path directory = fs::temp_directory_path() /
+                              ("ffraster_render_cli_" + std::to_string(getpid()) + "_" + name);
   fs::remove_all(directory);
   fs::create_directories(directory);
   std::ofstream(directory / "scene.json") << scene_json;

@@ -16,6 +16,7 @@
 #include <scene/surface.h>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -55,7 +56,8 @@ TEST(ConformanceOracle, RunsOnLlvmpipe) {
 // conformance results: draw the main scene from the mesh read back from its PLY file.
 TEST(ConformanceOracle, ExportedPlyMeshReproducesTheResults) {
   const Scene scene = loadSceneFile(kConformanceDir + "/bumpy_torus.json");
-  const std::string path = (std::filesystem::temp_directory_path() / "ffraster_conformance.ply").string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                                 ("ffraster_conformance_" + std::to_string(getpid()) + ".ply")).string();
   writePly(path, buildMesh(scene.object));
   const SceneRun run = runMesh(scene, readPly(path));
   std::filesystem::remove(path);
