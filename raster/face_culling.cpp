@@ -3,6 +3,8 @@
 
 #include <raster/cpu_dispatch.h>
 
+#include <algorithm>
+
 #if FFRASTER_HAVE_AVX2_RASTER
 #include <immintrin.h>
 #endif
@@ -11,8 +13,8 @@ namespace ffraster {
 
 bool triangleMayProduceFragments(const SetupContext& context, const CullVertex& a,
                                  const CullVertex& b, const CullVertex& c) {
-  const std::uint32_t any = a.flags | b.flags | c.flags;
-  if ((any & kClipMaskBits) != 0) return (a.flags & b.flags & c.flags & kClipMaskBits) == 0;
+  const std::uint32_t any = a.flags() | b.flags() | c.flags();
+  if ((any & kClipMaskBits) != 0) return (a.flags() & b.flags() & c.flags() & kClipMaskBits) == 0;
   if (any & kSnapInvalid) return false;  // setup rejects a position that is not a number
   return triangleSurvives(context, snappedPosition(a), snappedPosition(b), snappedPosition(c));
 }
@@ -41,15 +43,25 @@ bool cpuHasAvx2() {
 
 struct Positions8 {
   V8i x[3], y[3];
-  V8i flags;  // or of the three vertices' flags
 };
 
-// The three vertices of triangles t .. t + 7, gathered through the slot table.
+// x and y of eight CullVertex records: two 64-bit gathers (a gather costs per element),
+// then x and y apart.
+__attribute__((target("avx2"))) void gatherVertices8(const CullVertex* vertices, V8i slot, V8i& x, V8i& y) {
+  const auto* base = reinterpret_cast<const long long*>(vertices);
+  const V8i low = _mm256_i64gather_epi64(base, _mm256_cvtepi32_epi64(_mm256_castsi256_si128(slot)), 8);
+  const V8i high = _mm256_i64gather_epi64(base, _mm256_cvtepi32_epi64(_mm256_extracti128_si256(slot, 1)), 8);
+  const V8i even_odd = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+  const V8i a = _mm256_permutevar8x32_epi32(low, even_odd);   // x0..x3 y0..y3
+  const V8i b = _mm256_permutevar8x32_epi32(high, even_odd);  // x4..x7 y4..y7
+  x = _mm256_permute2x128_si256(a, b, 0x20);
+  y = _mm256_permute2x128_si256(a, b, 0x31);
+}
+
+// The three vertices of triangles t .. t + 7, looked up through the slot table.
 __attribute__((target("avx2"))) Positions8 gatherTriangles8(const CullInput& input, std::size_t t) {
   const int* indices = reinterpret_cast<const int*>(input.indices + 3 * t);
   const int* block_slot = reinterpret_cast<const int*>(input.block_slot);
-  const int* vertices = reinterpret_cast<const int*>(input.vertices);
-  const V8i three = _mm256_set1_epi32(3);
   const V8i low_mask = _mm256_set1_epi32((1 << input.block_bits) - 1);
   const __m128i bits = _mm_cvtsi32_si128(input.block_bits);
   // Deinterleave the 24 indices with blends and permutes (cheaper than gathers).
@@ -64,16 +76,11 @@ __attribute__((target("avx2"))) Positions8 gatherTriangles8(const CullInput& inp
       _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x49), c, 0x92),
                                   _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7))};
   Positions8 p;
-  p.flags = _mm256_setzero_si256();
   for (int k = 0; k < 3; ++k) {
-    const V8i index = corner[k];
-    const V8i block = _mm256_srl_epi32(index, bits);
+    const V8i block = _mm256_srl_epi32(corner[k], bits);
     const V8i slot = _mm256_add_epi32(_mm256_sll_epi32(_mm256_i32gather_epi32(block_slot, block, 4), bits),
-                                      _mm256_and_si256(index, low_mask));
-    const V8i record = _mm256_mullo_epi32(slot, three);  // CullVertex is three 32-bit words
-    p.x[k] = _mm256_i32gather_epi32(vertices, record, 4);
-    p.y[k] = _mm256_i32gather_epi32(vertices + 1, record, 4);
-    p.flags = _mm256_or_si256(p.flags, _mm256_i32gather_epi32(vertices + 2, record, 4));
+                                      _mm256_and_si256(corner[k], low_mask));
+    gatherVertices8(input.vertices, slot, p.x[k], p.y[k]);
   }
   return p;
 }
@@ -141,16 +148,16 @@ __attribute__((target("avx2"))) V8i coversSample8(const Positions8& p, V8i swap,
 // cannot decide exactly (clip flags, large extents, sample bounds beyond 4 x 4 with at
 // most 16 samples) take the scalar test.
 __attribute__((target("avx2"))) unsigned survivors8(const SetupContext& context, const CullInput& input,
-                                                   std::size_t t) {
-  const Positions8 p = gatherTriangles8(input, t);
+                                                   std::size_t t, const Positions8& p) {
   const V8i zero = _mm256_setzero_si256();
   const V8i min_x = min3(p.x[0], p.x[1], p.x[2]), max_x = max3(p.x[0], p.x[1], p.x[2]);
   const V8i min_y = min3(p.y[0], p.y[1], p.y[2]), max_y = max3(p.y[0], p.y[1], p.y[2]);
   const V8i extent_limit = _mm256_set1_epi32((1 << 14) - 1);
+  const V8i unflagged = _mm256_cmpgt_epi32(min_x, _mm256_set1_epi32(kFlagged + 255));
   const V8i small = _mm256_andnot_si256(
       _mm256_or_si256(_mm256_cmpgt_epi32(_mm256_sub_epi32(max_x, min_x), extent_limit),
                       _mm256_cmpgt_epi32(_mm256_sub_epi32(max_y, min_y), extent_limit)),
-      _mm256_cmpeq_epi32(p.flags, zero));
+      unflagged);
   // Snapped area in 32 bits (|factors| < 2^14), its sign and facing.
   const V8i area = _mm256_sub_epi32(
       _mm256_mullo_epi32(_mm256_sub_epi32(p.x[0], p.x[1]), _mm256_sub_epi32(p.y[2], p.y[0])),
@@ -200,15 +207,29 @@ __attribute__((target("avx2"))) unsigned survivors8(const SetupContext& context,
   return bits;
 }
 
+// Gathers first, for a run of groups, into a small SoA buffer, then tests: the lookups
+// of a group depend on one another (index, slot, position), and with the tests in the
+// same loop the CPU could not overlap one group's lookups with the next group's.
+constexpr std::size_t kRunGroups = 32;
+
+struct PositionRun {
+  Positions8 groups[kRunGroups];
+};
+
 __attribute__((target("avx2"))) void cullTriangles8(const SetupContext& context, const CullInput& input,
                                                     std::size_t first, std::size_t end,
                                                     std::vector<std::uint32_t>& survivors) {
+  PositionRun run;
   std::size_t t = first;
-  for (; t + 8 <= end; t += 8) {
-    unsigned bits = survivors8(context, input, t);
-    while (bits) {
-      survivors.push_back(std::uint32_t(t + __builtin_ctz(bits)));
-      bits &= bits - 1;
+  while (t + 8 <= end) {
+    const std::size_t groups = std::min(kRunGroups, (end - t) / 8);
+    for (std::size_t g = 0; g < groups; ++g) run.groups[g] = gatherTriangles8(input, t + 8 * g);
+    for (std::size_t g = 0; g < groups; ++g, t += 8) {
+      unsigned bits = survivors8(context, input, t, run.groups[g]);
+      while (bits) {
+        survivors.push_back(std::uint32_t(t + __builtin_ctz(bits)));
+        bits &= bits - 1;
+      }
     }
   }
   for (; t < end; ++t) {

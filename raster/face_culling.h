@@ -28,29 +28,27 @@
 
 namespace ffraster {
 
-// What culling reads of a vertex: its snapped window position (snapWindow; it fits 32
-// bits inside the frustum) and its clip mask, with kSnapInvalid added when the vertex is
-// inside the frustum but its window position is not a number (w = 0).
-struct CullVertex {
-  std::int32_t x = 0, y = 0;
-  std::uint32_t flags = 0;
-};
-
+// What culling reads of a vertex, in 8 bytes: its snapped window position (snapWindow;
+// it fits 32 bits inside the frustum), or, for a vertex outside the frustum or whose
+// window position is not a number (w = 0), kFlagged + its flags in x: the clip mask, and
+// kSnapInvalid for the latter.
 inline constexpr std::uint32_t kClipMaskBits = (1u << clip_plane::kCount) - 1;
 inline constexpr std::uint32_t kSnapInvalid = 1u << clip_plane::kCount;
+inline constexpr std::int32_t kFlagged = INT32_MIN;  // snapped positions are above -2^30
+
+struct CullVertex {
+  std::int32_t x = 0, y = 0;
+  bool flagged() const { return x < kFlagged + 256; }
+  std::uint32_t flags() const { return flagged() ? std::uint32_t(x - kFlagged) : 0u; }
+};
 
 inline CullVertex makeCullVertex(std::uint32_t clip_mask, const glm::vec4& window) {
-  CullVertex v;
-  v.flags = clip_mask;
-  if (clip_mask != 0) return v;
+  if (clip_mask != 0) return {kFlagged + std::int32_t(clip_mask), 0};
   const SnappedPosition p = snapWindow(window);
   if (p.x == triangle_detail::kInvalidFixed || p.y == triangle_detail::kInvalidFixed) {
-    v.flags = kSnapInvalid;
-    return v;
+    return {kFlagged + std::int32_t(kSnapInvalid), 0};
   }
-  v.x = std::int32_t(p.x);
-  v.y = std::int32_t(p.y);
-  return v;
+  return {std::int32_t(p.x), std::int32_t(p.y)};
 }
 
 inline SnappedPosition snappedPosition(const CullVertex& v) { return {v.x, v.y}; }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -20,6 +21,8 @@ struct Scene {
   std::vector<std::uint32_t> indices;
   CullInput input() const { return {indices.data(), block_slot.data(), kBlockBits, vertices.data()}; }
 };
+
+CullVertex flagged(std::uint32_t flags) { return {kFlagged + std::int32_t(flags), 0}; }
 
 // Vertices of every size class: clustered within a few pixels (dense meshes), spread
 // over the viewport, on the sample grid, beyond 2^14 subpixels apart, outside the frustum, or not a number.
@@ -50,13 +53,11 @@ Scene randomScene(std::mt19937& random, int width, int height, std::size_t trian
         v.x = cx + (corner == 1 ? 0 : (corner == 0 ? 256 : 512));  // collinear: zero area
         v.y = cy;
       } else if (k < 97) {
-        v.flags = corner == 0 ? clip_plane::kLeft : (corner == 1 ? clip_plane::kLeft : 0);
-        v.x = cx;
-        v.y = cy;
+        v = corner < 2 ? flagged(clip_plane::kLeft) : CullVertex{cx, cy};  // to be clipped
       } else if (k < 99) {
-        v.flags = clip_plane::kNear;  // wholly outside one plane
+        v = flagged(clip_plane::kNear | (corner == 0 ? clip_plane::kTop : 0u));  // wholly outside
       } else {
-        v.flags = corner == 2 ? kSnapInvalid : 0;
+        v = corner == 2 ? flagged(kSnapInvalid) : CullVertex{cx, cy};
       }
       const std::uint32_t index = std::uint32_t(3 * t + corner);
       const std::uint32_t slot = scene.block_slot[index >> kBlockBits];
@@ -101,6 +102,17 @@ TEST(FaceCulling, DispatchedPathKeepsWhatTheScalarTestKeeps) {
   }
 }
 
+TEST(FaceCulling, FlagsSurviveTheEightByteRecord) {
+  const CullVertex outside = makeCullVertex(clip_plane::kNear | clip_plane::kLeft, glm::vec4(0.0f));
+  EXPECT_EQ(outside.flags(), clip_plane::kNear | clip_plane::kLeft);
+  const CullVertex not_a_number = makeCullVertex(0, glm::vec4(NAN, 1.0f, 0.5f, 1.0f));
+  EXPECT_EQ(not_a_number.flags(), kSnapInvalid);
+  const CullVertex inside = makeCullVertex(0, glm::vec4(0.0f, 2.0f, 0.5f, 1.0f));  // snaps to -128
+  EXPECT_EQ(inside.flags(), 0u);
+  EXPECT_EQ(inside.x, -128);
+  EXPECT_EQ(inside.y, 384);
+}
+
 TEST(FaceCulling, SubrangesAppendInPrimitiveOrder) {
   std::mt19937 random(7);
   SetupContext context;
@@ -120,8 +132,8 @@ TEST(FaceCulling, DropsTrianglesThatMissTheirOnlySample) {
   scene.block_slot = {0};
   // Samples (2, 1) and (2, 2) sit at (512, 256) and (512, 512) in snapped coordinates; the
   // sliver spans y in [370, 412] at x = 512.
-  const CullVertex misses[3] = {{300, 200, 0}, {700, 600, 0}, {700, 520, 0}};
-  const CullVertex covers[3] = {{500, 500, 0}, {500, 560, 0}, {560, 500, 0}};
+  const CullVertex misses[3] = {{300, 200}, {700, 600}, {700, 520}};
+  const CullVertex covers[3] = {{500, 500}, {500, 560}, {560, 500}};
   for (const CullVertex& v : misses) scene.vertices.push_back(v);
   for (const CullVertex& v : covers) scene.vertices.push_back(v);
   scene.vertices.resize(1 << kBlockBits);
