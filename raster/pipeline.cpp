@@ -45,6 +45,7 @@ struct ChunkBins {
   std::vector<TriangleSetup> setups;
   std::size_t setup_count = 0;
   std::vector<std::vector<std::uint32_t>> tile_lists;  // per tile: indices into setups
+  std::vector<std::uint32_t> touched_tiles;  // the tiles whose list is not empty
   std::vector<std::uint32_t> survivors;  // batch triangle indices that passed cullTriangles
 };
 
@@ -302,8 +303,11 @@ class DrawContext {
     tbb::parallel_for(std::size_t(0), chunks_->size(), [&](std::size_t c) {
       ChunkBins& chunk = (*chunks_)[c];
       chunk.setup_count = 0;
+      for (std::uint32_t tile : chunk.touched_tiles) {  // before resizing: the grid may differ
+        if (tile < chunk.tile_lists.size()) chunk.tile_lists[tile].clear();
+      }
+      chunk.touched_tiles.clear();
       chunk.tile_lists.resize(grid_.count());
-      for (auto& list : chunk.tile_lists) list.clear();
       for (std::uint32_t t : chunk.survivors) assembleTriangle(indices + 3 * std::size_t(t), chunk);
     });
   }
@@ -347,14 +351,28 @@ class DrawContext {
     const auto index = std::uint32_t(chunk.setup_count++);
     for (int ty = setup.y_min / kTileSize; ty <= setup.y_max / kTileSize; ++ty) {
       for (int tx = setup.x_min / kTileSize; tx <= setup.x_max / kTileSize; ++tx) {
-        chunk.tile_lists[ty * grid_.columns + tx].push_back(index);
+        const int tile = ty * grid_.columns + tx;
+        std::vector<std::uint32_t>& list = chunk.tile_lists[tile];
+        if (list.empty()) chunk.touched_tiles.push_back(std::uint32_t(tile));
+        list.push_back(index);
       }
     }
   }
 
   void rasterizeTiles(const std::vector<ChunkBins>& chunks) {
     const int width = framebuffer_.width(), height = framebuffer_.height();
-    tbb::parallel_for(0, grid_.count(), [&](int tile) {
+    // Only the tiles some chunk binned a triangle to (a batch covers a small part of the
+    // screen), in any order: each tile still takes the chunks in primitive order.
+    std::vector<std::uint8_t> listed(grid_.count(), 0);
+    std::vector<int> tiles;
+    for (const ChunkBins& chunk : chunks) {
+      for (std::uint32_t tile : chunk.touched_tiles) {
+        if (!listed[tile]) tiles.push_back(int(tile));
+        listed[tile] = 1;
+      }
+    }
+    tbb::parallel_for(std::size_t(0), tiles.size(), [&](std::size_t i) {
+      const int tile = tiles[i];
       const PixelRect rect = grid_.rect(tile, width, height);
       for (const ChunkBins& chunk : chunks) {
         for (std::uint32_t index : chunk.tile_lists[tile]) {  // all < setup_count
