@@ -74,15 +74,26 @@ struct DrawWorkspace {
   std::vector<ChunkBins> chunk_sets[2];  // one batch is set up while the previous rasterizes
 };
 
-// Clip mask, window position and snapped position of transformed vertices. The viewport
-// transform's std::fma calls are inlined: the "fma" clone makes them FMA instructions, the
-// default clone calls libm's correctly rounded fmaf (same bits, dispatch by CPU).
+// Clip mask and snapped window position of transformed vertices: what culling reads. The
+// viewport transform's std::fma calls are inlined: the "fma" clone makes them FMA
+// instructions, the default clone calls libm's correctly rounded fmaf (same bits, dispatch
+// by CPU).
 FFRASTER_FMA_CLONES
-void placeVertices(const glm::vec4* clip, std::size_t count, const Viewport& viewport,
-                   RasterVertex* out, CullVertex* cull) {
+void cullPositions(const glm::vec4* clip, std::size_t count, const Viewport& viewport, CullVertex* cull) {
   for (std::size_t k = 0; k < count; ++k) {
-    setRasterPosition(clip[k], viewport, out[k]);
-    cull[k] = makeCullVertex(out[k].clip_mask, out[k].window);
+    const std::uint32_t mask = computeClipMask(clip[k]);
+    cull[k] = makeCullVertex(mask, mask == 0 ? viewport.toWindow(clip[k]) : glm::vec4(0.0f));
+  }
+}
+
+// The raster vertices of shaded vertices (the same window positions cullPositions
+// snapped: positions() and shade() give the same clip coordinates).
+FFRASTER_FMA_CLONES
+void rasterVertices(const ShadedVertex* shaded, std::size_t count, const Viewport& viewport,
+                    RasterVertex* out) {
+  for (std::size_t k = 0; k < count; ++k) {
+    setRasterPosition(shaded[k].clip, viewport, out[k]);
+    setRasterVaryings(shaded[k], out[k]);
   }
 }
 
@@ -178,8 +189,10 @@ class DrawContext {
   }
 
  private:
-  // Vertex stage, first half: clip and window coordinates of the vertices this batch
-  // references, in blocks of kVertexBlock consecutive indices. Shading a block-granular
+  // Vertex stage, first half: clip masks and snapped window positions (CullVertex, 8
+  // bytes) of the vertices this batch references, in blocks of kVertexBlock consecutive
+  // indices; the raster vertices of those that survive culling are written when they are
+  // shaded. Shading a block-granular
   // set rather than the [min, max] index range matters for closed surfaces: the torus'
   // last rows reference row 0, so a range would shade (and allocate) the whole mesh once
   // more for that batch.
@@ -194,14 +207,12 @@ class DrawContext {
       const std::size_t end = std::min(first + kVertexBlock, vertex_count);
       constexpr std::size_t kStep = 64;
       glm::vec4 clip[kStep];
-      RasterVertex* out = &vertices_[slot * kVertexBlock];
       CullVertex* cull = &cull_vertices_[slot * kVertexBlock];
       std::fill_n(&needed_[slot * kVertexBlock], kVertexBlock, std::uint8_t(0));
       for (std::size_t begin = first; begin < end; begin += kStep) {
         const std::size_t count = std::min(kStep, end - begin);
         shader_.positions(begin, count, clip);
-        placeVertices(clip, count, viewport_, out, cull);
-        out += count;
+        cullPositions(clip, count, viewport_, cull);
         cull += count;
       }
     });
@@ -284,7 +295,7 @@ class DrawContext {
         std::size_t run = 1;
         while (run < kStep && k + run < count && needed[k + run]) ++run;
         shader_.shade(first + k, run, shaded);
-        for (std::size_t r = 0; r < run; ++r) setRasterVaryings(shaded[r], out[k + r]);
+        rasterVertices(shaded, run, viewport_, out + k);
         k += run;
       }
     });
