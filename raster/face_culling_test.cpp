@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <random>
 #include <vector>
 
@@ -111,6 +112,45 @@ TEST(FaceCulling, FlagsSurviveTheEightByteRecord) {
   EXPECT_EQ(inside.flags(), 0u);
   EXPECT_EQ(inside.x, -128);
   EXPECT_EQ(inside.y, 384);
+}
+
+// Clip coordinates that probe every branch of the clip mask and the snap: on the planes,
+// beyond them, w = 0, NaN, infinities, denormals, huge values, and windows on half-subpixel
+// ties (x / w landing where (window - 0.5) * 256 is exactly k + 0.5).
+std::vector<glm::vec4> awkwardClipPositions(std::mt19937& random) {
+  std::vector<glm::vec4> clip;
+  std::uniform_real_distribution<float> unit(-1.2f, 1.2f), weight(-0.5f, 4.0f);
+  const float specials[] = {0.0f, -0.0f, 1.0f, -1.0f, NAN, INFINITY, -INFINITY, 1e-40f, 3e38f, -3e38f, 1e9f};
+  for (int i = 0; i < 20000; ++i) {
+    const float w = weight(random);
+    glm::vec4 c(unit(random) * w, unit(random) * w, unit(random) * w, w);
+    if (i % 7 == 0) c[i % 4] = specials[(i / 7) % std::size(specials)];
+    if (i % 11 == 0) c.x = c.w;  // exactly on the right plane
+    if (i % 13 == 0) c = glm::vec4(0.0f);  // inside, w = 0: window is not a number
+    if (i % 17 == 0) {  // a subpixel tie: window x = 0.5 + (k + 0.5) / 256 with w = 1
+      c = glm::vec4((0.5f + (float(i % 3000) + 0.5f) / 256.0f) / 48.0f - 1.0f, 0.25f, 0.0f, 1.0f);
+    }
+    clip.push_back(c);
+  }
+  return clip;
+}
+
+TEST(FaceCulling, DispatchedVertexPathGivesTheScalarRecords) {
+  std::mt19937 random(99);
+  const std::vector<glm::vec4> clip = awkwardClipPositions(random);
+  const Viewport viewport{96, 61};
+  std::vector<CullVertex> fast(clip.size());
+  cullVertices(clip.data(), clip.size(), viewport, fast.data());
+  int flagged = 0, inside = 0;
+  for (std::size_t k = 0; k < clip.size(); ++k) {
+    const std::uint32_t mask = computeClipMask(clip[k]);
+    const CullVertex expected = makeCullVertex(mask, mask == 0 ? viewport.toWindow(clip[k]) : glm::vec4(0.0f));
+    ASSERT_EQ(fast[k].x, expected.x) << k;
+    ASSERT_EQ(fast[k].y, expected.y) << k;
+    (expected.flagged() ? flagged : inside) += 1;
+  }
+  EXPECT_GT(flagged, 1000);
+  EXPECT_GT(inside, 1000);
 }
 
 TEST(FaceCulling, SubrangesAppendInPrimitiveOrder) {

@@ -74,19 +74,7 @@ struct DrawWorkspace {
   std::vector<ChunkBins> chunk_sets[2];  // one batch is set up while the previous rasterizes
 };
 
-// Clip mask and snapped window position of transformed vertices: what culling reads. The
-// viewport transform's std::fma calls are inlined: the "fma" clone makes them FMA
-// instructions, the default clone calls libm's correctly rounded fmaf (same bits, dispatch
-// by CPU).
-FFRASTER_FMA_CLONES
-void cullPositions(const glm::vec4* clip, std::size_t count, const Viewport& viewport, CullVertex* cull) {
-  for (std::size_t k = 0; k < count; ++k) {
-    const std::uint32_t mask = computeClipMask(clip[k]);
-    cull[k] = makeCullVertex(mask, mask == 0 ? viewport.toWindow(clip[k]) : glm::vec4(0.0f));
-  }
-}
-
-// The raster vertices of shaded vertices (the same window positions cullPositions
+// The raster vertices of shaded vertices (the same window positions cullVertices
 // snapped: positions() and shade() give the same clip coordinates).
 FFRASTER_FMA_CLONES
 void rasterVertices(const ShadedVertex* shaded, std::size_t count, const Viewport& viewport,
@@ -212,7 +200,7 @@ class DrawContext {
       for (std::size_t begin = first; begin < end; begin += kStep) {
         const std::size_t count = std::min(kStep, end - begin);
         shader_.positions(begin, count, clip);
-        cullPositions(clip, count, viewport_, cull);
+        cullVertices(clip, count, viewport_, cull);
         cull += count;
       }
     });

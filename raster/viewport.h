@@ -33,6 +33,12 @@ struct Viewport {
     return {x * scaleX() + translateX(), y * scaleY() + translateY(), z * 0.5f + 0.5f, one_over_w};
   }
 
+  // The scale and translation toWindow applies to x and y (for vectorised copies of it).
+  struct Transform {
+    float scale_x, scale_y, translate_x, translate_y;
+  };
+  Transform transform() const { return {scaleX(), scaleY(), translateX(), translateY()}; }
+
  private:
   float scaleX() const { return 0.5f * float(width); }
   float scaleY() const { return -0.5f * float(height); }  // y down: row 0 on top
