@@ -3,7 +3,11 @@
 
 #include <raster/fragment_output.h>
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 namespace ffraster {
@@ -13,22 +17,78 @@ Framebuffer::Framebuffer(int width, int height) : width_(width), height_(height)
   const std::size_t pixels = std::size_t(width) * std::size_t(height);
   color_.assign(pixels * 4, 0);
   depth_.assign(pixels, kDepthMax);
+  pending_.tiles.assign(std::size_t(tileColumns()) * tileRows(), 0);
 }
 
+PixelRect Framebuffer::tileRect(int tile_x, int tile_y) const {
+  return {tile_x * kTileSize, tile_y * kTileSize, std::min((tile_x + 1) * kTileSize, width_),
+          std::min((tile_y + 1) * kTileSize, height_)};
+}
+
+// Records the values and marks every tile: the pixels are written by prepareRect or
+// resolveClears, whichever reaches a tile first.
 void Framebuffer::clear(const glm::vec4& clear_color) {
+  resolveClears();  // a clear of another colour may still be pending
   const std::uint8_t rgba[4] = {colorToUnorm8(clear_color.r), colorToUnorm8(clear_color.g),
                                 colorToUnorm8(clear_color.b), colorToUnorm8(clear_color.a)};
-  for (std::size_t i = 0; i < color_.size(); i += 4) std::copy(rgba, rgba + 4, &color_[i]);
-  std::fill(depth_.begin(), depth_.end(), kDepthMax);
-  if (has_aovs_) {
-    std::fill(aovs_.eye_normal.begin(), aovs_.eye_normal.end(), glm::vec3(0.0f));
-    std::fill(aovs_.eye_position.begin(), aovs_.eye_position.end(), glm::vec3(0.0f));
-    std::fill(aovs_.uv.begin(), aovs_.uv.end(), glm::vec2(0.0f));
+  std::copy(rgba, rgba + 4, clear_rgba_);
+  std::fill(pending_.tiles.begin(), pending_.tiles.end(), std::uint8_t(1));
+  pending_.any.store(true, std::memory_order_release);
+}
+
+// The tiles meeting `rect` (one tile for the pipeline's calls), each cleared once.
+void Framebuffer::clearPendingTiles(const PixelRect& rect) {
+  const int columns = tileColumns();
+  for (int ty = rect.y0 >> kTileBits; ty <= (rect.y1 - 1) >> kTileBits; ++ty) {
+    for (int tx = rect.x0 >> kTileBits; tx <= (rect.x1 - 1) >> kTileBits; ++tx) {
+      std::uint8_t& pending = pending_.tiles[std::size_t(ty) * columns + tx];
+      if (!pending) continue;
+      clearTile(tx, ty);
+      pending = 0;
+    }
   }
+}
+
+void Framebuffer::clearTile(int tile_x, int tile_y) const {
+  const PixelRect r = tileRect(tile_x, tile_y);
+  std::uint8_t pattern[kTileSize * 4];
+  for (int i = 0; i < kTileSize; ++i) std::memcpy(pattern + 4 * i, clear_rgba_, 4);
+  const std::size_t n = std::size_t(r.x1 - r.x0);
+  for (int y = r.y0; y < r.y1; ++y) {
+    const std::size_t first = std::size_t(y) * width_ + r.x0;
+    std::memcpy(color_.data() + 4 * first, pattern, 4 * n);
+    std::fill_n(depth_.data() + first, n, kDepthMax);
+    if (has_aovs_) {
+      std::fill_n(aovs_.eye_normal.data() + first, n, glm::vec3(0.0f));
+      std::fill_n(aovs_.eye_position.data() + first, n, glm::vec3(0.0f));
+      std::fill_n(aovs_.uv.data() + first, n, glm::vec2(0.0f));
+    }
+  }
+}
+
+void Framebuffer::resolveClears() const {
+  if (!pending_.any.load(std::memory_order_acquire)) return;
+  std::lock_guard<std::mutex> lock(pending_.resolving);
+  if (!pending_.any.load(std::memory_order_relaxed)) return;
+  const int columns = tileColumns();
+  // Isolated: a thread waiting here must not pick up an outer task that reads this
+  // framebuffer and would block on the lock it holds.
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(0, tileRows(), [&](int ty) {
+      for (int tx = 0; tx < columns; ++tx) {
+        std::uint8_t& pending = pending_.tiles[std::size_t(ty) * columns + tx];
+        if (!pending) continue;
+        clearTile(tx, ty);
+        pending = 0;
+      }
+    });
+  });
+  pending_.any.store(false, std::memory_order_release);
 }
 
 void Framebuffer::enableAovs() {
   if (has_aovs_) return;
+  // Zero-filled: the same as what a pending clear would write into them.
   const std::size_t pixels = std::size_t(width_) * std::size_t(height_);
   aovs_.eye_normal.assign(pixels, glm::vec3(0.0f));
   aovs_.eye_position.assign(pixels, glm::vec3(0.0f));

@@ -5,22 +5,49 @@
 // in a window-system buffer, so pixel (x, y) lives at index y * width + x. The optional
 // AOV planes (enabled with enableAovs) receive, per covered pixel, the interpolated
 // eye-space normal (renormalised), eye-space position and surface parameters (u, v).
+//
+// clear() is deferred: it records the clear values and marks every kTileSize tile
+// pending. The raster stage clears a tile (in cache) just before it first draws into it
+// (prepareRect); resolveClears() clears whatever is still pending (the draw calls it at
+// its end, in parallel). Every accessor that exposes pixels resolves first, so no caller
+// ever sees a pixel from before the clear.
 #ifndef FFRASTER_RASTER_FRAMEBUFFER_H
 #define FFRASTER_RASTER_FRAMEBUFFER_H
 
 #include <glm/glm.hpp>
 
+#include <atomic>
 #include <cstdint>
+#include <mutex>
 #include <vector>
 
 namespace ffraster {
 
 inline constexpr std::uint32_t kDepthMax = 0xFFFFFFu;  // 2^24 - 1, a 24-bit depth buffer
 
+// The unit of the raster stage's parallel work and of deferred clears: a tile is only
+// ever drawn by one thread at a time, so its pending flag needs no synchronisation.
+inline constexpr int kTileBits = 6;
+inline constexpr int kTileSize = 1 << kTileBits;
+
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // half-open
+};
+
 struct AovBuffers {
   std::vector<glm::vec3> eye_normal;
   std::vector<glm::vec3> eye_position;
   std::vector<glm::vec2> uv;
+};
+
+// Raw pixel access for the raster stage, valid inside the rectangle it was prepared for.
+struct RasterTarget {
+  std::uint8_t* color;   // RGBA8, row-major
+  std::uint32_t* depth;  // row-major
+  AovBuffers* aovs;      // nullptr without AOVs
+  int width;
+  std::uint8_t* colorRow(int y) const { return color + std::size_t(y) * width * 4; }
+  std::uint32_t* depthRow(int y) const { return depth + std::size_t(y) * width; }
 };
 
 class Framebuffer {
@@ -29,28 +56,64 @@ class Framebuffer {
   int width() const { return width_; }
   int height() const { return height_; }
 
-  // glClear of the colour (converted to 8 bits like a fragment) and depth (to 1.0).
+  // glClear of the colour (converted to 8 bits like a fragment) and depth (to 1.0),
+  // deferred per tile (see the contract above).
   void clear(const glm::vec4& clear_color);
   void enableAovs();
   bool hasAovs() const { return has_aovs_; }
 
-  std::uint8_t* colorRow(int y) { return color_.data() + std::size_t(y) * width_ * 4; }
-  std::uint32_t* depthRow(int y) { return depth_.data() + std::size_t(y) * width_; }
-  const std::vector<std::uint8_t>& color() const { return color_; }
-  const std::vector<std::uint32_t>& depth() const { return depth_; }
-  AovBuffers& aovs() { return aovs_; }
-  const AovBuffers& aovs() const { return aovs_; }
+  std::uint8_t* colorRow(int y) { resolveClears(); return color_.data() + std::size_t(y) * width_ * 4; }
+  std::uint32_t* depthRow(int y) { resolveClears(); return depth_.data() + std::size_t(y) * width_; }
+  const std::vector<std::uint8_t>& color() const { resolveClears(); return color_; }
+  const std::vector<std::uint32_t>& depth() const { resolveClears(); return depth_; }
+  AovBuffers& aovs() { resolveClears(); return aovs_; }
+  const AovBuffers& aovs() const { resolveClears(); return aovs_; }
+
+  int tileColumns() const { return (width_ + kTileSize - 1) / kTileSize; }
+  int tileRows() const { return (height_ + kTileSize - 1) / kTileSize; }
+  PixelRect tileRect(int tile_x, int tile_y) const;
+
+  // For the raster stage: performs the pending clears of the tiles that meet the
+  // non-empty rectangle and returns raw access to it. Callers drawing concurrently must
+  // work on disjoint tiles.
+  RasterTarget prepareRect(const PixelRect& rect) {
+    if (pending_.any.load(std::memory_order_relaxed)) clearPendingTiles(rect);
+    return {color_.data(), depth_.data(), has_aovs_ ? &aovs_ : nullptr, width_};
+  }
+  // Clears every tile still pending, in parallel on the calling task arena's threads.
+  // Safe to call from several readers at once.
+  void resolveClears() const;
 
   // Bytes the buffers of a width x height framebuffer take, with or without AOVs.
   static std::uint64_t bytesNeeded(int width, int height, bool with_aovs);
 
  private:
+  // Which tiles still wait for the recorded clear. Copyable (a copy gets its own mutex).
+  struct PendingClears {
+    std::vector<std::uint8_t> tiles;  // per tile, row-major: 1 while pending
+    std::atomic<bool> any{false};
+    std::mutex resolving;  // serialises concurrent resolveClears() of const readers
+    PendingClears() = default;
+    PendingClears(const PendingClears& other) : tiles(other.tiles), any(other.any.load()) {}
+    PendingClears& operator=(const PendingClears& other) {
+      tiles = other.tiles;
+      any = other.any.load();
+      return *this;
+    }
+  };
+
+  void clearPendingTiles(const PixelRect& rect);
+  void clearTile(int tile_x, int tile_y) const;
+
   int width_;
   int height_;
-  std::vector<std::uint8_t> color_;
-  std::vector<std::uint32_t> depth_;
+  // Mutable: a const reader may perform a pending clear, which changes no observable pixel.
+  mutable std::vector<std::uint8_t> color_;
+  mutable std::vector<std::uint32_t> depth_;
   bool has_aovs_ = false;
-  AovBuffers aovs_;
+  mutable AovBuffers aovs_;
+  std::uint8_t clear_rgba_[4] = {0, 0, 0, 0};
+  mutable PendingClears pending_;
 };
 
 }  // namespace ffraster

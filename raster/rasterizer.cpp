@@ -74,7 +74,7 @@ __attribute__((target("avx2,fma"))) void rasterizeRect8(const TriangleSetup& set
                                                         const FragmentState& state, int x_begin,
                                                         int x_end, int y_begin, int y_end,
                                                         const std::int32_t start[3],
-                                                        Framebuffer& framebuffer) {
+                                                        const RasterTarget& target) {
   const InterpolationLayout& layout = state.layout;
   const V8i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   V8i step8[3], lane_offset[3];
@@ -88,8 +88,8 @@ __attribute__((target("avx2,fma"))) void rasterizeRect8(const TriangleSetup& set
   std::int32_t row_e[3] = {start[0], start[1], start[2]};
   const V8i zero = _mm256_setzero_si256();
   for (int py = y_begin; py < y_end; ++py) {
-    std::uint32_t* depth_row = framebuffer.depthRow(py);
-    std::uint8_t* color_row = framebuffer.colorRow(py);
+    std::uint32_t* depth_row = target.depthRow(py);
+    std::uint8_t* color_row = target.colorRow(py);
     const V8f fy = _mm256_set1_ps(float(py));
     V8i e[3];
     for (int i = 0; i < 3; ++i) e[i] = _mm256_add_epi32(_mm256_set1_epi32(row_e[i]), lane_offset[i]);
@@ -125,7 +125,8 @@ __attribute__((target("avx2,fma"))) void rasterizeRect8(const TriangleSetup& set
       }
       _mm256_maskstore_epi32(reinterpret_cast<int*>(color_row + std::size_t(px) * 4), pass, rgba);
     }
-    for (int i = 0; i < 3; ++i) row_e[i] += row_step[i];
+    // Unsigned: past the last row the value may leave int32, and is never used.
+    for (int i = 0; i < 3; ++i) row_e[i] = std::int32_t(std::uint32_t(row_e[i]) + std::uint32_t(row_step[i]));
   }
 }
 
@@ -154,35 +155,19 @@ bool edgesFitInt32(const TriangleSetup& setup, int x_begin, int x_last, int y_be
 }
 #endif
 
-}  // namespace
-
-// The plane evaluations are std::fma calls; the "fma" clone inlines them as FMA
-// instructions, the default clone calls libm's correctly rounded fmaf: same bits, and the
-// dispatch is by CPU at load time.
+// The portable loop: one pixel at a time, 64-bit edge values. The plane evaluations are
+// std::fma calls; the "fma" clone inlines them as FMA instructions, the default clone
+// calls libm's correctly rounded fmaf: same bits, and the dispatch is by CPU at load time.
 FFRASTER_FMA_CLONES
-void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
-                       const PixelRect& tile, Framebuffer& framebuffer) {
-  const int x_begin = std::max(setup.x_min, tile.x0), x_end = std::min(setup.x_max + 1, tile.x1);
-  const int y_begin = std::max(setup.y_min, tile.y0), y_end = std::min(setup.y_max + 1, tile.y1);
-  if (x_begin >= x_end || y_begin >= y_end) return;
-#if FFRASTER_HAVE_AVX2_RASTER
-  if (!state.layout.aovs && cpuHasAvx2Fma()) {
-    const int x_last = x_begin + (x_end - x_begin + 7) / 8 * 8 - 1;
-    std::int32_t start[3];
-    if (edgesFitInt32(setup, x_begin, x_last, y_begin, y_end - 1, start)) {
-      rasterizeRect8(setup, state, x_begin, x_end, y_begin, y_end, start, framebuffer);
-      return;
-    }
-  }
-#endif
-  const int width = framebuffer.width();
+void rasterizeRectScalar(const TriangleSetup& setup, const FragmentState& state, int x_begin,
+                         int x_end, int y_begin, int y_end, const RasterTarget& target) {
   for (int py = y_begin; py < y_end; ++py) {
     std::int64_t e[3];
     for (int i = 0; i < 3; ++i) {
       e[i] = setup.edges[i].c + setup.edges[i].step_x * x_begin + setup.edges[i].step_y * py;
     }
-    std::uint32_t* depth_row = framebuffer.depthRow(py);
-    std::uint8_t* color_row = framebuffer.colorRow(py);
+    std::uint32_t* depth_row = target.depthRow(py);
+    std::uint8_t* color_row = target.colorRow(py);
     for (int px = x_begin; px < x_end; ++px) {
       const bool covered = e[0] > 0 && e[1] > 0 && e[2] > 0;
       for (int i = 0; i < 3; ++i) e[i] += setup.edges[i].step_x;
@@ -196,10 +181,52 @@ void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
       const float w = 1.0f / setup.one_over_w.at(fx, fy);
       shadeColor(setup, state.layout, fx, fy, w, color_row + std::size_t(px) * 4);
       if (state.layout.aovs) {
-        writeAovs(setup, fx, fy, w, std::size_t(py) * width + px, framebuffer.aovs());
+        writeAovs(setup, fx, fy, w, std::size_t(py) * target.width + px, *target.aovs);
       }
     }
   }
 }
+
+}  // namespace
+
+void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
+                       const PixelRect& tile, Framebuffer& framebuffer) {
+  const int x_begin = std::max(setup.x_min, tile.x0), x_end = std::min(setup.x_max + 1, tile.x1);
+  const int y_begin = std::max(setup.y_min, tile.y0), y_end = std::min(setup.y_max + 1, tile.y1);
+  if (x_begin >= x_end || y_begin >= y_end) return;
+  const RasterTarget target = framebuffer.prepareRect({x_begin, y_begin, x_end, y_end});
+#if FFRASTER_HAVE_AVX2_RASTER
+  if (!state.layout.aovs && cpuHasAvx2Fma()) {
+    std::int32_t start[3];
+    if (setup.edges_fit_int32) {  // setup checked the whole bounds: just the start values
+      for (int i = 0; i < 3; ++i) {
+        const EdgeFunction& e = setup.edges[i];
+        start[i] = std::int32_t(e.c + e.step_x * x_begin + e.step_y * y_begin);
+      }
+      rasterizeRect8(setup, state, x_begin, x_end, y_begin, y_end, start, target);
+      return;
+    }
+    const int x_last = x_begin + (x_end - x_begin + 7) / 8 * 8 - 1;
+    if (edgesFitInt32(setup, x_begin, x_last, y_begin, y_end - 1, start)) {
+      rasterizeRect8(setup, state, x_begin, x_end, y_begin, y_end, start, target);
+      return;
+    }
+  }
+#endif
+  rasterizeRectScalar(setup, state, x_begin, x_end, y_begin, y_end, target);
+}
+
+namespace raster_detail {
+
+void rasterizeTriangleScalar(const TriangleSetup& setup, const FragmentState& state,
+                             const PixelRect& tile, Framebuffer& framebuffer) {
+  const int x_begin = std::max(setup.x_min, tile.x0), x_end = std::min(setup.x_max + 1, tile.x1);
+  const int y_begin = std::max(setup.y_min, tile.y0), y_end = std::min(setup.y_max + 1, tile.y1);
+  if (x_begin >= x_end || y_begin >= y_end) return;
+  const RasterTarget target = framebuffer.prepareRect({x_begin, y_begin, x_end, y_end});
+  rasterizeRectScalar(setup, state, x_begin, x_end, y_begin, y_end, target);
+}
+
+}  // namespace raster_detail
 
 }  // namespace ffraster

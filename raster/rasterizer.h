@@ -8,7 +8,8 @@
 // writes depth (if the test is enabled), the 8-bit colour and, with AOVs, the
 // renormalised eye normal, eye position and uv. Pixels of one tile are only ever written
 // by one thread, and triangles reach a tile in primitive order, so the result does not
-// depend on how the work is scheduled.
+// depend on how the work is scheduled. The tiles the clipped rectangle meets get their
+// pending clear first (Framebuffer::prepareRect).
 #ifndef FFRASTER_RASTER_RASTERIZER_H
 #define FFRASTER_RASTER_RASTERIZER_H
 
@@ -17,10 +18,6 @@
 
 namespace ffraster {
 
-struct PixelRect {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // half-open
-};
-
 struct FragmentState {
   bool depth_test = true;
   InterpolationLayout layout{};
@@ -28,6 +25,13 @@ struct FragmentState {
 
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
                        const PixelRect& tile, Framebuffer& framebuffer);
+
+namespace raster_detail {
+// The portable one-pixel-at-a-time loop alone (what other CPUs, AOVs and edges beyond
+// int32 take), for the tests that compare the SIMD path with it bit for bit.
+void rasterizeTriangleScalar(const TriangleSetup& setup, const FragmentState& state,
+                             const PixelRect& tile, Framebuffer& framebuffer);
+}  // namespace raster_detail
 
 }  // namespace ffraster
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cmath>
+#include <cstdlib>
 #include <utility>
 
 namespace ffraster {
@@ -69,6 +70,21 @@ bool boundingBox(const FixedPoint p[3], int width, int height, Out& out) {
   out.x_max = int(std::min<std::int64_t>(max_x >> kSubpixelBits, width - 1));
   out.y_max = int(std::min<std::int64_t>(max_y >> kSubpixelBits, height - 1));
   return out.x_min <= out.x_max && out.y_min <= out.y_max;
+}
+
+// TriangleSetup::edges_fit_int32: an edge function is linear, so its extremes over the
+// rectangle are at its corners.
+bool edgesFitInt32(const TriangleSetup& t) {
+  constexpr std::int64_t kLimit = (std::int64_t(1) << 31) - 1;
+  const std::int64_t x0 = t.x_min, x1 = std::int64_t(t.x_max) + 7, y0 = t.y_min, y1 = t.y_max;
+  for (const EdgeFunction& e : t.edges) {
+    if (std::abs(e.step_x) * 8 > kLimit || std::abs(e.step_y) > kLimit) return false;
+    for (const std::int64_t v : {e.c + e.step_x * x0 + e.step_y * y0, e.c + e.step_x * x1 + e.step_y * y0,
+                                 e.c + e.step_x * x0 + e.step_y * y1, e.c + e.step_x * x1 + e.step_y * y1}) {
+      if (v > kLimit || v < -kLimit) return false;
+    }
+  }
+  return true;
 }
 
 // The float set-up of llvmpipe: gradients from positions relative to vertex 0.
@@ -172,6 +188,7 @@ bool setupFromSnapped(const SetupContext& context, const RasterVertex& v0, const
   }
   if (!boundingBox(p, context.width, context.height, out)) return false;
   for (int i = 0; i < 3; ++i) out.edges[i] = makeEdge(p[i], p[(i + 1) % 3]);
+  out.edges_fit_int32 = edgesFitInt32(out);
 
   const PlaneBuilder builder(v[0]->window, v[1]->window, v[2]->window);
   out.z = builder.plane(v[0]->window.z, v[1]->window.z, v[2]->window.z);

@@ -61,6 +61,10 @@ inline constexpr int kAovPlanes = 8;
 struct TriangleSetup {
   EdgeFunction edges[3];
   int x_min = 0, y_min = 0, x_max = -1, y_max = -1;  // inclusive pixel bounds in the viewport
+  // Every edge value over [x_min, x_max + 7] x [y_min, y_max], eight x steps and a y step
+  // fit int32, so the rasterizer's eight-pixel loop may step edges in int32 anywhere in
+  // the bounds. False means: check per rectangle (never wrong, only slower).
+  bool edges_fit_int32 = false;
   bool front_facing = true;
   AttributePlane z;
   AttributePlane one_over_w;

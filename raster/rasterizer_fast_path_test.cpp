@@ -1,0 +1,233 @@
+// The rasterizer's SIMD path (and its int32 edge bound from set-up) against the portable
+// one-pixel loop, bit for bit: colour, depth and AOV bytes of whole sequences of
+// overlapping triangles, drawn tile by tile as the pipeline does. On a CPU without
+// AVX2 + FMA (or a FFRASTER_PORTABLE build) both sides are the portable loop.
+#include <raster/rasterizer.h>
+#include <raster/triangle_setup.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <vector>
+
+namespace ffraster {
+namespace {
+
+// Uniform floats from raw mt19937 bits: the same sequence with every standard library.
+class Random {
+ public:
+  explicit Random(std::uint32_t seed) : engine_(seed) {}
+  float uniform(float low, float high) { return low + (high - low) * float(engine_() >> 8) * 0x1p-24f; }
+
+ private:
+  std::mt19937 engine_;
+};
+
+struct Options {
+  int width = 200, height = 150;
+  float min_size = 0.5f, max_size = 6.0f;  // triangle extent in pixels
+  float centre_snap = 0.0f;  // > 0: centres near multiples of this (tile borders)
+  float reach = 0.0f;        // > 0: vertices up to this far outside the viewport
+  bool depth_test = true;
+  InterpolationLayout layout{};
+  int count = 1500;
+};
+
+RasterVertex randomVertex(Random& random, float x, float y) {
+  RasterVertex v;
+  v.window = glm::vec4(x, y, random.uniform(0.0f, 1.0f), random.uniform(0.2f, 2.0f));
+  v.clip = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+  // Beyond [0, 1] too, so the clamps are exercised.
+  for (float& value : v.varyings) value = random.uniform(-0.2f, 1.2f);
+  return v;
+}
+
+std::vector<TriangleSetup> randomSetups(const Options& options, std::uint32_t seed) {
+  Random random(seed);
+  SetupContext context;
+  context.width = options.width;
+  context.height = options.height;
+  context.raster.cull_mode = CullMode::kNone;
+  context.layout = options.layout;
+  std::vector<TriangleSetup> setups;
+  while (int(setups.size()) < options.count) {
+    float cx = random.uniform(0.0f, float(options.width)), cy = random.uniform(0.0f, float(options.height));
+    if (options.centre_snap > 0.0f) {
+      cx = float(int(cx / options.centre_snap)) * options.centre_snap + random.uniform(-2.0f, 2.0f);
+      cy = float(int(cy / options.centre_snap)) * options.centre_snap + random.uniform(-2.0f, 2.0f);
+    }
+    RasterVertex v[3];
+    for (RasterVertex& vertex : v) {
+      const float size = random.uniform(options.min_size, options.max_size);
+      float x = cx + random.uniform(-size, size), y = cy + random.uniform(-size, size);
+      if (options.reach > 0.0f) {
+        x = random.uniform(-options.reach, float(options.width) + options.reach);
+        y = random.uniform(-options.reach, float(options.height) + options.reach);
+      }
+      vertex = randomVertex(random, x, y);
+    }
+    TriangleSetup setup;
+    if (setupTriangle(context, v[0], v[1], v[2], v[2], setup)) setups.push_back(setup);
+  }
+  return setups;
+}
+
+using RasterFunction = void (*)(const TriangleSetup&, const FragmentState&, const PixelRect&, Framebuffer&);
+
+// Draws every setup tile by tile, triangles in order within a tile, like the pipeline.
+Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& options, RasterFunction raster) {
+  Framebuffer framebuffer(options.width, options.height);
+  if (options.layout.aovs) framebuffer.enableAovs();
+  framebuffer.clear(glm::vec4(0.1f, 0.2f, 0.3f, 0.4f));
+  FragmentState state;
+  state.depth_test = options.depth_test;
+  state.layout = options.layout;
+  for (int ty = 0; ty < framebuffer.tileRows(); ++ty) {
+    for (int tx = 0; tx < framebuffer.tileColumns(); ++tx) {
+      const PixelRect tile = framebuffer.tileRect(tx, ty);
+      for (const TriangleSetup& setup : setups) raster(setup, state, tile, framebuffer);
+    }
+  }
+  return framebuffer;
+}
+
+template <typename T>
+bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+std::size_t drawnPixels(const Framebuffer& framebuffer) {
+  std::size_t drawn = 0;
+  for (std::uint32_t depth : framebuffer.depth()) drawn += depth != kDepthMax;
+  return drawn;
+}
+
+void expectFastPathMatchesScalar(const Options& options, std::uint32_t seed) {
+  const std::vector<TriangleSetup> setups = randomSetups(options, seed);
+  const Framebuffer fast = draw(setups, options, rasterizeTriangle);
+  const Framebuffer scalar = draw(setups, options, raster_detail::rasterizeTriangleScalar);
+  EXPECT_TRUE(sameBytes(fast.color(), scalar.color()));
+  EXPECT_TRUE(sameBytes(fast.depth(), scalar.depth()));
+  if (options.layout.aovs) {
+    EXPECT_TRUE(sameBytes(fast.aovs().eye_normal, scalar.aovs().eye_normal));
+    EXPECT_TRUE(sameBytes(fast.aovs().eye_position, scalar.aovs().eye_position));
+    EXPECT_TRUE(sameBytes(fast.aovs().uv, scalar.aovs().uv));
+  }
+  // Without a depth test, depth stays at the clear value: count colour changes instead.
+  if (options.depth_test) {
+    EXPECT_GT(drawnPixels(fast), std::size_t(options.width) * options.height / 10);  // not vacuous
+  }
+}
+
+TEST(RasterizerFastPath, SmallTrianglesMatchScalar) { expectFastPathMatchesScalar(Options{}, 1); }
+
+TEST(RasterizerFastPath, SubPixelTrianglesMatchScalar) {
+  Options options;
+  options.min_size = 0.1f;
+  options.max_size = 1.5f;
+  options.count = 20000;
+  expectFastPathMatchesScalar(options, 2);
+}
+
+TEST(RasterizerFastPath, TrianglesOnTileBordersMatchScalar) {
+  Options options;
+  options.width = 300;
+  options.height = 200;
+  options.centre_snap = float(kTileSize);
+  options.max_size = 20.0f;
+  expectFastPathMatchesScalar(options, 3);
+}
+
+TEST(RasterizerFastPath, MediumTrianglesSpanningTilesMatchScalar) {
+  Options options;
+  options.width = 333;  // not a multiple of the tile size or of 8
+  options.height = 141;
+  options.min_size = 10.0f;
+  options.max_size = 90.0f;
+  options.count = 300;
+  expectFastPathMatchesScalar(options, 4);
+}
+
+// Vertices far outside the viewport: edge values need 64 bits over most tiles, so the
+// rasterizer must fall back (per rectangle) where int32 does not hold them.
+TEST(RasterizerFastPath, HugeTrianglesWithEdgesBeyondInt32MatchScalar) {
+  Options options;
+  options.width = 256;
+  options.height = 192;
+  options.reach = 6000.0f;
+  options.count = 60;
+  expectFastPathMatchesScalar(options, 5);
+}
+
+TEST(RasterizerFastPath, DepthTestOffMatchesScalar) {
+  Options options;
+  options.depth_test = false;
+  expectFastPathMatchesScalar(options, 6);
+}
+
+TEST(RasterizerFastPath, FlatShadingMatchesScalar) {
+  Options options;
+  options.layout.flat = true;
+  expectFastPathMatchesScalar(options, 7);
+}
+
+TEST(RasterizerFastPath, SeparateSpecularMatchesScalar) {
+  Options options;
+  options.layout.separate_specular = true;
+  expectFastPathMatchesScalar(options, 8);
+  options.layout.flat = true;
+  expectFastPathMatchesScalar(options, 9);
+}
+
+TEST(RasterizerFastPath, AovsOnMatchScalar) {
+  Options options;
+  options.layout.aovs = true;
+  options.layout.separate_specular = true;
+  expectFastPathMatchesScalar(options, 10);
+}
+
+// The set-up's bound: when it says the edges fit int32, every value the eight-pixel loop
+// computes over the bounds (x up to x_max + 7) does, checked pixel by pixel in 64 bits.
+TEST(RasterizerFastPath, SetupInt32BoundHoldsAtEveryPixel) {
+  for (const float reach : {0.0f, 40.0f, 400.0f, 3000.0f}) {
+    Options options;
+    options.reach = reach;
+    options.min_size = 0.5f;
+    options.max_size = 40.0f;
+    options.count = 200;
+    int flagged = 0;
+    for (const TriangleSetup& setup : randomSetups(options, 11)) {
+      if (!setup.edges_fit_int32) continue;
+      ++flagged;
+      for (const EdgeFunction& e : setup.edges) {
+        ASSERT_LE(std::abs(e.step_x) * 8, INT32_MAX);
+        for (int y = setup.y_min; y <= setup.y_max; ++y) {
+          for (int x = setup.x_min; x <= setup.x_max + 7; ++x) {
+            const std::int64_t v = e.c + e.step_x * x + e.step_y * y;
+            ASSERT_TRUE(v <= INT32_MAX && v >= -INT32_MAX) << "reach " << reach;
+          }
+        }
+      }
+    }
+    if (reach == 0.0f) {
+      EXPECT_EQ(flagged, options.count);
+    }
+  }
+}
+
+// With the flag cleared the rasterizer checks each rectangle itself: same bytes.
+TEST(RasterizerFastPath, PerRectangleFitCheckGivesTheSameBytes) {
+  Options options;
+  options.max_size = 30.0f;
+  std::vector<TriangleSetup> setups = randomSetups(options, 12);
+  const Framebuffer flagged = draw(setups, options, rasterizeTriangle);
+  for (TriangleSetup& setup : setups) setup.edges_fit_int32 = false;
+  const Framebuffer unflagged = draw(setups, options, rasterizeTriangle);
+  EXPECT_TRUE(sameBytes(flagged.color(), unflagged.color()));
+  EXPECT_TRUE(sameBytes(flagged.depth(), unflagged.depth()));
+}
+
+}  // namespace
+}  // namespace ffraster
