@@ -31,7 +31,6 @@ constexpr int kVertexBlockBits = 8;  // vertices are shaded in blocks of 256 ind
 constexpr std::size_t kVertexBlock = std::size_t(1) << kVertexBlockBits;
 constexpr std::uint32_t kNoSlot = ~std::uint32_t(0);
 constexpr std::uint32_t kMarked = kNoSlot - 1;  // referenced, slot not yet assigned
-constexpr int kTileSize = 64;
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point start) {
@@ -433,7 +432,9 @@ DrawStatistics drawTriangles(const PipelineState& state, const VertexShader& sha
       throw;
     }
     rasterizing.wait();
-    stats.raster_seconds = raster_seconds;
+    const auto start = Clock::now();
+    framebuffer.resolveClears();  // tiles no triangle reached, on the draw's threads
+    stats.raster_seconds = raster_seconds + secondsSince(start);
   });
   return stats;
 }
