@@ -10,6 +10,10 @@
 #include <cstring>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace ffraster {
 
 Framebuffer::Framebuffer(int width, int height) : width_(width), height_(height) {
@@ -49,21 +53,52 @@ void Framebuffer::clearPendingTiles(const PixelRect& rect) {
   }
 }
 
-void Framebuffer::clearTile(int tile_x, int tile_y) const {
-  const PixelRect r = tileRect(tile_x, tile_y);
-  std::uint8_t pattern[kTileSize * 4];
-  for (int i = 0; i < kTileSize; ++i) std::memcpy(pattern + 4 * i, clear_rgba_, 4);
-  const std::size_t n = std::size_t(r.x1 - r.x0);
-  for (int y = r.y0; y < r.y1; ++y) {
-    const std::size_t first = std::size_t(y) * width_ + r.x0;
-    std::memcpy(color_.data() + 4 * first, pattern, 4 * n);
-    std::fill_n(depth_.data() + first, n, kDepthMax);
+namespace {
+
+// `count` copies of the 4 bytes `value` from `out`. Streaming: with non-temporal stores
+// for spans no draw is about to read (no read-for-ownership, no cache pollution); the
+// caller fences before anyone else reads them.
+void fill4(std::uint8_t* out, std::size_t count, const std::uint8_t (&value)[4], bool streaming) {
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  if (streaming) {
+    for (; i < count && (reinterpret_cast<std::uintptr_t>(out + 4 * i) & 15) != 0; ++i) {
+      std::memcpy(out + 4 * i, value, 4);
+    }
+    std::int32_t word;
+    std::memcpy(&word, value, 4);
+    const __m128i v = _mm_set1_epi32(word);
+    for (; i + 4 <= count; i += 4) _mm_stream_si128(reinterpret_cast<__m128i*>(out + 4 * i), v);
+  }
+#else
+  (void)streaming;
+#endif
+  for (; i < count; ++i) std::memcpy(out + 4 * i, value, 4);
+}
+
+}  // namespace
+
+// Pixels [x0, x1) of rows [y0, y1) take the clear values.
+void Framebuffer::clearSpan(int x0, int x1, int y0, int y1, bool streaming) const {
+  std::uint8_t depth_bytes[4];
+  std::memcpy(depth_bytes, &kDepthMax, 4);
+  const std::size_t n = std::size_t(x1 - x0);
+  for (int y = y0; y < y1; ++y) {
+    const std::size_t first = std::size_t(y) * width_ + x0;
+    fill4(color_.data() + 4 * first, n, clear_rgba_, streaming);
+    fill4(reinterpret_cast<std::uint8_t*>(depth_.data() + first), n, depth_bytes, streaming);
     if (has_aovs_) {
       std::fill_n(aovs_.eye_normal.data() + first, n, glm::vec3(0.0f));
       std::fill_n(aovs_.eye_position.data() + first, n, glm::vec3(0.0f));
       std::fill_n(aovs_.uv.data() + first, n, glm::vec2(0.0f));
     }
   }
+}
+
+// Cached stores: the raster stage draws into the tile right after.
+void Framebuffer::clearTile(int tile_x, int tile_y) const {
+  const PixelRect r = tileRect(tile_x, tile_y);
+  clearSpan(r.x0, r.x1, r.y0, r.y1, false);
 }
 
 void Framebuffer::resolveClears() const {
@@ -75,12 +110,22 @@ void Framebuffer::resolveClears() const {
   // framebuffer and would block on the lock it holds.
   tbb::this_task_arena::isolate([&] {
     tbb::parallel_for(0, tileRows(), [&](int ty) {
-      for (int tx = 0; tx < columns; ++tx) {
-        std::uint8_t& pending = pending_.tiles[std::size_t(ty) * columns + tx];
-        if (!pending) continue;
-        clearTile(tx, ty);
-        pending = 0;
+      // Runs of pending tiles in the row, cleared row by row as one long span.
+      std::uint8_t* pending = &pending_.tiles[std::size_t(ty) * columns];
+      for (int tx = 0; tx < columns;) {
+        if (!pending[tx]) {
+          ++tx;
+          continue;
+        }
+        int end = tx;
+        while (end < columns && pending[end]) pending[end++] = 0;
+        const PixelRect first = tileRect(tx, ty), last = tileRect(end - 1, ty);
+        clearSpan(first.x0, last.x1, first.y0, first.y1, true);
+        tx = end;
       }
+#if defined(__SSE2__)
+      _mm_sfence();  // the streaming stores are visible before the draw returns
+#endif
     });
   });
   pending_.any.store(false, std::memory_order_release);

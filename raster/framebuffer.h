@@ -104,6 +104,7 @@ class Framebuffer {
 
   void clearPendingTiles(const PixelRect& rect);
   void clearTile(int tile_x, int tile_y) const;
+  void clearSpan(int x0, int x1, int y0, int y1, bool streaming) const;
 
   int width_;
   int height_;
