@@ -70,6 +70,23 @@ __attribute__((target("avx2,fma"))) inline V8i toUnorm8(V8f c, float scale) {
   return _mm256_cvttps_epi32(_mm256_round_ps(scaled, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
 }
 
+// The 8-bit RGBA of eight fragments at (fx, fy): shadeColor's operations, lane by lane.
+__attribute__((target("avx2,fma"))) inline V8i shade8(const TriangleSetup& setup,
+                                                      const InterpolationLayout& layout, V8f fx, V8f fy) {
+  const V8f w = _mm256_div_ps(_mm256_set1_ps(1.0f), planeAt8(setup.one_over_w, fx, fy));
+  V8i rgba = _mm256_setzero_si256();
+  for (int k = 0; k < 4; ++k) {
+    V8f c = layout.flat ? _mm256_set1_ps(setup.color[k].a0) : _mm256_mul_ps(planeAt8(setup.color[k], fx, fy), w);
+    if (layout.separate_specular) {
+      const V8f sp = layout.flat ? _mm256_set1_ps(setup.color[k + 4].a0)
+                                 : _mm256_mul_ps(planeAt8(setup.color[k + 4], fx, fy), w);
+      c = _mm256_add_ps(c, sp);
+    }
+    rgba = _mm256_or_si256(rgba, _mm256_slli_epi32(toUnorm8(c, 255.0f), 8 * k));
+  }
+  return rgba;
+}
+
 __attribute__((target("avx2,fma"))) void rasterizeRect8(const TriangleSetup& setup,
                                                         const FragmentState& state, int x_begin,
                                                         int x_end, int y_begin, int y_end,
@@ -111,22 +128,65 @@ __attribute__((target("avx2,fma"))) void rasterizeRect8(const TriangleSetup& set
         if (_mm256_testz_si256(pass, pass)) continue;
         _mm256_maskstore_epi32(depth_ptr, pass, depth);
       }
-      const V8f w = _mm256_div_ps(_mm256_set1_ps(1.0f), planeAt8(setup.one_over_w, fx, fy));
-      V8i rgba = zero;
-      for (int k = 0; k < 4; ++k) {
-        V8f c = layout.flat ? _mm256_set1_ps(setup.color[k].a0)
-                            : _mm256_mul_ps(planeAt8(setup.color[k], fx, fy), w);
-        if (layout.separate_specular) {
-          const V8f sp = layout.flat ? _mm256_set1_ps(setup.color[k + 4].a0)
-                                     : _mm256_mul_ps(planeAt8(setup.color[k + 4], fx, fy), w);
-          c = _mm256_add_ps(c, sp);
-        }
-        rgba = _mm256_or_si256(rgba, _mm256_slli_epi32(toUnorm8(c, 255.0f), 8 * k));
-      }
+      const V8i rgba = shade8(setup, layout, fx, fy);
       _mm256_maskstore_epi32(reinterpret_cast<int*>(color_row + std::size_t(px) * 4), pass, rgba);
     }
     // Unsigned: past the last row the value may leave int32, and is never used.
     for (int i = 0; i < 3; ++i) row_e[i] = std::int32_t(std::uint32_t(row_e[i]) + std::uint32_t(row_step[i]));
+  }
+}
+
+// Rectangles at most four pixels wide (dense meshes' one-pixel triangles): a 4 x 2 block
+// of two rows per vector, so a two-row triangle is shaded in one pass instead of two.
+// Lane (i & 3, i >> 2) of the block at (x_begin, py); the same per-lane operations as
+// rasterizeRect8. Edge values step in wrapping int32: a lane's value is exact whenever
+// the pixel lies in the bounds the caller checked, and other lanes are masked out.
+__attribute__((target("avx2,fma"))) void rasterizeRect4x2(const TriangleSetup& setup,
+                                                          const FragmentState& state, int x_begin,
+                                                          int x_end, int y_begin, int y_end,
+                                                          const std::int32_t start[3],
+                                                          const RasterTarget& target) {
+  const V8i lane_x = _mm256_setr_epi32(0, 1, 2, 3, 0, 1, 2, 3);
+  const V8i lane_y = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
+  const V8i zero = _mm256_setzero_si256();
+  V8i e[3], step2[3];
+  for (int i = 0; i < 3; ++i) {
+    const auto sx = std::int32_t(setup.edges[i].step_x), sy = std::int32_t(setup.edges[i].step_y);
+    e[i] = _mm256_add_epi32(_mm256_set1_epi32(start[i]),
+                            _mm256_add_epi32(_mm256_mullo_epi32(lane_x, _mm256_set1_epi32(sx)),
+                                             _mm256_mullo_epi32(lane_y, _mm256_set1_epi32(sy))));
+    step2[i] = _mm256_set1_epi32(std::int32_t(std::uint32_t(sy) * 2u));
+  }
+  const V8i in_x = _mm256_cmpgt_epi32(_mm256_set1_epi32(x_end - x_begin), lane_x);
+  const V8i first_row = _mm256_cmpeq_epi32(lane_y, zero);
+  const V8f fx = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(x_begin), lane_x));
+  for (int py = y_begin; py < y_end; py += 2) {
+    const bool second = py + 1 < y_end;
+    V8i covered = second ? in_x : _mm256_and_si256(in_x, first_row);
+    for (int i = 0; i < 3; ++i) {
+      covered = _mm256_and_si256(covered, _mm256_cmpgt_epi32(e[i], zero));
+      e[i] = _mm256_add_epi32(e[i], step2[i]);
+    }
+    if (_mm256_testz_si256(covered, covered)) continue;
+    const V8f fy = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(py), lane_y));
+    const V8i depth = toUnorm8(planeAt8(setup.z, fx, fy), 16777215.0f);
+    // Without a second row its lanes are masked out: address row py for them.
+    int* depth0 = reinterpret_cast<int*>(target.depthRow(py) + x_begin);
+    int* depth1 = second ? reinterpret_cast<int*>(target.depthRow(py + 1) + x_begin) : depth0;
+    V8i pass = covered;
+    if (state.depth_test) {
+      const V8i old = _mm256_setr_m128i(_mm_maskload_epi32(depth0, _mm256_castsi256_si128(covered)),
+                                        _mm_maskload_epi32(depth1, _mm256_extracti128_si256(covered, 1)));
+      pass = _mm256_and_si256(covered, _mm256_cmpgt_epi32(old, depth));  // depth < old (24-bit)
+      if (_mm256_testz_si256(pass, pass)) continue;
+      _mm_maskstore_epi32(depth0, _mm256_castsi256_si128(pass), _mm256_castsi256_si128(depth));
+      _mm_maskstore_epi32(depth1, _mm256_extracti128_si256(pass, 1), _mm256_extracti128_si256(depth, 1));
+    }
+    const V8i rgba = shade8(setup, state.layout, fx, fy);
+    int* color0 = reinterpret_cast<int*>(target.colorRow(py) + std::size_t(x_begin) * 4);
+    int* color1 = second ? reinterpret_cast<int*>(target.colorRow(py + 1) + std::size_t(x_begin) * 4) : color0;
+    _mm_maskstore_epi32(color0, _mm256_castsi256_si128(pass), _mm256_castsi256_si128(rgba));
+    _mm_maskstore_epi32(color1, _mm256_extracti128_si256(pass, 1), _mm256_extracti128_si256(rgba, 1));
   }
 }
 
@@ -203,7 +263,11 @@ void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
         const EdgeFunction& e = setup.edges[i];
         start[i] = std::int32_t(e.c + e.step_x * x_begin + e.step_y * y_begin);
       }
-      rasterizeRect8(setup, state, x_begin, x_end, y_begin, y_end, start, target);
+      if (x_end - x_begin <= 4 && y_end - y_begin >= 2) {
+        rasterizeRect4x2(setup, state, x_begin, x_end, y_begin, y_end, start, target);
+      } else {
+        rasterizeRect8(setup, state, x_begin, x_end, y_begin, y_end, start, target);
+      }
       return;
     }
     const int x_last = x_begin + (x_end - x_begin + 7) / 8 * 8 - 1;

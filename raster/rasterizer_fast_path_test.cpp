@@ -140,6 +140,20 @@ TEST(RasterizerFastPath, TrianglesOnTileBordersMatchScalar) {
   expectFastPathMatchesScalar(options, 3);
 }
 
+// Narrow triangles (the 4 x 2 block path) on the last rows and columns of a
+// framebuffer whose height is odd (a block's second row may lie past the bottom); many
+// small triangles, so every edge row and column is reached.
+TEST(RasterizerFastPath, NarrowTrianglesAtTheFramebufferEdgesMatchScalar) {
+  Options options;
+  options.width = kTileSize;
+  options.height = kTileSize + 3;
+  options.min_size = 0.3f;
+  options.max_size = 3.0f;
+  options.count = 3000;
+  options.layout.separate_specular = true;
+  expectFastPathMatchesScalar(options, 13);
+}
+
 TEST(RasterizerFastPath, MediumTrianglesSpanningTilesMatchScalar) {
   Options options;
   options.width = 333;  // not a multiple of the tile size or of 8
