@@ -87,6 +87,17 @@ bool edgesFitInt32(const TriangleSetup& t) {
   return true;
 }
 
+// Both extents below 2^14 (64 pixels): then the edges fit int32 over the bounds (and x up
+// to x_max + 7) without looking: |dcdx|, |dcdy| < 2^14 and every sample the bounds hold is
+// within (64 + 8) pixels of each vertex, so a value is below 2 * 2^14 * 2^14.2 < 2^31.
+bool smallExtent(const FixedPoint p[3]) {
+  constexpr std::int64_t kSmall = std::int64_t(1) << 14;
+  const auto extent = [](std::int64_t a, std::int64_t b, std::int64_t c) {
+    return std::max({a, b, c}) - std::min({a, b, c});
+  };
+  return extent(p[0].x, p[1].x, p[2].x) < kSmall && extent(p[0].y, p[1].y, p[2].y) < kSmall;
+}
+
 // The float set-up of llvmpipe: gradients from positions relative to vertex 0.
 struct PlaneBuilder {
   float x0c, y0c, dx01_ooa, dy01_ooa, dx20_ooa, dy20_ooa;
@@ -188,7 +199,7 @@ bool setupFromSnapped(const SetupContext& context, const RasterVertex& v0, const
   }
   if (!boundingBox(p, context.width, context.height, out)) return false;
   for (int i = 0; i < 3; ++i) out.edges[i] = makeEdge(p[i], p[(i + 1) % 3]);
-  out.edges_fit_int32 = edgesFitInt32(out);
+  out.edges_fit_int32 = smallExtent(p) || edgesFitInt32(out);
 
   const PlaneBuilder builder(v[0]->window, v[1]->window, v[2]->window);
   out.z = builder.plane(v[0]->window.z, v[1]->window.z, v[2]->window.z);
