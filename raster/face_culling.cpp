@@ -5,9 +5,7 @@
 
 #include <algorithm>
 
-#if FFRASTER_HAVE_AVX2_RASTER
-#include <immintrin.h>
-#endif
+#include <raster/simd_avx2.h>
 
 namespace ffraster {
 
@@ -72,14 +70,10 @@ __attribute__((target("avx2"))) inline V8i snap8(V8f c, V8i& valid) {
 // value it accepts), refused beyond 2^29 or NaN as snapWindow refuses it.
 __attribute__((target("avx2,fma"))) void cullVertices8(const glm::vec4* clip, const Viewport& viewport,
                                                        CullVertex* out) {
-  const float* p = &clip[0].x;
-  // Transpose 8 x (x, y, z, w) into x, y, z, w vectors.
-  const V8f r0 = _mm256_loadu2_m128(p + 16, p), r1 = _mm256_loadu2_m128(p + 20, p + 4);
-  const V8f r2 = _mm256_loadu2_m128(p + 24, p + 8), r3 = _mm256_loadu2_m128(p + 28, p + 12);
-  const V8f t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpackhi_ps(r0, r1);
-  const V8f t2 = _mm256_unpacklo_ps(r2, r3), t3 = _mm256_unpackhi_ps(r2, r3);
-  const V8f x = _mm256_shuffle_ps(t0, t2, 0x44), y = _mm256_shuffle_ps(t0, t2, 0xee);
-  const V8f z = _mm256_shuffle_ps(t1, t3, 0x44), w = _mm256_shuffle_ps(t1, t3, 0xee);
+  const float* records[8];
+  for (int k = 0; k < 8; ++k) records[k] = &clip[k].x;
+  const Lanes4 c = transpose8x4(records);
+  const V8f x = c.v[0], y = c.v[1], z = c.v[2], w = c.v[3];
   const V8f zero = _mm256_setzero_ps();
   // Ordered compares are false for NaN, so NaN is outside, as in computeClipMask.
   V8i mask = outsideBit(_mm256_cmp_ps(x, w, _CMP_LE_OQ), clip_plane::kRight);

@@ -306,8 +306,46 @@ class DrawContext {
       }
       chunk.touched_tiles.clear();
       chunk.tile_lists.resize(grid_.count());
-      for (std::uint32_t t : chunk.survivors) assembleTriangle(indices + 3 * std::size_t(t), chunk);
+      // Triangles inside the frustum are set up eight at a time; one to be clipped first
+      // lets those before it through, so binning stays in primitive order.
+      SetupInput pending[8];
+      int pending_count = 0;
+      for (std::uint32_t t : chunk.survivors) {
+        const std::uint32_t* tri = indices + 3 * std::size_t(t);
+        SetupInput& next = pending[pending_count];
+        bool inside = true;
+        for (int k = 0; k < 3; ++k) {
+          const std::size_t slot = slotOf(tri[k]);
+          next.v[k] = &vertices_[slot];
+          next.s[k] = snappedPosition(cull_vertices_[slot]);
+          inside = inside && next.v[k]->clip_mask == 0;
+        }
+        if (inside) {
+          if (++pending_count == 8) setUpAndBinPending(pending, pending_count, chunk);
+          continue;
+        }
+        setUpAndBinPending(pending, pending_count, chunk);
+        assembleTriangle(tri, chunk);
+      }
+      setUpAndBinPending(pending, pending_count, chunk);
     });
+  }
+
+  // Sets up the pending triangles into the chunk's next records and bins those accepted.
+  void setUpAndBinPending(const SetupInput* pending, int& count, ChunkBins& chunk) {
+    if (count == 0) return;
+    const std::size_t base = chunk.setup_count;
+    if (chunk.setups.size() < base + count) chunk.setups.resize(base + count);
+    TriangleSetup* out[8];
+    for (int k = 0; k < count; ++k) out[k] = &chunk.setups[base + k];
+    const unsigned accepted = setupTriangles(setup_, pending, count, out);
+    for (int k = 0; k < count; ++k) {
+      if (!(accepted >> k & 1)) continue;
+      // Culling kept only triangles setup accepts; should one be refused, close the gap.
+      if (chunk.setup_count != base + k) chunk.setups[chunk.setup_count] = chunk.setups[base + k];
+      bin(chunk.setups[chunk.setup_count], chunk);
+    }
+    count = 0;
   }
 
   // Primitive assembly: trivially accept, trivially reject, or clip, then set up and bin.

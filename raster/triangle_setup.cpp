@@ -1,6 +1,9 @@
 // Triangle setup (GL 2.1 section 3.5.1): see triangle_setup.h for the contract.
 #include <raster/triangle_setup.h>
 
+#include <raster/cpu_dispatch.h>
+#include <raster/simd_avx2.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <cmath>
@@ -127,14 +130,14 @@ struct PlaneBuilder {
   }
 
   // Perspective-correct varying: the plane of a / w_clip (window.w holds 1 / w_clip).
-  AttributePlane perspectivePlane(const RasterVertex* v[3], int slot) const {
+  AttributePlane perspectivePlane(const RasterVertex* const v[3], int slot) const {
     return plane(v[0]->varyings[slot] * v[0]->window.w, v[1]->varyings[slot] * v[1]->window.w,
                  v[2]->varyings[slot] * v[2]->window.w);
   }
 };
 
 void setupColorPlanes(const SetupContext& context, const PlaneBuilder& builder,
-                      const RasterVertex* v[3], const RasterVertex& provoking, TriangleSetup& out) {
+                      const RasterVertex* const v[3], const RasterVertex& provoking, TriangleSetup& out) {
   const bool back = context.layout.two_sided && !out.front_facing;
   const int primary = back ? varying::kBackPrimary : varying::kFrontPrimary;
   const int secondary = back ? varying::kBackSecondary : varying::kFrontSecondary;
@@ -182,10 +185,10 @@ bool triangleSurvives(const SetupContext& context, const SnappedPosition& p0,
 
 namespace {
 
-bool setupFromSnapped(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
-                      const RasterVertex& v2, const RasterVertex& provoking, FixedPoint (&p)[3],
-                      TriangleSetup& out) {
-  const RasterVertex* v[3] = {&v0, &v1, &v2};
+// The integer half of set-up: validity, facing, culling, bounds, edge functions. Swaps
+// v[0] and v[1] (and p) when the snapped area is negative; false if the triangle is rejected.
+bool setupPositions(const SetupContext& context, FixedPoint (&p)[3], const RasterVertex* (&v)[3],
+                    TriangleSetup& out) {
   if (!isValid({p[0].x, p[0].y, p[1].x, p[1].y, p[2].x, p[2].y})) return false;
   std::int64_t area = (p[0].x - p[1].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[0].y - p[1].y);
   if (area == 0) return false;
@@ -200,7 +203,12 @@ bool setupFromSnapped(const SetupContext& context, const RasterVertex& v0, const
   if (!boundingBox(p, context.width, context.height, out)) return false;
   for (int i = 0; i < 3; ++i) out.edges[i] = makeEdge(p[i], p[(i + 1) % 3]);
   out.edges_fit_int32 = smallExtent(p) || edgesFitInt32(out);
+  return true;
+}
 
+// The float half: the attribute planes of the (reordered) vertices.
+void setupPlanes(const SetupContext& context, const RasterVertex* const (&v)[3],
+                 const RasterVertex& provoking, TriangleSetup& out) {
   const PlaneBuilder builder(v[0]->window, v[1]->window, v[2]->window);
   out.z = builder.plane(v[0]->window.z, v[1]->window.z, v[2]->window.z);
   out.one_over_w = builder.plane(v[0]->window.w, v[1]->window.w, v[2]->window.w);
@@ -208,8 +216,92 @@ bool setupFromSnapped(const SetupContext& context, const RasterVertex& v0, const
   if (context.layout.aovs) {
     for (int k = 0; k < kAovPlanes; ++k) out.aov[k] = builder.perspectivePlane(v, varying::kEyeNormal + k);
   }
+}
+
+bool setupFromSnapped(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
+                      const RasterVertex& v2, const RasterVertex& provoking, FixedPoint (&p)[3],
+                      TriangleSetup& out) {
+  const RasterVertex* v[3] = {&v0, &v1, &v2};
+  if (!setupPositions(context, p, v, out)) return false;
+  setupPlanes(context, v, provoking, out);
   return true;
 }
+
+#if FFRASTER_HAVE_AVX2_RASTER
+bool cpuHasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+// Eight lanes of PlaneBuilder::plane: the same IEEE operations in the same order.
+struct PlaneBuilder8 {
+  __m256 x0c, y0c, dx01_ooa, dy01_ooa, dx20_ooa, dy20_ooa, finite;
+};
+
+// From the window positions (x, y, z, w as Lanes4) of the three vertices.
+__attribute__((target("avx2"))) PlaneBuilder8 planeBuilder8(const Lanes4& w0, const Lanes4& w1, const Lanes4& w2) {
+  const __m256 half = _mm256_set1_ps(0.5f);
+  PlaneBuilder8 b;
+  b.x0c = _mm256_sub_ps(w0.v[0], half);
+  b.y0c = _mm256_sub_ps(w0.v[1], half);
+  const __m256 dx01 = _mm256_sub_ps(w0.v[0], w1.v[0]), dy01 = _mm256_sub_ps(w0.v[1], w1.v[1]);
+  const __m256 dx20 = _mm256_sub_ps(w2.v[0], w0.v[0]), dy20 = _mm256_sub_ps(w2.v[1], w0.v[1]);
+  const __m256 one_over_area = _mm256_div_ps(
+      _mm256_set1_ps(1.0f), _mm256_sub_ps(_mm256_mul_ps(dx01, dy20), _mm256_mul_ps(dy01, dx20)));
+  const __m256 magnitude = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), one_over_area);
+  b.finite = _mm256_cmp_ps(magnitude, _mm256_set1_ps(3.40282347e38f), _CMP_LE_OQ);  // not inf or NaN
+  b.dx01_ooa = _mm256_mul_ps(dx01, one_over_area);
+  b.dy01_ooa = _mm256_mul_ps(dy01, one_over_area);
+  b.dx20_ooa = _mm256_mul_ps(dx20, one_over_area);
+  b.dy20_ooa = _mm256_mul_ps(dy20, one_over_area);
+  return b;
+}
+
+// One plane for eight triangles, stored as a0, dadx, dady rows of eight.
+__attribute__((target("avx2"))) void plane8(const PlaneBuilder8& b, __m256 a0, __m256 a1, __m256 a2,
+                                            float (&row)[3][8]) {
+  const __m256 da01 = _mm256_sub_ps(a0, a1), da20 = _mm256_sub_ps(a2, a0);
+  const __m256 dadx = _mm256_sub_ps(_mm256_mul_ps(da01, b.dy20_ooa), _mm256_mul_ps(da20, b.dy01_ooa));
+  const __m256 dady = _mm256_sub_ps(_mm256_mul_ps(da20, b.dx01_ooa), _mm256_mul_ps(da01, b.dx20_ooa));
+  const __m256 c = _mm256_sub_ps(a0, _mm256_add_ps(_mm256_mul_ps(dadx, b.x0c), _mm256_mul_ps(dady, b.y0c)));
+  // A degenerate triangle's plane is {a0, 0, 0}.
+  _mm256_storeu_ps(row[0], _mm256_blendv_ps(a0, c, b.finite));
+  _mm256_storeu_ps(row[1], _mm256_and_ps(dadx, b.finite));
+  _mm256_storeu_ps(row[2], _mm256_and_ps(dady, b.finite));
+}
+
+// setupPlanes for eight triangles of the common layout (smooth, one face colour, primary
+// only, no AOVs), the triangles' vertices already in set-up order.
+__attribute__((target("avx2"))) void setupPlanes8(const RasterVertex* const (*v)[3], unsigned accepted,
+                                                  TriangleSetup* const* out) {
+  Lanes4 window[3], color[3];
+  for (int i = 0; i < 3; ++i) {
+    const float* w[8];
+    const float* c[8];
+    for (int lane = 0; lane < 8; ++lane) {
+      w[lane] = &v[lane][i]->window.x;
+      c[lane] = &v[lane][i]->varyings[varying::kFrontPrimary];
+    }
+    window[i] = transpose8x4(w);
+    color[i] = transpose8x4(c);
+  }
+  const PlaneBuilder8 builder = planeBuilder8(window[0], window[1], window[2]);
+  float planes[6][3][8];
+  const __m256 w[3] = {window[0].v[3], window[1].v[3], window[2].v[3]};  // 1 / w_clip
+  plane8(builder, window[0].v[2], window[1].v[2], window[2].v[2], planes[0]);
+  plane8(builder, w[0], w[1], w[2], planes[1]);
+  for (int k = 0; k < 4; ++k) {  // perspective: the planes of colour / w_clip
+    plane8(builder, _mm256_mul_ps(color[0].v[k], w[0]), _mm256_mul_ps(color[1].v[k], w[1]),
+           _mm256_mul_ps(color[2].v[k], w[2]), planes[2 + k]);
+  }
+  for (int lane = 0; lane < 8; ++lane) {
+    if (!(accepted >> lane & 1)) continue;
+    TriangleSetup& o = *out[lane];
+    AttributePlane* targets[6] = {&o.z, &o.one_over_w, &o.color[0], &o.color[1], &o.color[2], &o.color[3]};
+    for (int p = 0; p < 6; ++p) *targets[p] = {planes[p][0][lane], planes[p][1][lane], planes[p][2][lane]};
+  }
+}
+#endif
 
 }  // namespace
 
@@ -224,6 +316,34 @@ bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const Ra
                    const SnappedPosition& s1, const SnappedPosition& s2, TriangleSetup& out) {
   FixedPoint p[3] = {{s0.x, s0.y}, {s1.x, s1.y}, {s2.x, s2.y}};
   return setupFromSnapped(context, v0, v1, v2, provoking, p, out);
+}
+
+unsigned setupTriangles(const SetupContext& context, const SetupInput* in, int count,
+                        TriangleSetup* const* out) {
+  unsigned accepted = 0;
+#if FFRASTER_HAVE_AVX2_RASTER
+  const InterpolationLayout& layout = context.layout;
+  const bool common_layout = !layout.flat && !layout.aovs && !layout.two_sided && !layout.separate_specular;
+  if (count == 8 && common_layout && cpuHasAvx2()) {
+    const RasterVertex* ordered[8][3];
+    for (int lane = 0; lane < 8; ++lane) {
+      const SetupInput& t = in[lane];
+      FixedPoint p[3] = {{t.s[0].x, t.s[0].y}, {t.s[1].x, t.s[1].y}, {t.s[2].x, t.s[2].y}};
+      const RasterVertex* v[3] = {t.v[0], t.v[1], t.v[2]};
+      if (setupPositions(context, p, v, *out[lane])) accepted |= 1u << lane;
+      for (int i = 0; i < 3; ++i) ordered[lane][i] = v[i];
+    }
+    setupPlanes8(ordered, accepted, out);
+    return accepted;
+  }
+#endif
+  for (int k = 0; k < count; ++k) {
+    const SetupInput& t = in[k];
+    if (setupTriangle(context, *t.v[0], *t.v[1], *t.v[2], *t.v[2], t.s[0], t.s[1], t.s[2], *out[k])) {
+      accepted |= 1u << k;
+    }
+  }
+  return accepted;
 }
 
 }  // namespace ffraster

@@ -128,6 +128,19 @@ bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const Ra
                    const RasterVertex& v2, const RasterVertex& provoking, const SnappedPosition& s0,
                    const SnappedPosition& s1, const SnappedPosition& s2, TriangleSetup& out);
 
+// Triangles inside the frustum, with their snapped window positions, for setupTriangles.
+struct SetupInput {
+  const RasterVertex* v[3];  // v[2] is the provoking vertex
+  SnappedPosition s[3];
+};
+
+// setupTriangle(context, *v[0], *v[1], *v[2], *v[2], s[0], s[1], s[2], *out[k]) for each of
+// `count` (at most 8) triangles; bit k of the result is its return value. Eight triangles
+// of the common layout (smooth, one face colour, no separate specular, no AOVs) have their
+// planes set up together on AVX2 CPUs, with the same operations per lane.
+unsigned setupTriangles(const SetupContext& context, const SetupInput* in, int count,
+                        TriangleSetup* const* out);
+
 }  // namespace ffraster
 
 #endif  // FFRASTER_RASTER_TRIANGLE_SETUP_H

@@ -6,6 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
+#include <iterator>
+#include <random>
+#include <tuple>
 #include <vector>
 
 namespace ffraster {
@@ -127,6 +132,75 @@ TEST(TriangleSetup, PlanesInterpolateLinearlyInWindowSpace) {
   EXPECT_FLOAT_EQ(setup.z.at(0.0f, 0.0f), 0.0f);
   EXPECT_FLOAT_EQ(setup.z.at(0.0f, 8.0f), 0.5f);
   EXPECT_FLOAT_EQ(setup.z.at(8.0f, 8.0f), 1.0f);
+}
+
+}  // namespace
+}  // namespace ffraster
+
+namespace ffraster {
+namespace {
+
+bool samePlane(const AttributePlane& a, const AttributePlane& b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+// Every field setupTriangle writes for the common layout, compared bit for bit.
+void expectSameSetup(const TriangleSetup& a, const TriangleSetup& b, int lane) {
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(a.edges[i].c, b.edges[i].c) << lane;
+    EXPECT_EQ(a.edges[i].step_x, b.edges[i].step_x) << lane;
+    EXPECT_EQ(a.edges[i].step_y, b.edges[i].step_y) << lane;
+  }
+  EXPECT_EQ(std::tie(a.x_min, a.y_min, a.x_max, a.y_max), std::tie(b.x_min, b.y_min, b.x_max, b.y_max)) << lane;
+  EXPECT_EQ(a.edges_fit_int32, b.edges_fit_int32) << lane;
+  EXPECT_EQ(a.front_facing, b.front_facing) << lane;
+  EXPECT_TRUE(samePlane(a.z, b.z)) << lane;
+  EXPECT_TRUE(samePlane(a.one_over_w, b.one_over_w)) << lane;
+  for (int k = 0; k < 4; ++k) EXPECT_TRUE(samePlane(a.color[k], b.color[k])) << lane << " colour " << k;
+}
+
+// Random triangles of every size and winding, some degenerate in float (collinear window
+// positions whose snapped area is not zero) or with NaN / huge attributes: the batch of
+// eight gives exactly what setupTriangle gives one by one.
+TEST(TriangleSetup, EightAtATimeGivesWhatOneAtATimeGives) {
+  std::mt19937 random(3);
+  std::uniform_real_distribution<float> position(-2.0f, 70.0f), size(0.05f, 30.0f), value(-0.5f, 1.5f);
+  std::uniform_real_distribution<float> one_over_w(0.05f, 3.0f);
+  const float awkward[] = {NAN, INFINITY, 1e-40f, 3e38f, 0.0f};
+  for (CullMode cull : {CullMode::kNone, CullMode::kBack}) {
+    const SetupContext context = contextFor(64, 48, cull);
+    for (int round = 0; round < 400; ++round) {
+      std::vector<RasterVertex> vertices(24);
+      for (int i = 0; i < 24; ++i) {
+        const float cx = position(random), cy = position(random), extent = size(random);
+        RasterVertex& v = vertices[i];
+        v.window = glm::vec4(cx + extent * value(random), cy + extent * value(random), value(random), one_over_w(random));
+        for (float& f : v.varyings) f = value(random);
+        if (random() % 29 == 0) v.varyings[random() % 4] = awkward[random() % std::size(awkward)];
+        if (i % 3 == 2 && random() % 7 == 0) {  // on the line through the other two: float area ~ 0
+          const glm::vec4 a = vertices[i - 2].window, b = vertices[i - 1].window;
+          v.window = glm::vec4(a.x + 2.0f * (b.x - a.x), a.y + 2.0f * (b.y - a.y), v.window.z, v.window.w);
+        }
+      }
+      SetupInput in[8];
+      TriangleSetup batch[8], single[8];
+      TriangleSetup* out[8];
+      bool expected[8];
+      for (int t = 0; t < 8; ++t) {
+        for (int k = 0; k < 3; ++k) {
+          in[t].v[k] = &vertices[3 * t + k];
+          in[t].s[k] = snapWindow(vertices[3 * t + k].window);
+        }
+        out[t] = &batch[t];
+        expected[t] = setupTriangle(context, *in[t].v[0], *in[t].v[1], *in[t].v[2], *in[t].v[2], single[t]);
+      }
+      const unsigned accepted = setupTriangles(context, in, 8, out);
+      for (int t = 0; t < 8; ++t) {
+        ASSERT_EQ(bool(accepted >> t & 1), expected[t]) << t;
+        if (expected[t]) expectSameSetup(batch[t], single[t], t);
+      }
+    }
+  }
 }
 
 }  // namespace
