@@ -314,11 +314,12 @@ class DrawContext {
         const std::uint32_t* tri = indices + 3 * std::size_t(t);
         SetupInput& next = pending[pending_count];
         bool inside = true;
-        for (int k = 0; k < 3; ++k) {
+        for (int k = 0; k < 3; ++k) {  // the compact CullVertex says whether it is inside
           const std::size_t slot = slotOf(tri[k]);
+          const CullVertex& cull = cull_vertices_[slot];
           next.v[k] = &vertices_[slot];
-          next.s[k] = snappedPosition(cull_vertices_[slot]);
-          inside = inside && next.v[k]->clip_mask == 0;
+          next.s[k] = snappedPosition(cull);
+          inside = inside && !cull.flagged();
         }
         if (inside) {
           if (++pending_count == 8) setUpAndBinPending(pending, pending_count, chunk);
