@@ -7,6 +7,8 @@
 #ifndef FFRASTER_RASTER_DET_MATH_H
 #define FFRASTER_RASTER_DET_MATH_H
 
+#include <cstddef>
+
 namespace ffraster {
 
 inline constexpr double kPi = 3.14159265358979323846;
@@ -17,6 +19,9 @@ double detCos(double x);  // defined in det_math_trig.cpp
 float detPowf(float x, float y);  // defined in det_math_pow.cpp
 // The series detPowf is defined by (slower); detPowf returns exactly its bits.
 float detPowfReference(float x, float y);
+// out[k] = detPowf(x[k], y[k]) for k < count, eight at a time on AVX2 + FMA CPUs
+// (det_math_pow_lanes.h), bit for bit the same.
+void detPowfBatch(const float* x, const float* y, std::size_t count, float* out);
 
 }  // namespace ffraster
 

@@ -16,11 +16,18 @@
 // below 2^-40 relative). Both that value and the reference series' value are within
 // 2^-40 of the exact power, so when the fast value is farther than 2^-35 (relative) from
 // the midpoint between two floats, both round to the same float and the fast one is
-// returned; otherwise (about 1 call in 2^12), and for results outside the normal float
-// range, the reference series decides. detPowf therefore returns exactly what
-// detPowfReference returns, for every input.
+// returned; otherwise (about 1 call in 2^12) the reference series decides. That holds
+// for subnormal results too (the midpoints are then those of the multiples of 2^-149).
+// Far outside the float range (t = y log2 x below -151 or from 129 on) the result is 0
+// or +inf, which the series also gives since its t agrees with the fast one to ~1e-8
+// relative; between 127.5 and 129 the series decides. detPowf therefore returns exactly
+// what detPowfReference returns, for every input. detPowfBatch runs the same steps on
+// eight lanes at a time (det_math_pow_lanes.h) where the CPU has AVX2 and FMA.
 #include <raster/det_math.h>
+#include <raster/det_math_pow_lanes.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -102,24 +109,16 @@ float powPositiveFinite(float x, float y) {
 // routines: inverse[j] ~ 1 / (1 + (j + 0.5) / 256) with 16 significant bits (so a float
 // mantissa times it is exact in double), minus_log2_inverse[j] = -log2(inverse[j]),
 // exp2_fraction[j] = 2^(j / 256).
-struct FastPowTables {
-  double inverse[256];
-  double minus_log2_inverse[256];
-  double exp2_fraction[256];
-  FastPowTables() {
-    for (int j = 0; j < 256; ++j) {
-      const double centre = 1.0 + (static_cast<double>(j) + 0.5) / 256.0;
-      const double scaled = 65536.0 / centre;  // in (32768, 65536]: 16 integer bits
-      const double rounded = (scaled + kRoundBias) - kRoundBias;
-      inverse[j] = rounded / 65536.0;  // exact
-      minus_log2_inverse[j] = -log2Positive(inverse[j]);
-    }
-    for (int j = 0; j < 256; ++j) exp2_fraction[j] = exp2Bounded(static_cast<double>(j) / 256.0);
+DetPowTables buildTables() {
+  DetPowTables tables;
+  for (int j = 0; j < 256; ++j) {
+    const double centre = 1.0 + (static_cast<double>(j) + 0.5) / 256.0;
+    const double scaled = 65536.0 / centre;  // in (32768, 65536]: 16 integer bits
+    const double rounded = (scaled + kRoundBias) - kRoundBias;
+    tables.inverse[j] = rounded / 65536.0;  // exact
+    tables.minus_log2_inverse[j] = -log2Positive(tables.inverse[j]);
   }
-};
-
-const FastPowTables& fastPowTables() {
-  static const FastPowTables tables;
+  for (int j = 0; j < 256; ++j) tables.exp2_fraction[j] = exp2Bounded(static_cast<double>(j) / 256.0);
   return tables;
 }
 
@@ -127,11 +126,17 @@ constexpr double kInverseLn2 = 1.44269504088896340736;
 constexpr std::uint64_t kBelowFloatMask = (std::uint64_t(1) << 29) - 1;  // double bits a float drops
 constexpr std::uint64_t kFloatMidpoint = std::uint64_t(1) << 28;
 constexpr std::uint64_t kMidpointMargin = std::uint64_t(1) << 17;  // 2^-35 relative
+// The fast path's range of t = y log2 x: results from 2^-151 (rounding to 0) up to
+// 2^127.5, with the float spacing 2^-149 below 2^-125.5; +inf from 2^129 on.
+constexpr double kSmallestFastT = -151.0;
+constexpr double kSmallResultT = -125.5;
+constexpr double kLargestFastT = 127.5;
+constexpr double kInfiniteT = 129.0;
 
 // x^y for finite normal x > 0, x != 1, finite y != 0: the fast value when it provably
 // rounds like the reference, else the reference.
 float powFast(float x, float y) {
-  const FastPowTables& tables = fastPowTables();
+  const DetPowTables& tables = detPowTables();
   std::uint32_t xbits = 0;
   std::memcpy(&xbits, &x, sizeof xbits);
   const int exponent = static_cast<int>(xbits >> 23) - 127;
@@ -144,7 +149,13 @@ float powFast(float x, float y) {
   const double log2_x =
       static_cast<double>(exponent) + (tables.minus_log2_inverse[j] + log1p_r * kInverseLn2);
   const double t = static_cast<double>(y) * log2_x;
-  if (!(t > -125.5 && t < 127.5)) return powPositiveFinite(x, y);
+  if (!(t >= kSmallestFastT && t < kLargestFastT)) {
+    // This t and the series' agree to ~1e-8 relative, so beyond these bounds the series
+    // gives 0 (2^t < 2^-150.99 rounds to 0) or +inf (t >= 128.99) as well.
+    if (t < kSmallestFastT) return 0.0f;
+    if (t >= kInfiniteT) return std::numeric_limits<float>::infinity();
+    return powPositiveFinite(x, y);
+  }
   const double scaled = (t * 256.0 + kRoundBias) - kRoundBias;  // nearest multiple of 1/256, times 256
   const double f = t - scaled * (1.0 / 256.0);                  // |f| <= 1/512
   const int n = static_cast<int>(scaled);
@@ -154,6 +165,15 @@ float powFast(float x, float y) {
   const double g2 = g * g;
   const double exp_g = (1.0 + g) + g2 * ((0.5 + g * (1.0 / 6.0)) + g2 * (1.0 / 24.0));
   const double value = tables.exp2_fraction[fraction] * exp_g * powerOfTwo(whole);
+  if (t <= kSmallResultT) {
+    // Below 2^-125.5 the floats are the multiples of 2^-149 (subnormal, or in
+    // [2^-126, 2^-125)): the midpoints are where q = value * 2^149 is an integer + 1/2.
+    const double q = value * 0x1p149;  // exact
+    const double nearest_integer = (q + kRoundBias) - kRoundBias;
+    const double to_midpoint = 0.5 - std::fabs(q - nearest_integer);  // exact where it matters (near 0)
+    if (to_midpoint <= q * 0x1p-35) return powPositiveFinite(x, y);
+    return static_cast<float>(value);
+  }
   const std::uint64_t below = bitsOf(value) & kBelowFloatMask;
   const std::uint64_t distance = below > kFloatMidpoint ? below - kFloatMidpoint : kFloatMidpoint - below;
   if (distance <= kMidpointMargin) return powPositiveFinite(x, y);
@@ -167,6 +187,11 @@ bool isSpecial(float x, float y) {
 }
 
 }  // namespace
+
+const DetPowTables& detPowTables() {
+  static const DetPowTables tables = buildTables();
+  return tables;
+}
 
 float detPowf(float x, float y) {
   if (!isSpecial(x, y) && x >= std::numeric_limits<float>::min()) return powFast(x, y);
@@ -182,6 +207,41 @@ float detPowfReference(float x, float y) {
   if (y == kInfinity) return x < 1.0f ? 0.0f : kInfinity;
   if (y == -kInfinity) return x < 1.0f ? kInfinity : 0.0f;
   return powPositiveFinite(x, y);
+}
+
+#if FFRASTER_HAVE_AVX2_VERTEX
+namespace {
+
+FFRASTER_LANES_TARGET void detPowfBatchLanes(const float* x, const float* y, std::size_t count, float* out) {
+  const DetPowTables& tables = detPowTables();
+  constexpr std::size_t kBlock = kMaxLaneGroups * kVertexLanes;
+  LaneBlock<1> xs[kMaxLaneGroups], ys[kMaxLaneGroups], active[kMaxLaneGroups], result[kMaxLaneGroups];
+  for (auto& a : active) _mm256_store_ps(a.c[0], _mm256_castsi256_ps(_mm256_set1_epi32(-1)));
+  std::size_t k = 0;
+  while (count - k >= kVertexLanes) {
+    const int groups = static_cast<int>(std::min(kBlock, count - k) / kVertexLanes);
+    for (int g = 0; g < groups; ++g) {
+      _mm256_store_ps(xs[g].c[0], _mm256_loadu_ps(x + k + g * kVertexLanes));
+      _mm256_store_ps(ys[g].c[0], _mm256_loadu_ps(y + k + g * kVertexLanes));
+    }
+    detPowfLanes(xs, ys, active, groups, result, tables);
+    for (int g = 0; g < groups; ++g) _mm256_storeu_ps(out + k + g * kVertexLanes, _mm256_load_ps(result[g].c[0]));
+    k += static_cast<std::size_t>(groups) * kVertexLanes;
+  }
+  for (; k < count; ++k) out[k] = detPowf(x[k], y[k]);
+}
+
+}  // namespace
+#endif
+
+void detPowfBatch(const float* x, const float* y, std::size_t count, float* out) {
+#if FFRASTER_HAVE_AVX2_VERTEX
+  if (vertexLanesAvailable()) {
+    detPowfBatchLanes(x, y, count, out);
+    return;
+  }
+#endif
+  for (std::size_t k = 0; k < count; ++k) out[k] = detPowf(x[k], y[k]);
 }
 
 }  // namespace ffraster

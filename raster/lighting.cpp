@@ -43,11 +43,16 @@
 // vertex colours. Back face: the same with the back material and -N (negating N negates
 // both dot products exactly, which is what Mesa's back-face code does).
 // GL_LIGHTING itself is not looked at here: the caller decides whether to light.
+// Eight lanes (LightingLanes below): the same operations per lane in the same order with
+// AVX2 + FMA; the light loop and every per-draw choice are shared by the lanes, per-vertex
+// choices (N.L > 0, N.H > 0, inside the cone, the clamps) are selects between the values
+// the scalar branches produce, and pow is detPowfLanes, so every lane has the scalar bits.
 #include <raster/lighting.h>
 
 #include <raster/cpu_dispatch.h>
 
 #include <raster/det_math.h>
+#include <raster/det_math_pow_lanes.h>
 
 #include <cmath>
 
@@ -286,5 +291,210 @@ FaceColors VertexLighting::back(const glm::vec3& eye_position,
                                 const glm::vec3& eye_normal) const {
   return lightFace(1, eye_position, -eye_normal);
 }
+
+#if FFRASTER_HAVE_AVX2_VERTEX
+namespace {
+
+using V8 = __m256;
+
+struct Vec3Lanes {
+  V8 x, y, z;
+};
+
+FFRASTER_LANES_TARGET inline V8 splat(float v) { return _mm256_set1_ps(v); }
+FFRASTER_LANES_TARGET inline Vec3Lanes splat(const glm::vec3& v) { return {splat(v.x), splat(v.y), splat(v.z)}; }
+FFRASTER_LANES_TARGET inline Vec3Lanes load(const LaneBlock<3>& b) {
+  return {_mm256_load_ps(b.c[0]), _mm256_load_ps(b.c[1]), _mm256_load_ps(b.c[2])};
+}
+FFRASTER_LANES_TARGET inline V8 negate(V8 v) { return _mm256_xor_ps(v, splat(-0.0f)); }
+FFRASTER_LANES_TARGET inline Vec3Lanes negate(const Vec3Lanes& v) { return {negate(v.x), negate(v.y), negate(v.z)}; }
+FFRASTER_LANES_TARGET inline Vec3Lanes operator-(const Vec3Lanes& a, const Vec3Lanes& b) {
+  return {_mm256_sub_ps(a.x, b.x), _mm256_sub_ps(a.y, b.y), _mm256_sub_ps(a.z, b.z)};
+}
+FFRASTER_LANES_TARGET inline Vec3Lanes operator+(const Vec3Lanes& a, const Vec3Lanes& b) {
+  return {_mm256_add_ps(a.x, b.x), _mm256_add_ps(a.y, b.y), _mm256_add_ps(a.z, b.z)};
+}
+FFRASTER_LANES_TARGET inline Vec3Lanes operator*(const Vec3Lanes& v, V8 s) {
+  return {_mm256_mul_ps(v.x, s), _mm256_mul_ps(v.y, s), _mm256_mul_ps(v.z, s)};
+}
+FFRASTER_LANES_TARGET inline V8 dp3(const Vec3Lanes& a, const Vec3Lanes& b) {
+  return _mm256_fmadd_ps(a.x, b.x, _mm256_fmadd_ps(a.y, b.y, _mm256_mul_ps(a.z, b.z)));
+}
+FFRASTER_LANES_TARGET inline V8 rsq(V8 x) {
+  return _mm256_div_ps(splat(1.0f), _mm256_sqrt_ps(_mm256_andnot_ps(splat(-0.0f), x)));
+}
+FFRASTER_LANES_TARGET inline V8 rcp(V8 x) { return _mm256_div_ps(splat(1.0f), x); }
+FFRASTER_LANES_TARGET inline Vec3Lanes mad(V8 a, const glm::vec3& b, const Vec3Lanes& c) {
+  return {_mm256_fmadd_ps(a, splat(b.x), c.x), _mm256_fmadd_ps(a, splat(b.y), c.y),
+          _mm256_fmadd_ps(a, splat(b.z), c.z)};
+}
+FFRASTER_LANES_TARGET inline Vec3Lanes normalizeInProgram(const Vec3Lanes& v) { return v * rsq(dp3(v, v)); }
+// x > 0 ? x : 0 (NaN -> 0).
+FFRASTER_LANES_TARGET inline V8 positivePart(V8 x) {
+  return _mm256_and_ps(_mm256_cmp_ps(x, _mm256_setzero_ps(), _CMP_GT_OQ), x);
+}
+// clampUnit: !(x > 0) -> 0, else x < 1 ? x : 1 (minps returns its second operand unless x < 1).
+FFRASTER_LANES_TARGET inline V8 clampUnit(V8 x) { return _mm256_min_ps(positivePart(x), splat(1.0f)); }
+
+struct LitLanes {
+  V8 ambient, diffuse, specular;
+};
+
+FFRASTER_LANES_TARGET inline LitLanes attenuate(const LitLanes& w, V8 att) {
+  return {_mm256_mul_ps(w.ambient, att), _mm256_mul_ps(w.diffuse, att), _mm256_mul_ps(w.specular, att)};
+}
+
+FFRASTER_LANES_TARGET inline void store(LaneBlock<4>& out, const Vec3Lanes& rgb, float alpha) {
+  _mm256_store_ps(out.c[0], clampUnit(rgb.x));
+  _mm256_store_ps(out.c[1], clampUnit(rgb.y));
+  _mm256_store_ps(out.c[2], clampUnit(rgb.z));
+  _mm256_store_ps(out.c[3], clampUnit(splat(alpha)));
+}
+
+}  // namespace
+
+// VertexLighting::lightFace for groups of eight lanes (a friend: it reads the prepared
+// lights). Per light, the groups go through passes: the light vector and the dot products
+// of every group, then the pows (detPowfLanes, itself in passes), then the weights and
+// the colour sums; the groups' dependency chains are independent, so a pass over them
+// keeps the CPU busy where one group after the other would wait on each chain.
+struct LightingLanes {
+  using PreparedLight = VertexLighting::PreparedLight;
+  using Lanes = LaneBlock<1>;
+
+  struct LightVectorLanes {
+    Vec3Lanes unit;
+    V8 inverse_distance;
+  };
+
+  // Per-group values one light's passes hand to each other.
+  struct Scratch {
+    Vec3Lanes col0[kMaxLaneGroups], col1[kMaxLaneGroups];
+    Vec3Lanes eye_direction[kMaxLaneGroups];
+    Lanes n_dot_l[kMaxLaneGroups];
+    Lanes base[kMaxLaneGroups], exponent[kMaxLaneGroups], lit[kMaxLaneGroups], power[kMaxLaneGroups];
+    Lanes spot[kMaxLaneGroups], inside[kMaxLaneGroups], spot_exponent[kMaxLaneGroups], spot_power[kMaxLaneGroups];
+    Lanes all[kMaxLaneGroups];
+    Lanes distance_factor[kMaxLaneGroups];
+  };
+
+  FFRASTER_LANES_TARGET static V8 get(const Lanes& l) { return _mm256_load_ps(l.c[0]); }
+  FFRASTER_LANES_TARGET static void put(Lanes& l, V8 v) { _mm256_store_ps(l.c[0], v); }
+
+  FFRASTER_LANES_TARGET static LightVectorLanes lightVector(const PreparedLight& light, const Vec3Lanes& eye) {
+    if (!light.positional) return {splat(light.direction), _mm256_setzero_ps()};
+    const Vec3Lanes to_light = splat(light.position) - eye;
+    const V8 inverse_distance = rsq(dp3(to_light, to_light));
+    return {to_light * inverse_distance, inverse_distance};
+  }
+
+  FFRASTER_LANES_TARGET static Vec3Lanes halfVector(const VertexLighting& lighting, const PreparedLight& light,
+                                                    const LightVectorLanes& vp, const Vec3Lanes& eye_direction) {
+    if (lighting.local_viewer_) return normalizeInProgram(vp.unit - eye_direction);
+    if (!light.positional) return splat(light.half_infinite);
+    return normalizeInProgram(vp.unit + splat(kEyeZ));
+  }
+
+  // Pass 1: everything up to the pows (lightVector, attenuation's dot and distance part,
+  // halfVector, the dots, lit's base and lanes).
+  FFRASTER_LANES_TARGET static void geometryPass(const VertexLighting& lighting, const PreparedLight& light,
+                                                 int face, const VertexLanes* in, int groups, Scratch& s) {
+    const bool zero_shininess = lighting.shininess_is_zero_;
+    for (int g = 0; g < groups; ++g) {
+      const Vec3Lanes eye = load(in[g].eye_position);
+      const Vec3Lanes n = face == 0 ? load(in[g].eye_normal) : negate(load(in[g].eye_normal));
+      const LightVectorLanes vp = lightVector(light, eye);
+      if (light.spot) {
+        const V8 spot = dp3(negate(vp.unit), splat(light.spot_direction));
+        put(s.inside[g], _mm256_and_ps(_mm256_cmp_ps(splat(light.cos_cutoff), spot, _CMP_LT_OQ), splat(1.0f)));
+        put(s.spot[g], _mm256_andnot_ps(splat(-0.0f), spot));
+      }
+      if (light.distance_attenuated) {
+        const V8 distance = rcp(vp.inverse_distance);
+        const Vec3Lanes powers{_mm256_mul_ps(vp.inverse_distance, distance), distance,
+                               _mm256_mul_ps(distance, distance)};
+        put(s.distance_factor[g], rcp(dp3(splat(light.attenuation), powers)));
+      }
+      const V8 n_dot_l = dp3(n, vp.unit);
+      const V8 n_dot_h = zero_shininess ? n_dot_l : dp3(n, halfVector(lighting, light, vp, s.eye_direction[g]));
+      put(s.n_dot_l[g], n_dot_l);
+      put(s.lit[g], _mm256_cmp_ps(n_dot_l, _mm256_setzero_ps(), _CMP_GT_OQ));
+      put(s.base[g], positivePart(n_dot_h));
+      // With no shininess in use Mesa's dots register holds N.L in every channel: the
+      // exponent is N.L clamped as fmax(fmin(e, 128), -128).
+      if (zero_shininess) {
+        put(s.exponent[g], _mm256_max_ps(_mm256_min_ps(n_dot_l, splat(kMaxLitExponent)), splat(-kMaxLitExponent)));
+      }
+    }
+  }
+
+  // Pass 3: the attenuation factor, LIT's weights and the colour sums (lightFace's loop body).
+  FFRASTER_LANES_TARGET static void accumulatePass(const VertexLighting& lighting, const PreparedLight& light,
+                                                   int face, int groups, Scratch& s) {
+    const bool attenuated = light.spot || light.distance_attenuated;
+    const bool degenerate = lighting.shininess_is_zero_ && !attenuated;
+    for (int g = 0; g < groups; ++g) {
+      const V8 n_dot_l = get(s.n_dot_l[g]);
+      const V8 lit = get(s.lit[g]);
+      LitLanes weights{splat(1.0f), _mm256_and_ps(lit, n_dot_l),
+                       _mm256_and_ps(lit, degenerate ? splat(1.0f) : get(s.power[g]))};
+      Vec3Lanes& col0 = s.col0[g];
+      if (attenuated) {
+        V8 att = light.spot ? _mm256_mul_ps(get(s.inside[g]), get(s.spot_power[g])) : splat(1.0f);
+        if (light.distance_attenuated) {
+          att = light.spot ? _mm256_mul_ps(get(s.distance_factor[g]), att) : get(s.distance_factor[g]);
+        }
+        weights = attenuate(weights, att);
+        col0 = mad(weights.ambient, light.ambient_product[face], col0);
+      } else {
+        col0 = splat(light.ambient_product[face]) + col0;
+      }
+      col0 = mad(weights.diffuse, light.diffuse_product[face], col0);
+      if (lighting.separate_specular_) {
+        s.col1[g] = mad(weights.specular, light.specular_product[face], s.col1[g]);
+      } else {
+        col0 = mad(weights.specular, light.specular_product[face], col0);
+      }
+    }
+  }
+
+  FFRASTER_LANES_TARGET static void lightFace(const VertexLighting& lighting, int face, const VertexLanes* in,
+                                              int groups, FaceColorLanes* out) {
+    const DetPowTables& tables = detPowTables();
+    Scratch s;
+    const bool zero_shininess = lighting.shininess_is_zero_;
+    const float shininess = std::fmax(std::fmin(lighting.shininess_[face], kMaxLitExponent), -kMaxLitExponent);
+    for (int g = 0; g < groups; ++g) {
+      s.col0[g] = splat(rgb(lighting.scene_color_[face]));
+      s.col1[g] = splat(glm::vec3(0.0f));
+      s.eye_direction[g] = !zero_shininess && lighting.local_viewer_ ? normalizeInProgram(load(in[g].eye_position))
+                                                                     : splat(glm::vec3(0.0f));
+      put(s.all[g], _mm256_castsi256_ps(_mm256_set1_epi32(-1)));
+      if (!zero_shininess) put(s.exponent[g], splat(shininess));
+    }
+    for (int i = 0; i < lighting.light_count_; ++i) {
+      const PreparedLight& light = lighting.lights_[i];
+      const bool attenuated = light.spot || light.distance_attenuated;
+      geometryPass(lighting, light, face, in, groups, s);
+      // Pass 2: the pows of the spot cone and of LIT's specular (only lit lanes count).
+      if (light.spot) {
+        for (int g = 0; g < groups; ++g) put(s.spot_exponent[g], splat(light.spot_exponent));
+        detPowfLanes(s.spot, s.spot_exponent, s.all, groups, s.spot_power, tables);
+      }
+      if (!zero_shininess || attenuated) detPowfLanes(s.base, s.exponent, s.lit, groups, s.power, tables);
+      accumulatePass(lighting, light, face, groups, s);
+    }
+    for (int g = 0; g < groups; ++g) {
+      store(out[g].primary, s.col0[g], lighting.scene_color_[face].w);
+      store(out[g].secondary, s.col1[g], 0.0f);  // all zero without separate specular
+    }
+  }
+};
+
+void VertexLighting::lightLanes(bool back_face, const VertexLanes* groups, int group_count,
+                                FaceColorLanes* out) const {
+  LightingLanes::lightFace(*this, back_face ? 1 : 0, groups, group_count, out);
+}
+#endif  // FFRASTER_HAVE_AVX2_VERTEX
 
 }  // namespace ffraster

@@ -9,10 +9,13 @@
 // that face. back() lights with the back material and the negated normal (two-sided).
 // With GL_SINGLE_COLOR the specular term is in `primary` and `secondary` is (0,0,0,0);
 // with GL_SEPARATE_SPECULAR_COLOR it is in `secondary` (alpha 0 there).
+// lightLanes is front()/back() for eight vertices at once (vertex_lanes.h: AVX2 + FMA
+// builds and CPUs only), with front()'s / back()'s bits in every lane.
 #ifndef FFRASTER_RASTER_LIGHTING_H
 #define FFRASTER_RASTER_LIGHTING_H
 
 #include <raster/pipeline_state.h>
+#include <raster/vertex_lanes.h>
 
 #include <glm/glm.hpp>
 
@@ -31,8 +34,12 @@ class VertexLighting {
   FaceColors front(const glm::vec3& eye_position, const glm::vec3& eye_normal) const;
   FaceColors back(const glm::vec3& eye_position, const glm::vec3& eye_normal) const;
   bool twoSided() const { return two_sided_; }
+  // front() (back_face false) or back() of group_count (<= kMaxLaneGroups) groups of eight
+  // vertices; only when vertexLanesAvailable().
+  void lightLanes(bool back_face, const VertexLanes* groups, int group_count, FaceColorLanes* out) const;
 
  private:
+  friend struct LightingLanes;  // the eight-lane lightFace, in lighting.cpp
   // Per-light constants derived once per draw (the helper lighting.cpp defines them).
   struct PreparedLight {
     bool positional = false;

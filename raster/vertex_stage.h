@@ -8,6 +8,9 @@
 // from several threads and on overlapping ranges) so every path gives the same bits.
 // positions() gives exactly the clip coordinates shade() gives for the same indices; the
 // pipeline calls it first to cull, then shade() only for vertices of surviving triangles.
+// FixedFunctionVertexProcessing::processBatch is process() for a run of vertices: eight
+// at a time with AVX2 + FMA where the build and the CPU allow (vertex_lanes.h), else the
+// scalar process() per vertex; both give the same bits.
 #ifndef FFRASTER_RASTER_VERTEX_STAGE_H
 #define FFRASTER_RASTER_VERTEX_STAGE_H
 
@@ -47,6 +50,9 @@ class FixedFunctionVertexProcessing {
   explicit FixedFunctionVertexProcessing(const PipelineState& state);
   ShadedVertex process(const glm::vec3& object_position, const glm::vec3& object_normal,
                        const glm::vec2& uv) const;
+  // out[k] = process(positions[k], normals[k], uvs ? uvs[k] : (0, 0)) for k < count.
+  void processBatch(const glm::vec3* positions, const glm::vec3* normals, const glm::vec2* uvs,
+                    std::size_t count, ShadedVertex* out) const;
   // process(p, ...).clip, without lighting.
   glm::vec4 clipPosition(const glm::vec3& object_position) const {
     return transform_.clipPosition(object_position);
@@ -56,6 +62,9 @@ class FixedFunctionVertexProcessing {
   }
 
  private:
+  void processLanes(const glm::vec3* positions, const glm::vec3* normals, const glm::vec2* uvs,
+                    std::size_t count, ShadedVertex* out) const;
+
   VertexTransform transform_;
   VertexLighting lighting_;
   bool lighting_enabled_;

@@ -5,10 +5,14 @@
 // modelview (eye) and by the product projection * modelview (clip), as Mesa's
 // fixed-function program does; normals by the inverse transpose of the modelview's upper
 // 3x3, then rescaled or normalised as the state asks. All in float, no contraction.
+// transformLanes does the same for eight vertices at once (vertex_lanes.h: AVX2 + FMA
+// builds and CPUs only), with the bits of eyePosition, clipPosition and eyeNormal in
+// every lane; clipPositions uses that path by itself where it can.
 #ifndef FFRASTER_RASTER_VERTEX_TRANSFORM_H
 #define FFRASTER_RASTER_VERTEX_TRANSFORM_H
 
 #include <raster/pipeline_state.h>
+#include <raster/vertex_lanes.h>
 
 #include <glm/glm.hpp>
 
@@ -24,6 +28,9 @@ class VertexTransform {
   // clipPosition of count consecutive positions (one call for a run of vertices).
   void clipPositions(const glm::vec3* object_positions, std::size_t count, glm::vec4* clip) const;
   glm::vec3 eyeNormal(const glm::vec3& object_normal) const;
+  // Eight consecutive vertices; only when vertexLanesAvailable().
+  void transformLanes(const glm::vec3* object_positions, const glm::vec3* object_normals,
+                      VertexLanes& out) const;
 
  private:
   glm::mat4 modelview_;
