@@ -174,9 +174,9 @@ float powFast(float x, float y) {
     if (to_midpoint <= q * 0x1p-35) return powPositiveFinite(x, y);
     return static_cast<float>(value);
   }
+  // |below - midpoint| <= margin, as one unsigned comparison (no data-dependent branch).
   const std::uint64_t below = bitsOf(value) & kBelowFloatMask;
-  const std::uint64_t distance = below > kFloatMidpoint ? below - kFloatMidpoint : kFloatMidpoint - below;
-  if (distance <= kMidpointMargin) return powPositiveFinite(x, y);
+  if (below - (kFloatMidpoint - kMidpointMargin) <= 2 * kMidpointMargin) return powPositiveFinite(x, y);
   return static_cast<float>(value);
 }
 

@@ -3,7 +3,7 @@
 // Contract: detPowfLanes(x, y, active, groups, out, tables) gives in every lane set in
 // `active` exactly detPowf(x, y)'s bits (other lanes: unspecified, no scalar work).
 // Per lane it performs the operations of det_math_pow.cpp's table-driven fast path in
-// double (the same tables, gathered, the same constants and operation order, no fusing),
+// double (the same tables, the same constants and operation order, no fusing),
 // applies detPowfReference's special values with selects, and hands the lanes that path
 // cannot decide (near a float midpoint, t between 127.5 and 129, subnormal x) to the
 // scalar detPowfReference, as detPowf does.
@@ -38,11 +38,11 @@ FFRASTER_LANES_TARGET inline __m128 narrowMask(__m256d mask) {
   return _mm_castsi128_ps(_mm256_castsi256_si128(even));
 }
 
-// table[index] for four lanes (the masked form: GCC 12 warns about the unmasked one's
-// undefined source operand).
+// table[index] for four lanes, as four loads: on the development CPU (AMD Zen 4) that was
+// ~5% faster in the vertex stage than vgatherdpd, and shortens the dependency chain.
 FFRASTER_LANES_TARGET inline __m256d gather(const double* table, __m128i index) {
-  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-  return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), table, index, all, 8);
+  return _mm256_setr_pd(table[_mm_cvtsi128_si32(index)], table[_mm_extract_epi32(index, 1)],
+                        table[_mm_extract_epi32(index, 2)], table[_mm_extract_epi32(index, 3)]);
 }
 
 // powFast's first half for four lanes: t = y * log2(x) from the log tables.

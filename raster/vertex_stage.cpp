@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cstddef>
-#include <cstring>
 
 namespace ffraster {
 
@@ -112,18 +111,19 @@ FFRASTER_LANES_TARGET inline void transpose8(__m256 r[8]) {
   }
 }
 
-// Eight components of eight lanes to floats [first, first + 8) of each of eight vertices.
-FFRASTER_LANES_TARGET inline void storeColumns(const float* const components[8], float* out, int first) {
+// Eight components of eight lanes to floats [first, first + 8) of the first `count` vertices.
+FFRASTER_LANES_TARGET inline void storeColumns(const float* const components[8], float* out, int first, int count) {
   __m256 r[8];
   for (int c = 0; c < 8; ++c) r[c] = _mm256_load_ps(components[c]);
   transpose8(r);
-  for (int k = 0; k < 8; ++k) _mm256_storeu_ps(out + k * kShadedFloats + first, r[k]);
+  for (int k = 0; k < count; ++k) _mm256_storeu_ps(out + k * kShadedFloats + first, r[k]);
 }
 
-// Eight ShadedVertex records from the lanes; uv may be null (then (0, 0)).
+// The first `count` (at most eight) ShadedVertex records of the lanes; uv (count values)
+// may be null, then (0, 0).
 FFRASTER_LANES_TARGET void storeShadedLanes(const VertexLanes& v, const FaceColorLanes& front,
                                             const FaceColorLanes& back, const glm::vec2* uv,
-                                            ShadedVertex* vertices) {
+                                            int count, ShadedVertex* vertices) {
   float* out = reinterpret_cast<float*>(vertices);
   const float* group0[8] = {v.clip.c[0], v.clip.c[1], v.clip.c[2], v.clip.c[3],
                             front.primary.c[0], front.primary.c[1], front.primary.c[2], front.primary.c[3]};
@@ -131,12 +131,17 @@ FFRASTER_LANES_TARGET void storeShadedLanes(const VertexLanes& v, const FaceColo
                             back.primary.c[0], back.primary.c[1], back.primary.c[2], back.primary.c[3]};
   const float* group2[8] = {back.secondary.c[0], back.secondary.c[1], back.secondary.c[2], back.secondary.c[3],
                             v.eye_position.c[0], v.eye_position.c[1], v.eye_position.c[2], v.eye_normal.c[0]};
-  storeColumns(group0, out, 0);
-  storeColumns(group1, out, 8);
-  storeColumns(group2, out, 16);
+  storeColumns(group0, out, 0, count);
+  storeColumns(group1, out, 8, count);
+  storeColumns(group2, out, 16, count);
   // Floats 24..27: eye_normal.y, eye_normal.z, uv.
   const __m256 ny = _mm256_load_ps(v.eye_normal.c[1]);
   const __m256 nz = _mm256_load_ps(v.eye_normal.c[2]);
+  alignas(32) glm::vec2 padded_uv[kVertexLanes] = {};
+  if (uv && count < kVertexLanes) {
+    std::copy_n(uv, count, padded_uv);
+    uv = padded_uv;  // lanes past count are not stored
+  }
   const __m256 uv0123 = uv ? _mm256_loadu_ps(&uv[0].x) : _mm256_setzero_ps();
   const __m256 uv4567 = uv ? _mm256_loadu_ps(&uv[4].x) : _mm256_setzero_ps();
   const __m256 uv0145 = _mm256_permute2f128_ps(uv0123, uv4567, 0x20);
@@ -148,10 +153,8 @@ FFRASTER_LANES_TARGET void storeShadedLanes(const VertexLanes& v, const FaceColo
   const __m256 v26 = _mm256_shuffle_ps(n2367, uv2367, _MM_SHUFFLE(1, 0, 1, 0));
   const __m256 v37 = _mm256_shuffle_ps(n2367, uv2367, _MM_SHUFFLE(3, 2, 3, 2));
   const __m256 quads[4] = {v04, v15, v26, v37};
-  for (int k = 0; k < 4; ++k) {
-    _mm_storeu_ps(out + k * kShadedFloats + 24, _mm256_castps256_ps128(quads[k]));
-    _mm_storeu_ps(out + (k + 4) * kShadedFloats + 24, _mm256_extractf128_ps(quads[k], 1));
-  }
+  for (int k = 0; k < 4 && k < count; ++k) _mm_storeu_ps(out + k * kShadedFloats + 24, _mm256_castps256_ps128(quads[k]));
+  for (int k = 4; k < count; ++k) _mm_storeu_ps(out + k * kShadedFloats + 24, _mm256_extractf128_ps(quads[k - 4], 1));
 }
 
 FFRASTER_LANES_TARGET void splatColor(const glm::vec4& color, FaceColorLanes& out) {
@@ -169,8 +172,8 @@ bool vertexLanesAvailable() {
 }
 
 // Runs of up to 64 vertices as groups of eight, each stage over all groups of the run; a
-// short last group is padded with copies of the run's first vertex, and only real
-// vertices are copied out.
+// short last group is padded with copies of the run's first vertex, and only its real
+// vertices are stored.
 void FixedFunctionVertexProcessing::processLanes(const glm::vec3* positions, const glm::vec3* normals,
                                                  const glm::vec2* uvs, std::size_t count,
                                                  ShadedVertex* out) const {
@@ -190,15 +193,13 @@ void FixedFunctionVertexProcessing::processLanes(const glm::vec3* positions, con
       transform_.transformLanes(positions + k, normals + k, lanes[g]);
     }
     const std::size_t tail = n - full * kVertexLanes;
-    glm::vec3 padded_p[kVertexLanes], padded_n[kVertexLanes];
-    glm::vec2 padded_uv[kVertexLanes];
     if (tail != 0) {
       const std::size_t k = first + full * kVertexLanes;
+      glm::vec3 padded_p[kVertexLanes], padded_n[kVertexLanes];
       for (std::size_t i = 0; i < kVertexLanes; ++i) {
         const std::size_t from = i < tail ? k + i : first;
         padded_p[i] = positions[from];
         padded_n[i] = normals[from];
-        padded_uv[i] = uvs ? uvs[from] : glm::vec2(0.0f);
       }
       transform_.transformLanes(padded_p, padded_n, lanes[full]);
     }
@@ -207,15 +208,10 @@ void FixedFunctionVertexProcessing::processLanes(const glm::vec3* positions, con
       if (two_sided) lighting_.lightLanes(true, lanes, groups, back);
     }
     const FaceColorLanes* back_colors = two_sided ? back : front;
-    for (std::size_t g = 0; g < full; ++g) {
-      const std::size_t k = first + g * kVertexLanes;
-      storeShadedLanes(lanes[g], front[g], back_colors[g], uvs ? uvs + k : nullptr, out + k);
-    }
-    if (tail != 0) {
-      alignas(32) float group[kVertexLanes * kShadedFloats];
-      storeShadedLanes(lanes[full], front[full], back_colors[full], uvs ? padded_uv : nullptr,
-                       reinterpret_cast<ShadedVertex*>(group));
-      std::memcpy(static_cast<void*>(out + first + full * kVertexLanes), group, tail * sizeof(ShadedVertex));
+    for (int g = 0; g < groups; ++g) {
+      const std::size_t k = first + std::size_t(g) * kVertexLanes;
+      const int real = static_cast<int>(std::min<std::size_t>(kVertexLanes, n - std::size_t(g) * kVertexLanes));
+      storeShadedLanes(lanes[g], front[g], back_colors[g], uvs ? uvs + k : nullptr, real, out + k);
     }
   }
 }
