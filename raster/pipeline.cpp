@@ -279,8 +279,14 @@ class DrawContext {
           ++k;
           continue;
         }
-        std::size_t run = 1;
-        while (run < kStep && k + run < count && needed[k + run]) ++run;
+        // A run takes in gaps of fewer than eight unneeded vertices: shading them costs
+        // less than splitting the run (an eight-lane shader pays per group of eight).
+        constexpr std::size_t kGap = 8;
+        std::size_t last = k;
+        for (std::size_t j = k + 1; j < count && j - k < kStep && j - last < kGap; ++j) {
+          if (needed[j]) last = j;
+        }
+        const std::size_t run = last - k + 1;
         shader_.shade(first + k, run, shaded);
         rasterVertices(shaded, run, viewport_, out + k);
         k += run;
