@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -74,13 +75,25 @@ struct DrawWorkspace {
 };
 
 // The raster vertices of shaded vertices (the same window positions cullVertices
-// snapped: positions() and shade() give the same clip coordinates).
+// snapped: positions() and shade() give the same clip coordinates), with the varyings
+// this draw's set-up reads: the front primary colour always, the secondary colours with
+// separate specular, the back colours with two-sided lighting, the AOV values with AOVs.
+// (The others keep what they held; clipping interpolates them too, but nothing reads them.)
 FFRASTER_FMA_CLONES
 void rasterVertices(const ShadedVertex* shaded, std::size_t count, const Viewport& viewport,
-                    RasterVertex* out) {
+                    const InterpolationLayout& layout, RasterVertex* out) {
+  const auto copy4 = [](const glm::vec4& from, float* to) { std::memcpy(to, &from, sizeof from); };
   for (std::size_t k = 0; k < count; ++k) {
-    setRasterPosition(shaded[k].clip, viewport, out[k]);
-    setRasterVaryings(shaded[k], out[k]);
+    const ShadedVertex& v = shaded[k];
+    RasterVertex& r = out[k];
+    setRasterPosition(v.clip, viewport, r);
+    copy4(v.front.primary, &r.varyings[varying::kFrontPrimary]);
+    if (layout.separate_specular) copy4(v.front.secondary, &r.varyings[varying::kFrontSecondary]);
+    if (layout.two_sided) {
+      copy4(v.back.primary, &r.varyings[varying::kBackPrimary]);
+      copy4(v.back.secondary, &r.varyings[varying::kBackSecondary]);
+    }
+    if (layout.aovs) setRasterVaryings(v, r);
   }
 }
 
@@ -288,7 +301,7 @@ class DrawContext {
         }
         const std::size_t run = last - k + 1;
         shader_.shade(first + k, run, shaded);
-        rasterVertices(shaded, run, viewport_, out + k);
+        rasterVertices(shaded, run, viewport_, setup_.layout, out + k);
         k += run;
       }
     });
