@@ -27,6 +27,9 @@ namespace ffraster {
 namespace {
 
 constexpr std::size_t kBatchTriangles = 1 << 15;  // triangles per batch
+// Overlap a batch's raster stage with the next batch's front end when its set-ups' bounds
+// hold fewer pixels than this per triangle of the batch (the front end dominates).
+constexpr std::size_t kOverlapBelowPixelsPerTriangle = 4;
 constexpr std::size_t kChunkTriangles = 1 << 10;  // setup/binning unit, fixed for determinism
 constexpr int kVertexBlockBits = 8;  // vertices are shaded in blocks of 256 indices
 constexpr std::size_t kVertexBlock = std::size_t(1) << kVertexBlockBits;
@@ -46,6 +49,7 @@ struct ChunkBins {
   std::size_t setup_count = 0;
   std::vector<std::vector<std::uint32_t>> tile_lists;  // per tile: indices into setups
   std::vector<std::uint32_t> touched_tiles;  // the tiles whose list is not empty
+  std::size_t bounds_pixels = 0;  // pixels in the bounds of the set-ups
   std::vector<std::uint32_t> survivors;  // batch triangle indices that passed cullTriangles
 };
 
@@ -161,8 +165,9 @@ class DrawContext {
   }
 
   // Vertex stage, culling, set-up and binning of one batch into chunk set `set`.
-  void prepareBatch(const std::uint32_t* indices, std::size_t triangle_count, int set,
-                    DrawStatistics& stats) {
+  // Returns the pixels in the bounds of the triangles set up: a measure of raster work.
+  std::size_t prepareBatch(const std::uint32_t* indices, std::size_t triangle_count, int set,
+                           DrawStatistics& stats) {
     chunks_ = &chunk_sets_[set];
     auto start = Clock::now();
     transformVertices(indices, triangle_count);
@@ -177,7 +182,12 @@ class DrawContext {
     setupAndBin(indices);
     stats.setup_seconds += secondsSince(start);
     stats.triangles_in += triangle_count;
-    for (const ChunkBins& chunk : *chunks_) stats.triangles_rasterized += chunk.setup_count;
+    std::size_t bounds_pixels = 0;
+    for (const ChunkBins& chunk : *chunks_) {
+      stats.triangles_rasterized += chunk.setup_count;
+      bounds_pixels += chunk.bounds_pixels;
+    }
+    return bounds_pixels;
   }
 
   // Rasterization of a prepared chunk set, tiles in parallel. It reads only the set's
@@ -320,6 +330,7 @@ class DrawContext {
     tbb::parallel_for(std::size_t(0), chunks_->size(), [&](std::size_t c) {
       ChunkBins& chunk = (*chunks_)[c];
       chunk.setup_count = 0;
+      chunk.bounds_pixels = 0;
       for (std::uint32_t tile : chunk.touched_tiles) {  // before resizing: the grid may differ
         if (tile < chunk.tile_lists.size()) chunk.tile_lists[tile].clear();
       }
@@ -405,6 +416,7 @@ class DrawContext {
   // Appends the set-up at chunk.setup_count to the lists of the tiles its bounds touch.
   void bin(const TriangleSetup& setup, ChunkBins& chunk) {
     const auto index = std::uint32_t(chunk.setup_count++);
+    chunk.bounds_pixels += std::size_t(setup.x_max - setup.x_min + 1) * std::size_t(setup.y_max - setup.y_min + 1);
     for (int ty = setup.y_min / kTileSize; ty <= setup.y_max / kTileSize; ++ty) {
       for (int tx = setup.x_min / kTileSize; tx <= setup.x_max / kTileSize; ++tx) {
         const int tile = ty * grid_.columns + tx;
@@ -472,17 +484,25 @@ DrawStatistics drawTriangles(const PipelineState& state, const VertexShader& sha
   tbb::task_arena arena(threads);
   arena.execute([&] {
     DrawContext context(state, shader, framebuffer, workspace);
-    // Batch n + 1 is prepared while batch n rasterizes (its tasks fill the threads the
-    // front end's phases leave idle); batches rasterize one after another, in order.
+    // When the front end dominates (dense meshes: small triangles, most culled), batch n + 1
+    // is prepared while batch n rasterizes, so the raster tasks fill the threads the front
+    // end's phases leave idle; when the raster stage dominates, running both at once
+    // costs more in cache than it saves (4K: 18.9 -> 21.2 ms a frame), so the batch
+    // rasterizes on its own. Either way batches rasterize one after another, in order,
+    // and the bytes are the same.
     tbb::task_group rasterizing;
     double raster_seconds = 0.0;
     int set = 0;
     try {
       for (std::size_t first = 0; first < triangle_count; first += kBatchTriangles) {
         const std::size_t count = std::min(kBatchTriangles, triangle_count - first);
-        context.prepareBatch(indices + 3 * first, count, set, stats);
+        const std::size_t raster_pixels = context.prepareBatch(indices + 3 * first, count, set, stats);
         rasterizing.wait();
-        rasterizing.run([&context, &raster_seconds, set] { context.rasterizeBatch(set, raster_seconds); });
+        if (raster_pixels < kOverlapBelowPixelsPerTriangle * count) {
+          rasterizing.run([&context, &raster_seconds, set] { context.rasterizeBatch(set, raster_seconds); });
+        } else {
+          context.rasterizeBatch(set, raster_seconds);
+        }
         set ^= 1;
       }
     } catch (...) {
