@@ -356,7 +356,7 @@ class DrawContext {
           continue;
         }
         setUpAndBinPending(pending, pending_count, chunk);
-        assembleTriangle(tri, chunk);
+        clipAndSetUp(tri, chunk);
       }
       setUpAndBinPending(pending, pending_count, chunk);
     });
@@ -379,22 +379,12 @@ class DrawContext {
     count = 0;
   }
 
-  // Primitive assembly: trivially accept, trivially reject, or clip, then set up and bin.
-  void assembleTriangle(const std::uint32_t* tri, ChunkBins& chunk) {
+  // Primitive assembly of a triangle partly outside the frustum (those inside go to
+  // setUpAndBinPending): trivially reject, or clip, then set up and bin the pieces.
+  void clipAndSetUp(const std::uint32_t* tri, ChunkBins& chunk) {
     const RasterVertex& a = vertex(tri[0]);
     const RasterVertex& b = vertex(tri[1]);
     const RasterVertex& c = vertex(tri[2]);
-    if ((a.clip_mask | b.clip_mask | c.clip_mask) == 0) {
-      // Inside the frustum: the position pass snapped these windows already.
-      if (chunk.setup_count == chunk.setups.size()) chunk.setups.emplace_back();
-      TriangleSetup& setup = chunk.setups[chunk.setup_count];
-      if (setupTriangle(setup_, a, b, c, c, snappedPosition(cull_vertices_[slotOf(tri[0])]),
-                        snappedPosition(cull_vertices_[slotOf(tri[1])]),
-                        snappedPosition(cull_vertices_[slotOf(tri[2])]), setup)) {
-        bin(setup, chunk);
-      }
-      return;
-    }
     if (a.clip_mask & b.clip_mask & c.clip_mask) return;
     ClippedPolygon polygon;
     clipTriangle(a, b, c, viewport_, polygon);
