@@ -19,4 +19,16 @@
 #define FFRASTER_HAVE_AVX2_RASTER 0
 #endif
 
+#if FFRASTER_HAVE_AVX2_RASTER
+// Whether this CPU runs the AVX2 and the AVX2 + FMA paths (asked once, then cached).
+inline bool cpuHasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+inline bool cpuHasAvx2Fma() {
+  static const bool has = cpuHasAvx2() && __builtin_cpu_supports("fma");
+  return has;
+}
+#endif
+
 #endif  // FFRASTER_RASTER_CPU_DISPATCH_H

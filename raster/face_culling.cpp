@@ -31,9 +31,7 @@ void cullVerticesScalar(const glm::vec4* clip, std::size_t count, const Viewport
 }
 
 const CullVertex& lookUp(const CullInput& input, std::uint32_t index) {
-  const std::uint32_t low_mask = (1u << input.block_bits) - 1;
-  const std::size_t slot = input.block_slot[index >> input.block_bits];
-  return input.vertices[(slot << input.block_bits) + (index & low_mask)];
+  return input.vertices[vertexSlot(input.block_slot, input.block_bits, index)];
 }
 
 bool survivesAt(const SetupContext& context, const CullInput& input, std::size_t t) {
@@ -45,11 +43,6 @@ bool survivesAt(const SetupContext& context, const CullInput& input, std::size_t
 #if FFRASTER_HAVE_AVX2_RASTER
 using V8i = __m256i;
 using V8f = __m256;
-
-bool cpuHasAvx2Fma() {
-  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return has;
-}
 
 // The clip-mask bit where an inside test failed.
 __attribute__((target("avx2"))) inline V8i outsideBit(V8f inside, int bit) {
@@ -101,11 +94,6 @@ __attribute__((target("avx2,fma"))) void cullVertices8(const glm::vec4* clip, co
   auto* dst = reinterpret_cast<__m256i*>(out);
   _mm256_storeu_si256(dst, _mm256_permute2x128_si256(lo, hi, 0x20));
   _mm256_storeu_si256(dst + 1, _mm256_permute2x128_si256(lo, hi, 0x31));
-}
-
-bool cpuHasAvx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
 }
 
 struct Positions8 {

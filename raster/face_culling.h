@@ -64,6 +64,11 @@ struct CullInput {
   const CullVertex* vertices = nullptr;       // by slot
 };
 
+// Where vertex `index` lives in arrays stored by slot, blocks of 2^block_bits vertices.
+inline std::size_t vertexSlot(const std::uint32_t* block_slot, int block_bits, std::uint32_t index) {
+  return (std::size_t(block_slot[index >> block_bits]) << block_bits) + (index & ((1u << block_bits) - 1));
+}
+
 void cullTriangles(const SetupContext& context, const CullInput& input, std::size_t first,
                    std::size_t end, std::vector<std::uint32_t>& survivors);
 

@@ -318,13 +318,10 @@ class DrawContext {
   }
 
   std::size_t slotOf(std::uint32_t index) const {
-    return std::size_t(block_slot_[index >> kVertexBlockBits]) * kVertexBlock + (index & (kVertexBlock - 1));
+    return vertexSlot(block_slot_.data(), kVertexBlockBits, index);
   }
 
-  const RasterVertex& vertex(std::uint32_t index) const {
-    const std::size_t slot = block_slot_[index >> kVertexBlockBits];
-    return vertices_[slot * kVertexBlock + (index & (kVertexBlock - 1))];
-  }
+  const RasterVertex& vertex(std::uint32_t index) const { return vertices_[slotOf(index)]; }
 
   void setupAndBin(const std::uint32_t* indices) {
     tbb::parallel_for(std::size_t(0), chunks_->size(), [&](std::size_t c) {

@@ -190,29 +190,6 @@ __attribute__((target("avx2,fma"))) void rasterizeRect4x2(const TriangleSetup& s
   }
 }
 
-bool cpuHasAvx2Fma() {
-  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return has;
-}
-
-// Edge values at (x_begin, y_begin) in int32 if every value over the rectangle (x up to
-// the last group of eight) fits: an edge function is linear, so its extremes are corners.
-bool edgesFitInt32(const TriangleSetup& setup, int x_begin, int x_last, int y_begin, int y_last,
-                   std::int32_t start[3]) {
-  constexpr std::int64_t kLimit = (std::int64_t(1) << 31) - 1;
-  for (int i = 0; i < 3; ++i) {
-    const EdgeFunction& edge = setup.edges[i];
-    const auto at = [&edge](int x, int y) { return edge.c + edge.step_x * x + edge.step_y * y; };
-    const std::int64_t corners[4] = {at(x_begin, y_begin), at(x_last, y_begin), at(x_begin, y_last),
-                                     at(x_last, y_last)};
-    for (std::int64_t v : corners) {
-      if (v > kLimit || v < -kLimit) return false;
-    }
-    if (std::abs(edge.step_x) * 8 > kLimit || std::abs(edge.step_y) > kLimit) return false;
-    start[i] = std::int32_t(corners[0]);
-  }
-  return true;
-}
 #endif
 
 // The portable loop: one pixel at a time, 64-bit edge values. The plane evaluations are
@@ -247,48 +224,50 @@ void rasterizeRectScalar(const TriangleSetup& setup, const FragmentState& state,
   }
 }
 
+// The triangle's bounds within the tile, as a rectangle of pixels; false if empty.
+bool boundsInTile(const TriangleSetup& setup, const PixelRect& tile, PixelRect& rect) {
+  rect = {std::max(setup.x_min, tile.x0), std::max(setup.y_min, tile.y0),
+          std::min(setup.x_max + 1, tile.x1), std::min(setup.y_max + 1, tile.y1)};
+  return rect.x0 < rect.x1 && rect.y0 < rect.y1;
+}
+
 }  // namespace
 
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
                        const PixelRect& tile, Framebuffer& framebuffer) {
-  const int x_begin = std::max(setup.x_min, tile.x0), x_end = std::min(setup.x_max + 1, tile.x1);
-  const int y_begin = std::max(setup.y_min, tile.y0), y_end = std::min(setup.y_max + 1, tile.y1);
-  if (x_begin >= x_end || y_begin >= y_end) return;
-  const RasterTarget target = framebuffer.prepareRect({x_begin, y_begin, x_end, y_end});
+  PixelRect r;
+  if (!boundsInTile(setup, tile, r)) return;
+  const RasterTarget target = framebuffer.prepareRect(r);
 #if FFRASTER_HAVE_AVX2_RASTER
   if (!state.layout.aovs && cpuHasAvx2Fma()) {
-    std::int32_t start[3];
-    if (setup.edges_fit_int32) {  // setup checked the whole bounds: just the start values
+    // Setup checked the whole bounds; otherwise this rectangle (x up to its last group of
+    // eight) is checked here.
+    const int x_last = r.x0 + (r.x1 - r.x0 + 7) / 8 * 8 - 1;
+    if (setup.edges_fit_int32 || edgesFitInt32(setup.edges, r.x0, x_last, r.y0, r.y1 - 1)) {
+      std::int32_t start[3];
       for (int i = 0; i < 3; ++i) {
         const EdgeFunction& e = setup.edges[i];
-        start[i] = std::int32_t(e.c + e.step_x * x_begin + e.step_y * y_begin);
+        start[i] = std::int32_t(e.c + e.step_x * r.x0 + e.step_y * r.y0);
       }
-      if (x_end - x_begin <= 4 && y_end - y_begin >= 2) {
-        rasterizeRect4x2(setup, state, x_begin, x_end, y_begin, y_end, start, target);
+      if (setup.edges_fit_int32 && r.x1 - r.x0 <= 4 && r.y1 - r.y0 >= 2) {
+        rasterizeRect4x2(setup, state, r.x0, r.x1, r.y0, r.y1, start, target);
       } else {
-        rasterizeRect8(setup, state, x_begin, x_end, y_begin, y_end, start, target);
+        rasterizeRect8(setup, state, r.x0, r.x1, r.y0, r.y1, start, target);
       }
-      return;
-    }
-    const int x_last = x_begin + (x_end - x_begin + 7) / 8 * 8 - 1;
-    if (edgesFitInt32(setup, x_begin, x_last, y_begin, y_end - 1, start)) {
-      rasterizeRect8(setup, state, x_begin, x_end, y_begin, y_end, start, target);
       return;
     }
   }
 #endif
-  rasterizeRectScalar(setup, state, x_begin, x_end, y_begin, y_end, target);
+  rasterizeRectScalar(setup, state, r.x0, r.x1, r.y0, r.y1, target);
 }
 
 namespace raster_detail {
 
 void rasterizeTriangleScalar(const TriangleSetup& setup, const FragmentState& state,
                              const PixelRect& tile, Framebuffer& framebuffer) {
-  const int x_begin = std::max(setup.x_min, tile.x0), x_end = std::min(setup.x_max + 1, tile.x1);
-  const int y_begin = std::max(setup.y_min, tile.y0), y_end = std::min(setup.y_max + 1, tile.y1);
-  if (x_begin >= x_end || y_begin >= y_end) return;
-  const RasterTarget target = framebuffer.prepareRect({x_begin, y_begin, x_end, y_end});
-  rasterizeRectScalar(setup, state, x_begin, x_end, y_begin, y_end, target);
+  PixelRect r;
+  if (!boundsInTile(setup, tile, r)) return;
+  rasterizeRectScalar(setup, state, r.x0, r.x1, r.y0, r.y1, framebuffer.prepareRect(r));
 }
 
 }  // namespace raster_detail

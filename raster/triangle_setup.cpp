@@ -75,21 +75,6 @@ bool boundingBox(const FixedPoint p[3], int width, int height, Out& out) {
   return out.x_min <= out.x_max && out.y_min <= out.y_max;
 }
 
-// TriangleSetup::edges_fit_int32: an edge function is linear, so its extremes over the
-// rectangle are at its corners.
-bool edgesFitInt32(const TriangleSetup& t) {
-  constexpr std::int64_t kLimit = (std::int64_t(1) << 31) - 1;
-  const std::int64_t x0 = t.x_min, x1 = std::int64_t(t.x_max) + 7, y0 = t.y_min, y1 = t.y_max;
-  for (const EdgeFunction& e : t.edges) {
-    if (std::abs(e.step_x) * 8 > kLimit || std::abs(e.step_y) > kLimit) return false;
-    for (const std::int64_t v : {e.c + e.step_x * x0 + e.step_y * y0, e.c + e.step_x * x1 + e.step_y * y0,
-                                 e.c + e.step_x * x0 + e.step_y * y1, e.c + e.step_x * x1 + e.step_y * y1}) {
-      if (v > kLimit || v < -kLimit) return false;
-    }
-  }
-  return true;
-}
-
 // Both extents below 2^14 (64 pixels): then the edges fit int32 over the bounds (and x up
 // to x_max + 7) without looking: |dcdx|, |dcdy| < 2^14 and every sample the bounds hold is
 // within (64 + 8) pixels of each vertex, so a value is below 2 * 2^14 * 2^14.2 < 2^31.
@@ -202,7 +187,7 @@ bool setupPositions(const SetupContext& context, FixedPoint (&p)[3], const Raste
   }
   if (!boundingBox(p, context.width, context.height, out)) return false;
   for (int i = 0; i < 3; ++i) out.edges[i] = makeEdge(p[i], p[(i + 1) % 3]);
-  out.edges_fit_int32 = smallExtent(p) || edgesFitInt32(out);
+  out.edges_fit_int32 = smallExtent(p) || edgesFitInt32(out.edges, out.x_min, out.x_max + 7, out.y_min, out.y_max);
   return true;
 }
 
@@ -228,11 +213,6 @@ bool setupFromSnapped(const SetupContext& context, const RasterVertex& v0, const
 }
 
 #if FFRASTER_HAVE_AVX2_RASTER
-bool cpuHasAvx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
-
 // Eight lanes of PlaneBuilder::plane: the same IEEE operations in the same order.
 struct PlaneBuilder8 {
   __m256 x0c, y0c, dx01_ooa, dy01_ooa, dx20_ooa, dy20_ooa, finite;
@@ -304,6 +284,18 @@ __attribute__((target("avx2"))) void setupPlanes8(const RasterVertex* const (*v)
 #endif
 
 }  // namespace
+
+bool edgesFitInt32(const EdgeFunction (&edges)[3], int x0, int x1, int y0, int y1) {
+  constexpr std::int64_t kLimit = (std::int64_t(1) << 31) - 1;
+  for (const EdgeFunction& e : edges) {
+    if (std::abs(e.step_x) * 8 > kLimit || std::abs(e.step_y) > kLimit) return false;
+    for (const std::int64_t v : {e.c + e.step_x * x0 + e.step_y * y0, e.c + e.step_x * x1 + e.step_y * y0,
+                                 e.c + e.step_x * x0 + e.step_y * y1, e.c + e.step_x * x1 + e.step_y * y1}) {
+      if (v > kLimit || v < -kLimit) return false;
+    }
+  }
+  return true;
+}
 
 bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
                    const RasterVertex& v2, const RasterVertex& provoking, TriangleSetup& out) {

@@ -103,6 +103,11 @@ inline constexpr std::int64_t kInvalidFixed = INT64_MIN;
 }
 }  // namespace triangle_detail
 
+// Whether every value of the three edge functions over pixels [x0, x1] x [y0, y1], and
+// eight x steps and one y step, fit int32 (the rasterizer's eight-pixel stepping). An
+// edge function is linear, so its extremes over a rectangle are at the corners.
+bool edgesFitInt32(const EdgeFunction (&edges)[3], int x0, int x1, int y0, int y1);
+
 // round-half-even((coordinate - 0.5) * 256) in float, as llvmpipe's SSE snapping does.
 // Inline: the pipeline's position pass snaps every vertex it transforms.
 [[gnu::always_inline]] inline SnappedPosition snapWindow(const glm::vec4& window) {

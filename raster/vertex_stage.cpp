@@ -167,8 +167,7 @@ FFRASTER_LANES_TARGET void splatColor(const glm::vec4& color, FaceColorLanes& ou
 }  // namespace
 
 bool vertexLanesAvailable() {
-  static const bool available = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return available;
+  return cpuHasAvx2Fma();
 }
 
 // Runs of up to 64 vertices as groups of eight, each stage over all groups of the run; a
