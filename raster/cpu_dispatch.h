@@ -1,11 +1,12 @@
-// CPU dispatch: where ffraster runs faster code on CPUs that have FMA or AVX2.
+// CPU dispatch: where ffraster runs faster code on CPUs that have FMA, AVX2 or AVX-512.
 //
 // Contract: FFRASTER_FMA_CLONES before a function compiles it twice, with FMA
 // instructions and without, chosen by CPU at load time (GCC/Clang target_clones). Both
 // clones evaluate the same explicit std::fma calls, which are correctly rounded either way
 // (the instruction, or libm's fmaf), so the bits are the same. FFRASTER_HAVE_AVX2_RASTER
-// enables the rasterizer's eight-pixel AVX2 loop, chosen at run time, which performs the
-// same IEEE operations per pixel as the scalar loop. Building with
+// enables the rasterizer's eight-pixel AVX2 and sixteen-pixel AVX-512 loops (and the
+// AVX2 paths of culling, set-up and the vertex stage), chosen at run time, which perform
+// the same IEEE operations per pixel as the scalar code. Building with
 // FFRASTER_NO_CPU_DISPATCH (CMake option FFRASTER_PORTABLE) keeps only the portable paths,
 // so the determinism matrix can prove they give the same bytes on an FMA/AVX2 machine.
 #ifndef FFRASTER_RASTER_CPU_DISPATCH_H
@@ -20,6 +21,21 @@
 #endif
 
 #if FFRASTER_HAVE_AVX2_RASTER
+// The target of functions written for the AVX-512 paths (with the AVX2 + FMA they build on).
+#define FFRASTER_TARGET_AVX512 __attribute__((target("avx2,fma,avx512f,avx512vl,avx512dq,avx512bw")))
+
+// GCC 12's AVX-512 headers trip -W(maybe-)uninitialized on their own _mm512_undefined
+// placeholders, a known false positive: silenced around the AVX-512 code only.
+#if defined(__GNUC__) && !defined(__clang__)
+#define FFRASTER_AVX512_WARNINGS_OFF                                                     \
+  _Pragma("GCC diagnostic push") _Pragma("GCC diagnostic ignored \"-Wuninitialized\"") \
+      _Pragma("GCC diagnostic ignored \"-Wmaybe-uninitialized\"")
+#define FFRASTER_AVX512_WARNINGS_ON _Pragma("GCC diagnostic pop")
+#else
+#define FFRASTER_AVX512_WARNINGS_OFF
+#define FFRASTER_AVX512_WARNINGS_ON
+#endif
+
 // Whether this CPU runs the AVX2 and the AVX2 + FMA paths (asked once, then cached).
 inline bool cpuHasAvx2() {
   static const bool has = __builtin_cpu_supports("avx2");
@@ -27,6 +43,13 @@ inline bool cpuHasAvx2() {
 }
 inline bool cpuHasAvx2Fma() {
   static const bool has = cpuHasAvx2() && __builtin_cpu_supports("fma");
+  return has;
+}
+// AVX-512 F, VL, DQ and BW (libgcc also checks that the OS saves the mask and zmm state).
+inline bool cpuHasAvx512() {
+  static const bool has = cpuHasAvx2Fma() && __builtin_cpu_supports("avx512f") &&
+                          __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq") &&
+                          __builtin_cpu_supports("avx512bw");
   return has;
 }
 #endif

@@ -190,6 +190,136 @@ __attribute__((target("avx2,fma"))) void rasterizeRect4x2(const TriangleSetup& s
   }
 }
 
+
+// Sixteen pixels at a time with AVX-512 (F, VL, DQ, BW): blocks of kWidth x (16 /
+// kWidth) pixels, so the narrow triangles of dense meshes fill two or four rows per pass.
+// The same IEEE operations per lane as rasterizeRect8 (and so as the scalar loop): fma,
+// exact division, round to nearest even (vrndscale with no fraction bits = vround 8),
+// clampUnit as an ordered compare and a min that maps NaN to 0; coverage lives in mask
+// registers, and masked-out lanes neither read nor write memory.
+FFRASTER_AVX512_WARNINGS_OFF
+using V16f = __m512;
+using V16i = __m512i;
+
+FFRASTER_TARGET_AVX512 inline V16f planeAt16(const AttributePlane& p, V16f px, V16f py) {
+  return _mm512_fmadd_ps(_mm512_set1_ps(p.dady), py,
+                         _mm512_fmadd_ps(_mm512_set1_ps(p.dadx), px, _mm512_set1_ps(p.a0)));
+}
+
+FFRASTER_TARGET_AVX512 inline V16i toUnorm16(V16f c, float scale) {
+  const __mmask16 positive = _mm512_cmp_ps_mask(c, _mm512_setzero_ps(), _CMP_GT_OQ);  // false for NaN
+  const V16f clamped = _mm512_maskz_min_ps(positive, c, _mm512_set1_ps(1.0f));
+  const V16f scaled = _mm512_mul_ps(clamped, _mm512_set1_ps(scale));
+  return _mm512_cvttps_epi32(_mm512_roundscale_ps(scaled, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
+}
+
+// shade8's operations on sixteen lanes.
+FFRASTER_TARGET_AVX512 inline V16i shade16(const TriangleSetup& setup, const InterpolationLayout& layout,
+                                           V16f fx, V16f fy) {
+  const V16f w = _mm512_div_ps(_mm512_set1_ps(1.0f), planeAt16(setup.one_over_w, fx, fy));
+  V16i rgba = _mm512_setzero_si512();
+  for (int k = 0; k < 4; ++k) {
+    V16f c = layout.flat ? _mm512_set1_ps(setup.color[k].a0) : _mm512_mul_ps(planeAt16(setup.color[k], fx, fy), w);
+    if (layout.separate_specular) {
+      const V16f sp = layout.flat ? _mm512_set1_ps(setup.color[k + 4].a0)
+                                  : _mm512_mul_ps(planeAt16(setup.color[k + 4], fx, fy), w);
+      c = _mm512_add_ps(c, sp);
+    }
+    rgba = _mm512_or_si512(rgba, _mm512_slli_epi32(toUnorm16(c, 255.0f), 8 * k));
+  }
+  return rgba;
+}
+
+// The 32-bit values of a block's rows: row r holds lanes [r * kWidth, (r + 1) * kWidth).
+template <int kWidth>
+FFRASTER_TARGET_AVX512 inline V16i loadRows(std::uint32_t* const (&rows)[16 / kWidth], __mmask16 mask) {
+  if constexpr (kWidth == 8) {
+    const __m256i low = _mm256_maskz_loadu_epi32(__mmask8(mask), rows[0]);
+    const __m256i high = _mm256_maskz_loadu_epi32(__mmask8(mask >> 8), rows[1]);
+    return _mm512_inserti64x4(_mm512_castsi256_si512(low), high, 1);
+  } else {
+    V16i v = _mm512_castsi128_si512(_mm_maskz_loadu_epi32(__mmask8(mask & 15), rows[0]));
+    v = _mm512_inserti32x4(v, _mm_maskz_loadu_epi32(__mmask8(mask >> 4 & 15), rows[1]), 1);
+    v = _mm512_inserti32x4(v, _mm_maskz_loadu_epi32(__mmask8(mask >> 8 & 15), rows[2]), 2);
+    return _mm512_inserti32x4(v, _mm_maskz_loadu_epi32(__mmask8(mask >> 12 & 15), rows[3]), 3);
+  }
+}
+
+template <int kWidth>
+FFRASTER_TARGET_AVX512 inline void storeRows(std::uint32_t* const (&rows)[16 / kWidth], __mmask16 mask, V16i v) {
+  if constexpr (kWidth == 8) {
+    _mm256_mask_storeu_epi32(rows[0], __mmask8(mask), _mm512_castsi512_si256(v));
+    _mm256_mask_storeu_epi32(rows[1], __mmask8(mask >> 8), _mm512_extracti64x4_epi64(v, 1));
+  } else {
+    _mm_mask_storeu_epi32(rows[0], __mmask8(mask & 15), _mm512_castsi512_si128(v));
+    _mm_mask_storeu_epi32(rows[1], __mmask8(mask >> 4 & 15), _mm512_extracti32x4_epi32(v, 1));
+    _mm_mask_storeu_epi32(rows[2], __mmask8(mask >> 8 & 15), _mm512_extracti32x4_epi32(v, 2));
+    _mm_mask_storeu_epi32(rows[3], __mmask8(mask >> 12 & 15), _mm512_extracti32x4_epi32(v, 3));
+  }
+}
+
+// Lane (i % kWidth, i / kWidth) of the block at (px, py). Edge values step in wrapping
+// int32: exact wherever a lane lies in the bounds the caller checked; others are masked.
+template <int kWidth>
+FFRASTER_TARGET_AVX512 void rasterizeRect16(const TriangleSetup& setup, const FragmentState& state,
+                                            int x_begin, int x_end, int y_begin, int y_end,
+                                            const std::int32_t start[3], const RasterTarget& target) {
+  constexpr int kRows = 16 / kWidth;
+  const V16i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const V16i lane_x = _mm512_and_si512(lane, _mm512_set1_epi32(kWidth - 1));
+  const V16i lane_y = _mm512_srli_epi32(lane, kWidth == 8 ? 3 : 2);
+  V16i row_e[3], step_x[3], step_rows[3];
+  for (int i = 0; i < 3; ++i) {
+    const auto sx = std::int32_t(setup.edges[i].step_x), sy = std::int32_t(setup.edges[i].step_y);
+    row_e[i] = _mm512_add_epi32(_mm512_set1_epi32(start[i]),
+                                _mm512_add_epi32(_mm512_mullo_epi32(lane_x, _mm512_set1_epi32(sx)),
+                                                 _mm512_mullo_epi32(lane_y, _mm512_set1_epi32(sy))));
+    step_x[i] = _mm512_set1_epi32(std::int32_t(std::uint32_t(sx) * std::uint32_t(kWidth)));
+    step_rows[i] = _mm512_set1_epi32(std::int32_t(std::uint32_t(sy) * std::uint32_t(kRows)));
+  }
+  const V16i zero = _mm512_setzero_si512();
+  for (int py = y_begin; py < y_end; py += kRows) {
+    const V16i ys = _mm512_add_epi32(_mm512_set1_epi32(py), lane_y);
+    const __mmask16 in_rows = _mm512_cmpgt_epi32_mask(_mm512_set1_epi32(y_end), ys);
+    const V16f fy = _mm512_cvtepi32_ps(ys);
+    // Rows past the last are masked out: address the last row for them.
+    std::uint32_t* depth_rows[kRows];
+    std::uint32_t* color_rows[kRows];
+    for (int r = 0; r < kRows; ++r) {
+      const int y = std::min(py + r, y_end - 1);
+      depth_rows[r] = target.depthRow(y);
+      color_rows[r] = reinterpret_cast<std::uint32_t*>(target.colorRow(y));
+    }
+    V16i e[3] = {row_e[0], row_e[1], row_e[2]};
+    for (int px = x_begin; px < x_end; px += kWidth) {
+      const V16i xs = _mm512_add_epi32(_mm512_set1_epi32(px), lane_x);
+      __mmask16 covered = in_rows & _mm512_cmpgt_epi32_mask(_mm512_set1_epi32(x_end), xs);
+      for (int i = 0; i < 3; ++i) {
+        covered &= _mm512_cmpgt_epi32_mask(e[i], zero);
+        e[i] = _mm512_add_epi32(e[i], step_x[i]);
+      }
+      if (!covered) continue;
+      std::uint32_t* depth_at[kRows];
+      std::uint32_t* color_at[kRows];
+      for (int r = 0; r < kRows; ++r) {
+        depth_at[r] = depth_rows[r] + px;
+        color_at[r] = color_rows[r] + px;
+      }
+      const V16f fx = _mm512_cvtepi32_ps(xs);
+      const V16i depth = toUnorm16(planeAt16(setup.z, fx, fy), 16777215.0f);
+      __mmask16 pass = covered;
+      if (state.depth_test) {
+        const V16i old = loadRows<kWidth>(depth_at, covered);
+        pass = _mm512_mask_cmpgt_epi32_mask(covered, old, depth);  // depth < old (24-bit)
+        if (!pass) continue;
+        storeRows<kWidth>(depth_at, pass, depth);
+      }
+      storeRows<kWidth>(color_at, pass, shade16(setup, state.layout, fx, fy));
+    }
+    for (int i = 0; i < 3; ++i) row_e[i] = _mm512_add_epi32(row_e[i], step_rows[i]);
+  }
+}
+FFRASTER_AVX512_WARNINGS_ON
 #endif
 
 // The portable loop: one pixel at a time, 64-bit edge values. The plane evaluations are
@@ -233,15 +363,25 @@ bool boundsInTile(const TriangleSetup& setup, const PixelRect& tile, PixelRect& 
 
 }  // namespace
 
-void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
-                       const PixelRect& tile, Framebuffer& framebuffer) {
+namespace raster_detail {
+
+RasterPath fastestRasterPath() {
+#if FFRASTER_HAVE_AVX2_RASTER
+  if (cpuHasAvx512()) return RasterPath::kAvx512;
+  if (cpuHasAvx2Fma()) return RasterPath::kAvx2;
+#endif
+  return RasterPath::kPortable;
+}
+
+void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
+                         const PixelRect& tile, Framebuffer& framebuffer) {
   PixelRect r;
   if (!boundsInTile(setup, tile, r)) return;
   const RasterTarget target = framebuffer.prepareRect(r);
 #if FFRASTER_HAVE_AVX2_RASTER
-  if (!state.layout.aovs && cpuHasAvx2Fma()) {
+  if (path != RasterPath::kPortable && !state.layout.aovs) {
     // Setup checked the whole bounds; otherwise this rectangle (x up to its last group of
-    // eight) is checked here.
+    // eight) is checked here. Both SIMD loops reach no further.
     const int x_last = r.x0 + (r.x1 - r.x0 + 7) / 8 * 8 - 1;
     if (setup.edges_fit_int32 || edgesFitInt32(setup.edges, r.x0, x_last, r.y0, r.y1 - 1)) {
       std::int32_t start[3];
@@ -249,7 +389,17 @@ void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
         const EdgeFunction& e = setup.edges[i];
         start[i] = std::int32_t(e.c + e.step_x * r.x0 + e.step_y * r.y0);
       }
-      if (setup.edges_fit_int32 && r.x1 - r.x0 <= 4 && r.y1 - r.y0 >= 2) {
+      const bool narrow = r.x1 - r.x0 <= 4;
+      const int rows = r.y1 - r.y0;
+      // Sixteen lanes where the rectangle fills them; a one- or two-row one (dense meshes'
+      // pixel-sized triangles) costs less in eight.
+      if (path == RasterPath::kAvx512 && rows > (narrow ? 2 : 1)) {
+        if (narrow) {
+          rasterizeRect16<4>(setup, state, r.x0, r.x1, r.y0, r.y1, start, target);
+        } else {
+          rasterizeRect16<8>(setup, state, r.x0, r.x1, r.y0, r.y1, start, target);
+        }
+      } else if (setup.edges_fit_int32 && narrow && rows >= 2) {
         rasterizeRect4x2(setup, state, r.x0, r.x1, r.y0, r.y1, start, target);
       } else {
         rasterizeRect8(setup, state, r.x0, r.x1, r.y0, r.y1, start, target);
@@ -257,19 +407,23 @@ void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
       return;
     }
   }
+#else
+  (void)path;
 #endif
   rasterizeRectScalar(setup, state, r.x0, r.x1, r.y0, r.y1, target);
 }
 
-namespace raster_detail {
-
 void rasterizeTriangleScalar(const TriangleSetup& setup, const FragmentState& state,
                              const PixelRect& tile, Framebuffer& framebuffer) {
-  PixelRect r;
-  if (!boundsInTile(setup, tile, r)) return;
-  rasterizeRectScalar(setup, state, r.x0, r.x1, r.y0, r.y1, framebuffer.prepareRect(r));
+  rasterizeTriangleOn(RasterPath::kPortable, setup, state, tile, framebuffer);
 }
 
 }  // namespace raster_detail
+
+void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
+                       const PixelRect& tile, Framebuffer& framebuffer) {
+  static const raster_detail::RasterPath path = raster_detail::fastestRasterPath();
+  raster_detail::rasterizeTriangleOn(path, setup, state, tile, framebuffer);
+}
 
 }  // namespace ffraster

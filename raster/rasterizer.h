@@ -27,8 +27,14 @@ void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
                        const PixelRect& tile, Framebuffer& framebuffer);
 
 namespace raster_detail {
-// The portable one-pixel-at-a-time loop alone (what other CPUs, AOVs and edges beyond
-// int32 take), for the tests that compare the SIMD path with it bit for bit.
+// The loops rasterizeTriangle chooses from, for the tests that compare each SIMD path
+// with the portable one bit for bit. The portable one-pixel-at-a-time loop is what other
+// CPUs, AOVs and edges beyond int32 take.
+enum class RasterPath { kPortable, kAvx2, kAvx512 };
+RasterPath fastestRasterPath();  // what rasterizeTriangle uses on this CPU and build
+// rasterizeTriangle on `path` (at most fastestRasterPath()).
+void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
+                         const PixelRect& tile, Framebuffer& framebuffer);
 void rasterizeTriangleScalar(const TriangleSetup& setup, const FragmentState& state,
                              const PixelRect& tile, Framebuffer& framebuffer);
 }  // namespace raster_detail

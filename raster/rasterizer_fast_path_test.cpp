@@ -1,7 +1,7 @@
-// The rasterizer's SIMD path (and its int32 edge bound from set-up) against the portable
-// one-pixel loop, bit for bit: colour, depth and AOV bytes of whole sequences of
-// overlapping triangles, drawn tile by tile as the pipeline does. On a CPU without
-// AVX2 + FMA (or a FFRASTER_PORTABLE build) both sides are the portable loop.
+// The rasterizer's SIMD paths, AVX2 and AVX-512 (and their int32 edge bound from set-up),
+// each against the portable one-pixel loop, bit for bit: colour, depth and AOV bytes of
+// whole sequences of overlapping triangles, drawn tile by tile as the pipeline does. A CPU
+// or build without a path skips it (a FFRASTER_PORTABLE build has none to compare).
 #include <raster/rasterizer.h>
 #include <raster/triangle_setup.h>
 
@@ -74,10 +74,19 @@ std::vector<TriangleSetup> randomSetups(const Options& options, std::uint32_t se
   return setups;
 }
 
-using RasterFunction = void (*)(const TriangleSetup&, const FragmentState&, const PixelRect&, Framebuffer&);
+using raster_detail::RasterPath;
+
+// The SIMD paths this CPU and build run (none on a portable build or an old CPU).
+std::vector<RasterPath> simdPaths() {
+  std::vector<RasterPath> paths;
+  const RasterPath fastest = raster_detail::fastestRasterPath();
+  if (fastest >= RasterPath::kAvx2) paths.push_back(RasterPath::kAvx2);
+  if (fastest >= RasterPath::kAvx512) paths.push_back(RasterPath::kAvx512);
+  return paths;
+}
 
 // Draws every setup tile by tile, triangles in order within a tile, like the pipeline.
-Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& options, RasterFunction raster) {
+Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& options, RasterPath path) {
   Framebuffer framebuffer(options.width, options.height);
   if (options.layout.aovs) framebuffer.enableAovs();
   framebuffer.clear(glm::vec4(0.1f, 0.2f, 0.3f, 0.4f));
@@ -87,7 +96,9 @@ Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& option
   for (int ty = 0; ty < framebuffer.tileRows(); ++ty) {
     for (int tx = 0; tx < framebuffer.tileColumns(); ++tx) {
       const PixelRect tile = framebuffer.tileRect(tx, ty);
-      for (const TriangleSetup& setup : setups) raster(setup, state, tile, framebuffer);
+      for (const TriangleSetup& setup : setups) {
+        raster_detail::rasterizeTriangleOn(path, setup, state, tile, framebuffer);
+      }
     }
   }
   return framebuffer;
@@ -104,10 +115,18 @@ std::size_t drawnPixels(const Framebuffer& framebuffer) {
   return drawn;
 }
 
+void expectSameBytes(const Framebuffer& fast, const Framebuffer& scalar, const Options& options);
+
 void expectFastPathMatchesScalar(const Options& options, std::uint32_t seed) {
   const std::vector<TriangleSetup> setups = randomSetups(options, seed);
-  const Framebuffer fast = draw(setups, options, rasterizeTriangle);
-  const Framebuffer scalar = draw(setups, options, raster_detail::rasterizeTriangleScalar);
+  const Framebuffer scalar = draw(setups, options, RasterPath::kPortable);
+  for (const RasterPath path : simdPaths()) {
+    SCOPED_TRACE(path == RasterPath::kAvx512 ? "AVX-512 path" : "AVX2 path");
+    expectSameBytes(draw(setups, options, path), scalar, options);
+  }
+}
+
+void expectSameBytes(const Framebuffer& fast, const Framebuffer& scalar, const Options& options) {
   EXPECT_TRUE(sameBytes(fast.color(), scalar.color()));
   EXPECT_TRUE(sameBytes(fast.depth(), scalar.depth()));
   if (options.layout.aovs) {
@@ -140,7 +159,7 @@ TEST(RasterizerFastPath, TrianglesOnTileBordersMatchScalar) {
   expectFastPathMatchesScalar(options, 3);
 }
 
-// Narrow triangles (the 4 x 2 block path) on the last rows and columns of a
+// Narrow triangles (the 4 x 2 and 4 x 4 block paths) on the last rows and columns of a
 // framebuffer whose height is odd (a block's second row may lie past the bottom); many
 // small triangles, so every edge row and column is reached.
 TEST(RasterizerFastPath, NarrowTrianglesAtTheFramebufferEdgesMatchScalar) {
@@ -236,11 +255,14 @@ TEST(RasterizerFastPath, PerRectangleFitCheckGivesTheSameBytes) {
   Options options;
   options.max_size = 30.0f;
   std::vector<TriangleSetup> setups = randomSetups(options, 12);
-  const Framebuffer flagged = draw(setups, options, rasterizeTriangle);
-  for (TriangleSetup& setup : setups) setup.edges_fit_int32 = false;
-  const Framebuffer unflagged = draw(setups, options, rasterizeTriangle);
-  EXPECT_TRUE(sameBytes(flagged.color(), unflagged.color()));
-  EXPECT_TRUE(sameBytes(flagged.depth(), unflagged.depth()));
+  std::vector<TriangleSetup> unflagged_setups = setups;
+  for (TriangleSetup& setup : unflagged_setups) setup.edges_fit_int32 = false;
+  for (const RasterPath path : simdPaths()) {
+    const Framebuffer flagged = draw(setups, options, path);
+    const Framebuffer unflagged = draw(unflagged_setups, options, path);
+    EXPECT_TRUE(sameBytes(flagged.color(), unflagged.color()));
+    EXPECT_TRUE(sameBytes(flagged.depth(), unflagged.depth()));
+  }
 }
 
 }  // namespace

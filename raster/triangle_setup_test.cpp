@@ -160,21 +160,31 @@ void expectSameSetup(const TriangleSetup& a, const TriangleSetup& b, int lane) {
 }
 
 // Random triangles of every size and winding, some degenerate in float (collinear window
-// positions whose snapped area is not zero) or with NaN / huge attributes: the batch of
-// eight gives exactly what setupTriangle gives one by one.
+// positions whose snapped area is not zero) or with NaN / huge attributes, small ones and
+// ones far beyond the viewport (edges past int32), a few with a position that does not
+// snap (NaN, 1e30), under every cull mode and front face: the batch of eight gives exactly
+// what setupTriangle gives one by one.
 TEST(TriangleSetup, EightAtATimeGivesWhatOneAtATimeGives) {
   std::mt19937 random(3);
-  std::uniform_real_distribution<float> position(-2.0f, 70.0f), size(0.05f, 30.0f), value(-0.5f, 1.5f);
-  std::uniform_real_distribution<float> one_over_w(0.05f, 3.0f);
+  std::uniform_real_distribution<float> value(-0.5f, 1.5f), one_over_w(0.05f, 3.0f);
   const float awkward[] = {NAN, INFINITY, 1e-40f, 3e38f, 0.0f};
-  for (CullMode cull : {CullMode::kNone, CullMode::kBack}) {
-    const SetupContext context = contextFor(64, 48, cull);
-    for (int round = 0; round < 400; ++round) {
+  const float unsnappable[] = {NAN, 1e30f, -1e30f};
+  struct Scale {
+    float low, high, max_size;
+  };
+  for (const Scale scale : {Scale{-2.0f, 70.0f, 30.0f}, Scale{-3000.0f, 3000.0f, 3000.0f}})
+  for (CullMode cull : {CullMode::kNone, CullMode::kBack, CullMode::kFront})
+  for (FrontFace front_face : {FrontFace::kCcw, FrontFace::kCw}) {
+    std::uniform_real_distribution<float> position(scale.low, scale.high), size(0.05f, scale.max_size);
+    SetupContext context = contextFor(64, 48, cull);
+    context.raster.front_face = front_face;
+    for (int round = 0; round < 150; ++round) {
       std::vector<RasterVertex> vertices(24);
       for (int i = 0; i < 24; ++i) {
         const float cx = position(random), cy = position(random), extent = size(random);
         RasterVertex& v = vertices[i];
         v.window = glm::vec4(cx + extent * value(random), cy + extent * value(random), value(random), one_over_w(random));
+        if (random() % 53 == 0) v.window[random() % 2] = unsnappable[random() % std::size(unsnappable)];
         for (float& f : v.varyings) f = value(random);
         if (random() % 29 == 0) v.varyings[random() % 4] = awkward[random() % std::size(awkward)];
         if (i % 3 == 2 && random() % 7 == 0) {  // on the line through the other two: float area ~ 0
