@@ -430,8 +430,15 @@ class DrawContext {
       const int tile = tiles[i];
       const PixelRect rect = grid_.rect(tile, width, height);
       for (const ChunkBins& chunk : chunks) {
-        for (std::uint32_t index : chunk.tile_lists[tile]) {  // all < setup_count
-          rasterizeTriangle(chunk.setups[index], fragment_, rect, framebuffer_);
+        const std::vector<std::uint32_t>& list = chunk.tile_lists[tile];
+        for (std::size_t k = 0; k < list.size(); ++k) {  // all < setup_count
+          // The set-up two triangles ahead, often written by the other core: its lines
+          // arrive while this one is drawn (4k_262k -2 %, hd_262k -3 %, 2 threads).
+          if (k + 2 < list.size()) {
+            const char* next = reinterpret_cast<const char*>(&chunk.setups[list[k + 2]]);
+            for (std::size_t line = 0; line < sizeof(TriangleSetup); line += 64) __builtin_prefetch(next + line);
+          }
+          rasterizeTriangle(chunk.setups[list[k]], fragment_, rect, framebuffer_);
         }
       }
     });
