@@ -428,7 +428,9 @@ class DrawContext {
     }
     tbb::parallel_for(std::size_t(0), tiles.size(), [&](std::size_t i) {
       const int tile = tiles[i];
-      const PixelRect rect = grid_.rect(tile, width, height);
+      // Every triangle binned here has bounds meeting the tile, so the tile's pending
+      // clear is done once for all of them.
+      const PreparedTile prepared = prepareTile(grid_.rect(tile, width, height), framebuffer_);
       for (const ChunkBins& chunk : chunks) {
         const std::vector<std::uint32_t>& list = chunk.tile_lists[tile];
         for (std::size_t k = 0; k < list.size(); ++k) {  // all < setup_count
@@ -438,7 +440,7 @@ class DrawContext {
             const char* next = reinterpret_cast<const char*>(&chunk.setups[list[k + 2]]);
             for (std::size_t line = 0; line < sizeof(TriangleSetup); line += 64) __builtin_prefetch(next + line);
           }
-          rasterizeTriangle(chunk.setups[list[k]], fragment_, rect, framebuffer_);
+          rasterizeTriangle(chunk.setups[list[k]], fragment_, prepared);
         }
       }
     });

@@ -373,11 +373,11 @@ RasterPath fastestRasterPath() {
   return RasterPath::kPortable;
 }
 
-void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
-                         const PixelRect& tile, Framebuffer& framebuffer) {
-  PixelRect r;
-  if (!boundsInTile(setup, tile, r)) return;
-  const RasterTarget target = framebuffer.prepareRect(r);
+namespace {
+
+// The triangle's samples in the non-empty rectangle r, whose pending clears are done.
+void rasterizeRect(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
+                   const PixelRect& r, const RasterTarget& target) {
 #if FFRASTER_HAVE_AVX2_RASTER
   if (path != RasterPath::kPortable && !state.layout.aovs) {
     // Setup checked the whole bounds; otherwise this rectangle (x up to its last group of
@@ -413,6 +413,20 @@ void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const Frag
   rasterizeRectScalar(setup, state, r.x0, r.x1, r.y0, r.y1, target);
 }
 
+}  // namespace
+
+void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
+                         const PixelRect& tile, Framebuffer& framebuffer) {
+  PixelRect r;
+  if (boundsInTile(setup, tile, r)) rasterizeRect(path, setup, state, r, framebuffer.prepareRect(r));
+}
+
+void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
+                         const PreparedTile& tile) {
+  PixelRect r;
+  if (boundsInTile(setup, tile.rect, r)) rasterizeRect(path, setup, state, r, tile.target);
+}
+
 void rasterizeTriangleScalar(const TriangleSetup& setup, const FragmentState& state,
                              const PixelRect& tile, Framebuffer& framebuffer) {
   rasterizeTriangleOn(RasterPath::kPortable, setup, state, tile, framebuffer);
@@ -420,10 +434,24 @@ void rasterizeTriangleScalar(const TriangleSetup& setup, const FragmentState& st
 
 }  // namespace raster_detail
 
+namespace {
+raster_detail::RasterPath fastestPath() {
+  static const raster_detail::RasterPath path = raster_detail::fastestRasterPath();  // asked once
+  return path;
+}
+}  // namespace
+
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
                        const PixelRect& tile, Framebuffer& framebuffer) {
-  static const raster_detail::RasterPath path = raster_detail::fastestRasterPath();
-  raster_detail::rasterizeTriangleOn(path, setup, state, tile, framebuffer);
+  raster_detail::rasterizeTriangleOn(fastestPath(), setup, state, tile, framebuffer);
+}
+
+PreparedTile prepareTile(const PixelRect& tile, Framebuffer& framebuffer) {
+  return {tile, framebuffer.prepareRect(tile)};
+}
+
+void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state, const PreparedTile& tile) {
+  raster_detail::rasterizeTriangleOn(fastestPath(), setup, state, tile);
 }
 
 }  // namespace ffraster

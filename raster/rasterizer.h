@@ -26,6 +26,17 @@ struct FragmentState {
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
                        const PixelRect& tile, Framebuffer& framebuffer);
 
+// A tile whose pending clear is done (Framebuffer::prepareRect of the whole tile), for
+// drawing all the triangles binned to it without asking the framebuffer per triangle.
+// The same pixels as rasterizeTriangle(setup, state, tile.rect, framebuffer) when the
+// tile is one of the framebuffer's tiles and the triangle's bounds meet it.
+struct PreparedTile {
+  PixelRect rect;
+  RasterTarget target;
+};
+PreparedTile prepareTile(const PixelRect& tile, Framebuffer& framebuffer);
+void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state, const PreparedTile& tile);
+
 namespace raster_detail {
 // The loops rasterizeTriangle chooses from, for the tests that compare each SIMD path
 // with the portable one bit for bit. The portable one-pixel-at-a-time loop is what other
@@ -35,6 +46,8 @@ RasterPath fastestRasterPath();  // what rasterizeTriangle uses on this CPU and 
 // rasterizeTriangle on `path` (at most fastestRasterPath()).
 void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
                          const PixelRect& tile, Framebuffer& framebuffer);
+void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
+                         const PreparedTile& tile);
 void rasterizeTriangleScalar(const TriangleSetup& setup, const FragmentState& state,
                              const PixelRect& tile, Framebuffer& framebuffer);
 }  // namespace raster_detail

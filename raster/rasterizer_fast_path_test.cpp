@@ -265,5 +265,37 @@ TEST(RasterizerFastPath, PerRectangleFitCheckGivesTheSameBytes) {
   }
 }
 
+// Tiles prepared once (the pipeline's way) against per-triangle preparation: same bytes.
+TEST(RasterizerFastPath, PreparedTilesGiveTheSameBytes) {
+  Options options;
+  options.width = 300;
+  options.height = 200;
+  options.centre_snap = float(kTileSize);
+  options.max_size = 20.0f;
+  const std::vector<TriangleSetup> setups = randomSetups(options, 14);
+  Framebuffer prepared(options.width, options.height);
+  prepared.clear(glm::vec4(0.1f, 0.2f, 0.3f, 0.4f));
+  FragmentState state;
+  state.layout = options.layout;
+  for (int ty = 0; ty < prepared.tileRows(); ++ty) {
+    for (int tx = 0; tx < prepared.tileColumns(); ++tx) {
+      const PixelRect rect = prepared.tileRect(tx, ty);
+      // Only tiles some triangle's bounds meet, as the pipeline bins them.
+      bool binned = false;
+      for (const TriangleSetup& setup : setups) {
+        binned = binned || (setup.x_min < rect.x1 && setup.x_max >= rect.x0 && setup.y_min < rect.y1 &&
+                            setup.y_max >= rect.y0);
+      }
+      if (!binned) continue;
+      const PreparedTile tile = prepareTile(rect, prepared);
+      for (const TriangleSetup& setup : setups) rasterizeTriangle(setup, state, tile);
+    }
+  }
+  const Framebuffer per_triangle = draw(setups, options, raster_detail::fastestRasterPath());
+  EXPECT_TRUE(sameBytes(prepared.color(), per_triangle.color()));
+  EXPECT_TRUE(sameBytes(prepared.depth(), per_triangle.depth()));
+  EXPECT_GT(drawnPixels(prepared), std::size_t(options.width) * options.height / 10);
+}
+
 }  // namespace
 }  // namespace ffraster
