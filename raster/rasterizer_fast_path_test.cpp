@@ -150,14 +150,20 @@ TEST(RasterizerFastPath, SubPixelTrianglesMatchScalar) {
   expectFastPathMatchesScalar(options, 2);
 }
 
-TEST(RasterizerFastPath, TrianglesOnTileBordersMatchScalar) {
+// Triangles around the tile corners of a framebuffer about 4.7 x 3.1 tiles, scaled with
+// the tile size (300 x 200 pixels and triangles up to 20 pixels for 64-pixel tiles).
+Options tileBorderOptions() {
+  static_assert(kTileSize % 64 == 0, "the scale below assumes tiles of a multiple of 64 pixels");
+  const int scale = kTileSize / 64;
   Options options;
-  options.width = 300;
-  options.height = 200;
+  options.width = 300 * scale;
+  options.height = 200 * scale;
   options.centre_snap = float(kTileSize);
-  options.max_size = 20.0f;
-  expectFastPathMatchesScalar(options, 3);
+  options.max_size = 20.0f * float(scale);
+  return options;
 }
+
+TEST(RasterizerFastPath, TrianglesOnTileBordersMatchScalar) { expectFastPathMatchesScalar(tileBorderOptions(), 3); }
 
 // Narrow triangles (the 4 x 2 and 4 x 4 block paths) on the last rows and columns of a
 // framebuffer whose height is odd (a block's second row may lie past the bottom); many
@@ -267,11 +273,7 @@ TEST(RasterizerFastPath, PerRectangleFitCheckGivesTheSameBytes) {
 
 // Tiles prepared once (the pipeline's way) against per-triangle preparation: same bytes.
 TEST(RasterizerFastPath, PreparedTilesGiveTheSameBytes) {
-  Options options;
-  options.width = 300;
-  options.height = 200;
-  options.centre_snap = float(kTileSize);
-  options.max_size = 20.0f;
+  const Options options = tileBorderOptions();
   const std::vector<TriangleSetup> setups = randomSetups(options, 14);
   Framebuffer prepared(options.width, options.height);
   prepared.clear(glm::vec4(0.1f, 0.2f, 0.3f, 0.4f));
