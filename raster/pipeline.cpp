@@ -26,7 +26,7 @@ namespace ffraster {
 
 namespace {
 
-constexpr std::size_t kBatchTriangles = 1 << 15;  // triangles per batch
+constexpr std::size_t kBatchTriangles = 1 << 16;  // triangles per batch (2^15: 2-3 % slower; 2^17: twice the working set)
 // Overlap a batch's raster stage with the next batch's front end when its set-ups' bounds
 // hold fewer pixels than this per triangle of the batch (the front end dominates).
 constexpr std::size_t kOverlapBelowPixelsPerTriangle = 4;
