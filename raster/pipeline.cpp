@@ -366,6 +366,14 @@ class DrawContext {
     if (chunk.setups.size() < base + count) chunk.setups.resize(base + count);
     TriangleSetup* out[8];
     for (int k = 0; k < count; ++k) out[k] = &chunk.setups[base + k];
+    // The next group's records, last read by a raster task (often on the other core):
+    // asked for now so that its stores do not wait on them.
+    const std::size_t ahead_end = std::min(chunk.setups.size(), base + count + 8);
+    if (base + count < ahead_end) {
+      const char* first = reinterpret_cast<const char*>(&chunk.setups[base + count]);
+      const char* last = reinterpret_cast<const char*>(&chunk.setups[ahead_end]);
+      for (const char* line = first; line < last; line += 64) __builtin_prefetch(line, 1);
+    }
     const unsigned accepted = setupTriangles(setup_, pending, count, out);
     for (int k = 0; k < count; ++k) {
       if (!(accepted >> k & 1)) continue;
