@@ -31,7 +31,7 @@ void cullVerticesScalar(const glm::vec4* clip, std::size_t count, const Viewport
 }
 
 const CullVertex& lookUp(const CullInput& input, std::uint32_t index) {
-  return input.vertices[vertexSlot(input.block_slot, input.block_bits, index)];
+  return input.vertices[vertexSlot(input.block_slot, input.block_bits, input.contiguous_base, index)];
 }
 
 bool survivesAt(const SetupContext& context, const CullInput& input, std::size_t t) {
@@ -131,6 +131,11 @@ __attribute__((target("avx2"))) Positions8 gatherTriangles8(const CullInput& inp
       _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x49), c, 0x92),
                                   _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7))};
   Positions8 p;
+  if (input.contiguous_base >= 0) {  // slots below 2^32: the batch's vertex arrays hold them
+    const V8i base = _mm256_set1_epi32(std::int32_t(std::uint32_t(input.contiguous_base)));
+    for (int k = 0; k < 3; ++k) gatherVertices8(input.vertices, _mm256_sub_epi32(corner[k], base), p.x[k], p.y[k]);
+    return p;
+  }
   for (int k = 0; k < 3; ++k) {
     const V8i block = _mm256_srl_epi32(corner[k], bits);
     const V8i slot = _mm256_add_epi32(_mm256_sll_epi32(_mm256_i32gather_epi32(block_slot, block, 4), bits),

@@ -5,8 +5,8 @@
 //
 // Contract: cullTriangles reads triangles [first, end) of an index list, looks their
 // vertices up through a block-slot table (vertex i lives at
-// block_slot[i >> block_bits] * 2^block_bits + (i & (2^block_bits - 1))) in CullVertex
-// records, and appends to `survivors`, in primitive order, every triangle that is
+// block_slot[i >> block_bits] * 2^block_bits + (i & (2^block_bits - 1)), or at
+// i - contiguous_base when the blocks are one run) in CullVertex records, and appends to `survivors`, in primitive order, every triangle that is
 //   - inside the frustum and accepted by triangleSurvives (triangle_setup.h: non-zero
 //     area, not culled, covers a sample or has bounds of more than 16 samples), or
 //   - partly outside the frustum but not wholly outside one clip plane (to be clipped).
@@ -62,11 +62,21 @@ struct CullInput {
   const std::uint32_t* block_slot = nullptr;  // per vertex block: its slot
   int block_bits = 0;
   const CullVertex* vertices = nullptr;       // by slot
+  // When the referenced blocks are one run numbered in order (block_slot[b] == b -
+  // first for every b referenced), first * 2^block_bits; -1 otherwise. Then vertex i
+  // lives at slot i - contiguous_base, and the lookups skip the table.
+  std::int64_t contiguous_base = -1;
 };
 
 // Where vertex `index` lives in arrays stored by slot, blocks of 2^block_bits vertices.
 inline std::size_t vertexSlot(const std::uint32_t* block_slot, int block_bits, std::uint32_t index) {
   return (std::size_t(block_slot[index >> block_bits]) << block_bits) + (index & ((1u << block_bits) - 1));
+}
+// The same, knowing CullInput::contiguous_base (the same slot when it is not -1).
+inline std::size_t vertexSlot(const std::uint32_t* block_slot, int block_bits, std::int64_t contiguous_base,
+                              std::uint32_t index) {
+  return contiguous_base >= 0 ? std::size_t(std::int64_t(index) - contiguous_base)
+                              : vertexSlot(block_slot, block_bits, index);
 }
 
 void cullTriangles(const SetupContext& context, const CullInput& input, std::size_t first,

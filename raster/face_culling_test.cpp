@@ -17,22 +17,32 @@ namespace {
 constexpr int kBlockBits = 4;
 
 struct Scene {
-  std::vector<CullVertex> vertices;      // by slot: blocks stored in reverse order
+  std::vector<CullVertex> vertices;      // by slot: blocks stored in reverse order, or in order
   std::vector<std::uint32_t> block_slot;
   std::vector<std::uint32_t> indices;
-  CullInput input() const { return {indices.data(), block_slot.data(), kBlockBits, vertices.data()}; }
+  std::int64_t contiguous_base = -1;     // set for a scene whose blocks are in order
+  CullInput input() const {
+    return {indices.data(), block_slot.data(), kBlockBits, vertices.data(), contiguous_base};
+  }
 };
 
 CullVertex flagged(std::uint32_t flags) { return {kFlagged + std::int32_t(flags), 0}; }
 
 // Vertices of every size class: clustered within a few pixels (dense meshes), spread
 // over the viewport, on the sample grid, beyond 2^14 subpixels apart, outside the frustum, or not a number.
-Scene randomScene(std::mt19937& random, int width, int height, std::size_t triangles) {
+// With first_block > 0, the indices start at block first_block and the blocks are stored
+// in order from slot 0 (one run: contiguous_base is set).
+Scene randomScene(std::mt19937& random, int width, int height, std::size_t triangles,
+                  std::uint32_t first_block = 0) {
   Scene scene;
   const std::size_t vertex_count = 3 * triangles;
   const std::size_t blocks = (vertex_count >> kBlockBits) + 1;
-  scene.block_slot.resize(blocks);
-  for (std::size_t b = 0; b < blocks; ++b) scene.block_slot[b] = std::uint32_t(blocks - 1 - b);
+  const std::uint32_t first_index = first_block << kBlockBits;
+  scene.block_slot.assign(first_block + blocks, ~std::uint32_t(0));
+  for (std::size_t b = 0; b < blocks; ++b) {
+    scene.block_slot[first_block + b] = std::uint32_t(first_block > 0 ? b : blocks - 1 - b);
+  }
+  if (first_block > 0) scene.contiguous_base = std::int64_t(first_index);
   scene.vertices.resize(blocks << kBlockBits);
   std::uniform_int_distribution<int> kind(0, 99), jitter(-3 * 256, 3 * 256);
   std::uniform_int_distribution<int> anywhere_x(-128, width * 256), anywhere_y(-128, height * 256);
@@ -60,7 +70,7 @@ Scene randomScene(std::mt19937& random, int width, int height, std::size_t trian
       } else {
         v = corner == 2 ? flagged(kSnapInvalid) : CullVertex{cx, cy};
       }
-      const std::uint32_t index = std::uint32_t(3 * t + corner);
+      const std::uint32_t index = first_index + std::uint32_t(3 * t + corner);
       const std::uint32_t slot = scene.block_slot[index >> kBlockBits];
       scene.vertices[(std::size_t(slot) << kBlockBits) + (index & ((1u << kBlockBits) - 1))] = v;
       scene.indices.push_back(index);
@@ -101,6 +111,23 @@ TEST(FaceCulling, DispatchedPathKeepsWhatTheScalarTestKeeps) {
       }
     }
   }
+}
+
+// Blocks in one run: the lookups without the table keep what the table's lookups keep.
+TEST(FaceCulling, ContiguousBlocksKeepWhatTheTableKeeps) {
+  std::mt19937 random(7);
+  SetupContext context;
+  context.width = 97;
+  context.height = 61;
+  context.raster.cull_mode = CullMode::kBack;
+  Scene scene = randomScene(random, context.width, context.height, 20003, 37);
+  std::vector<std::uint32_t> without_table, with_table;
+  cullTriangles(context, scene.input(), 0, scene.indices.size() / 3, without_table);
+  scene.contiguous_base = -1;
+  cullTriangles(context, scene.input(), 0, scene.indices.size() / 3, with_table);
+  EXPECT_EQ(without_table, with_table);
+  EXPECT_EQ(without_table, scalarSurvivors(context, scene));
+  EXPECT_GT(without_table.size(), 3000u);
 }
 
 TEST(FaceCulling, FlagsSurviveTheEightByteRecord) {

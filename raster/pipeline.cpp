@@ -263,6 +263,11 @@ class DrawContext {
       block_slot_[block] = std::uint32_t(used_blocks_.size());
       used_blocks_.push_back(block);
     }
+    // One run of blocks (a grid mesh's batch but the one closing the torus): slot =
+    // index - base, no table lookup.
+    contiguous_base_ = !used_blocks_.empty() && used_blocks_.size() == std::size_t(high - low) + 1
+                           ? std::int64_t(low) << kVertexBlockBits
+                           : -1;
   }
 
   // Keeps, per chunk and in primitive order, the triangles that may produce fragments:
@@ -272,7 +277,7 @@ class DrawContext {
   void cullTriangles(const std::uint32_t* indices, std::size_t triangle_count) {
     const std::size_t chunk_count = (triangle_count + kChunkTriangles - 1) / kChunkTriangles;
     chunks_->resize(chunk_count);
-    const CullInput input{indices, block_slot_.data(), kVertexBlockBits, cull_vertices_.data()};
+    const CullInput input{indices, block_slot_.data(), kVertexBlockBits, cull_vertices_.data(), contiguous_base_};
     tbb::parallel_for(std::size_t(0), chunk_count, [&](std::size_t c) {
       ChunkBins& chunk = (*chunks_)[c];
       chunk.survivors.clear();
@@ -318,7 +323,7 @@ class DrawContext {
   }
 
   std::size_t slotOf(std::uint32_t index) const {
-    return vertexSlot(block_slot_.data(), kVertexBlockBits, index);
+    return vertexSlot(block_slot_.data(), kVertexBlockBits, contiguous_base_, index);
   }
 
   const RasterVertex& vertex(std::uint32_t index) const { return vertices_[slotOf(index)]; }
@@ -468,6 +473,7 @@ class DrawContext {
   std::vector<ChunkBins> (&chunk_sets_)[2];
   std::vector<ChunkBins>* chunks_ = nullptr;  // the set prepareBatch fills
   std::vector<BlockSpan> range_spans_;  // per index range
+  std::int64_t contiguous_base_ = -1;    // CullInput::contiguous_base of the batch
 };
 
 }  // namespace
