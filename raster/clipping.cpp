@@ -69,7 +69,7 @@ void clipTriangle(const RasterVertex& v0, const RasterVertex& v1, const RasterVe
   buffers[0][2] = v1;
   int count = 3;
   int current = 0;
-  const std::uint32_t planes = v0.clip_mask | v1.clip_mask | v2.clip_mask;
+  const std::uint32_t planes = clipMask(v0) | clipMask(v1) | clipMask(v2);
   for (int plane = 0; plane < clip_plane::kCount && count >= 3; ++plane) {
     if (!(planes & (1u << plane))) continue;
     count = clipAgainstPlane(plane, buffers[current], count, buffers[1 - current], viewport);

@@ -16,8 +16,7 @@ const Viewport kViewport{64, 64};
 RasterVertex clipVertex(float x, float y, float z, float w, float red = 0.0f) {
   RasterVertex v;
   v.clip = glm::vec4(x, y, z, w);
-  v.clip_mask = computeClipMask(v.clip);
-  if (v.clip_mask == 0) v.window = kViewport.toWindow(v.clip);
+  if (clipMask(v) == 0) v.window = kViewport.toWindow(v.clip);
   v.varyings[varying::kFrontPrimary] = red;
   return v;
 }

@@ -395,7 +395,7 @@ class DrawContext {
     const RasterVertex& a = vertex(tri[0]);
     const RasterVertex& b = vertex(tri[1]);
     const RasterVertex& c = vertex(tri[2]);
-    if (a.clip_mask & b.clip_mask & c.clip_mask) return;
+    if (clipMask(a) & clipMask(b) & clipMask(c)) return;
     ClippedPolygon polygon;
     clipTriangle(a, b, c, viewport_, polygon);
     for (int i = 2; i < polygon.count; ++i) {

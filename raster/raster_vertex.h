@@ -2,9 +2,10 @@
 // clipping and triangle setup exchange it.
 //
 // Contract: `clip` is the clip-space position, `window` its window position (viewport.h:
-// x right, y down, z in [0, 1], w = 1 / w_clip), `clip_mask` the frustum planes the vertex
-// is outside of (clipping.h), `varyings` the values interpolated across the triangle in
-// the fixed layout below (colours of both faces, then the AOV values).
+// x right, y down, z in [0, 1], w = 1 / w_clip; set inside the frustum only), clipMask()
+// the frustum planes the vertex is outside of (clipping.h), `varyings` the values
+// interpolated across the triangle in the fixed layout below (colours of both faces, then
+// the AOV values).
 #ifndef FFRASTER_RASTER_RASTER_VERTEX_H
 #define FFRASTER_RASTER_RASTER_VERTEX_H
 
@@ -28,12 +29,14 @@ inline constexpr int kUv = 22;              // uv
 inline constexpr int kCount = 24;
 }  // namespace varying
 
-struct RasterVertex {
+// 128 bytes on a 64-byte boundary: what set-up reads of the common layout (window
+// position and front primary colour) and what clipping tests (clip) share one line.
+struct alignas(64) RasterVertex {
   glm::vec4 clip{0.0f};
   glm::vec4 window{0.0f};
-  std::uint32_t clip_mask = 0;
   float varyings[varying::kCount] = {};
 };
+static_assert(sizeof(RasterVertex) == 128, "two cache lines; the hot fields in the first");
 
 namespace clip_plane {
 inline constexpr std::uint32_t kRight = 1u << 0;   // x > w
@@ -58,11 +61,14 @@ inline std::uint32_t computeClipMask(const glm::vec4& c) {
   return mask;
 }
 
-// The position part of toRasterVertex: clip, clip mask and (inside the frustum) window.
+// The frustum planes a raster vertex is outside of (computed from clip: one compare
+// each, cheaper than the bytes it would take to store).
+inline std::uint32_t clipMask(const RasterVertex& v) { return computeClipMask(v.clip); }
+
+// The position part of toRasterVertex: clip and (inside the frustum) window.
 inline void setRasterPosition(const glm::vec4& clip, const Viewport& viewport, RasterVertex& r) {
   r.clip = clip;
-  r.clip_mask = computeClipMask(clip);
-  if (r.clip_mask == 0) r.window = viewport.toWindow(clip);
+  if (computeClipMask(clip) == 0) r.window = viewport.toWindow(clip);
 }
 
 // The varyings part of toRasterVertex.
