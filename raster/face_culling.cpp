@@ -296,6 +296,183 @@ __attribute__((target("avx2"))) void cullTriangles8(const SetupContext& context,
     if (survivesAt(context, input, t)) survivors.push_back(std::uint32_t(t));
   }
 }
+
+// Sixteen triangles at a time with AVX-512 (F, VL, DQ, BW): survivors8's exact int32
+// tests, lane for lane, with the lane masks in mask registers, and 8-qword gathers.
+FFRASTER_AVX512_WARNINGS_OFF
+using V16i = __m512i;
+
+struct Positions16 {
+  V16i x[3], y[3];
+};
+
+// x and y of sixteen CullVertex records (slots in 32 bits).
+FFRASTER_TARGET_AVX512 inline void gatherVertices16(const CullVertex* vertices, V16i slot, V16i& x, V16i& y) {
+  const auto* base = reinterpret_cast<const long long*>(vertices);
+  const V16i low = _mm512_i32gather_epi64(_mm512_castsi512_si256(slot), base, 8);
+  const V16i high = _mm512_i32gather_epi64(_mm512_extracti64x4_epi64(slot, 1), base, 8);
+  const V16i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+  x = _mm512_permutex2var_epi32(low, even, high);
+  y = _mm512_permutex2var_epi32(low, _mm512_add_epi32(even, _mm512_set1_epi32(1)), high);
+}
+
+// Corner k (0, 1, 2) of sixteen triangles from their 48 indices in a, b, c.
+FFRASTER_TARGET_AVX512 inline V16i corner16(V16i a, V16i b, V16i c, int k) {
+  const V16i source = _mm512_add_epi32(_mm512_mullo_epi32(_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
+                                                          _mm512_set1_epi32(3)),
+                                       _mm512_set1_epi32(k));  // 3 j + k, in [0, 48)
+  const V16i from_ab = _mm512_permutex2var_epi32(a, source, b);  // sources below 32
+  const __mmask16 in_c = _mm512_cmpge_epi32_mask(source, _mm512_set1_epi32(32));
+  return _mm512_mask_permutexvar_epi32(from_ab, in_c, _mm512_sub_epi32(source, _mm512_set1_epi32(32)), c);
+}
+
+FFRASTER_TARGET_AVX512 Positions16 gatherTriangles16(const CullInput& input, std::size_t t) {
+  const std::uint32_t* indices = input.indices + 3 * t;
+  const V16i a = _mm512_loadu_si512(indices), b = _mm512_loadu_si512(indices + 16), c = _mm512_loadu_si512(indices + 32);
+  Positions16 p;
+  for (int k = 0; k < 3; ++k) {
+    const V16i corner = corner16(a, b, c, k);
+    V16i slot;
+    if (input.contiguous_base >= 0) {
+      slot = _mm512_sub_epi32(corner, _mm512_set1_epi32(std::int32_t(std::uint32_t(input.contiguous_base))));
+    } else {
+      const V16i block = _mm512_srli_epi32(corner, unsigned(input.block_bits));
+      const V16i table = _mm512_i32gather_epi32(block, reinterpret_cast<const int*>(input.block_slot), 4);
+      slot = _mm512_add_epi32(_mm512_slli_epi32(table, unsigned(input.block_bits)),
+                              _mm512_and_si512(corner, _mm512_set1_epi32((1 << input.block_bits) - 1)));
+    }
+    gatherVertices16(input.vertices, slot, p.x[k], p.y[k]);
+  }
+  return p;
+}
+
+struct Edge16 {
+  V16i value, step_x, step_y;
+};
+
+// edge8 on sixteen lanes.
+FFRASTER_TARGET_AVX512 inline Edge16 edge16(V16i ax, V16i ay, V16i bx, V16i by, V16i x0, V16i y0) {
+  const V16i zero = _mm512_setzero_si512();
+  const V16i dcdx = _mm512_sub_epi32(ay, by);
+  const V16i dcdy = _mm512_sub_epi32(ax, bx);
+  const __mmask16 owned = _mm512_cmplt_epi32_mask(dcdx, zero) |
+                          (_mm512_cmpeq_epi32_mask(dcdx, zero) & _mm512_cmplt_epi32_mask(dcdy, zero));
+  const V16i rx = _mm512_sub_epi32(ax, _mm512_slli_epi32(x0, kSubpixelBits));
+  const V16i ry = _mm512_sub_epi32(ay, _mm512_slli_epi32(y0, kSubpixelBits));
+  const V16i value = _mm512_sub_epi32(_mm512_mullo_epi32(dcdx, rx), _mm512_mullo_epi32(dcdy, ry));
+  Edge16 e;
+  e.value = _mm512_mask_add_epi32(value, owned, value, _mm512_set1_epi32(1));
+  e.step_x = _mm512_sub_epi32(zero, _mm512_slli_epi32(dcdx, kSubpixelBits));
+  e.step_y = _mm512_slli_epi32(dcdy, kSubpixelBits);
+  return e;
+}
+
+// coversSample8 on sixteen lanes: lanes of `candidates` with a sample inside bounds of
+// at most 4 x 4 samples.
+FFRASTER_TARGET_AVX512 __mmask16 coversSample16(const Positions16& p, __mmask16 swap, V16i x0, V16i y0,
+                                                 V16i columns, V16i rows, __mmask16 candidates) {
+  const V16i qx0 = _mm512_mask_blend_epi32(swap, p.x[0], p.x[1]), qx1 = _mm512_mask_blend_epi32(swap, p.x[1], p.x[0]);
+  const V16i qy0 = _mm512_mask_blend_epi32(swap, p.y[0], p.y[1]), qy1 = _mm512_mask_blend_epi32(swap, p.y[1], p.y[0]);
+  const Edge16 edges[3] = {edge16(qx0, qy0, qx1, qy1, x0, y0), edge16(qx1, qy1, p.x[2], p.y[2], x0, y0),
+                           edge16(p.x[2], p.y[2], qx0, qy0, x0, y0)};
+  const V16i zero = _mm512_setzero_si512();
+  __mmask16 covered = 0;
+  V16i row_value[3] = {edges[0].value, edges[1].value, edges[2].value};
+  for (int dy = 0; dy < 4; ++dy) {
+    const __mmask16 row_ok = candidates & _mm512_cmpgt_epi32_mask(rows, _mm512_set1_epi32(dy));
+    if (!row_ok) break;
+    V16i value[3] = {row_value[0], row_value[1], row_value[2]};
+    for (int dx = 0; dx < 4; ++dx) {
+      __mmask16 inside = row_ok & _mm512_cmpgt_epi32_mask(columns, _mm512_set1_epi32(dx));
+      for (int i = 0; i < 3; ++i) {
+        inside &= _mm512_cmpgt_epi32_mask(value[i], zero);
+        value[i] = _mm512_add_epi32(value[i], edges[i].step_x);
+      }
+      covered |= inside;
+    }
+    for (int i = 0; i < 3; ++i) row_value[i] = _mm512_add_epi32(row_value[i], edges[i].step_y);
+  }
+  return covered;
+}
+
+// survivors8 on sixteen lanes: a bit per lane that may produce fragments.
+FFRASTER_TARGET_AVX512 unsigned survivors16(const SetupContext& context, const CullInput& input,
+                                            std::size_t t, const Positions16& p) {
+  const V16i zero = _mm512_setzero_si512();
+  const V16i min_x = _mm512_min_epi32(p.x[0], _mm512_min_epi32(p.x[1], p.x[2]));
+  const V16i max_x = _mm512_max_epi32(p.x[0], _mm512_max_epi32(p.x[1], p.x[2]));
+  const V16i min_y = _mm512_min_epi32(p.y[0], _mm512_min_epi32(p.y[1], p.y[2]));
+  const V16i max_y = _mm512_max_epi32(p.y[0], _mm512_max_epi32(p.y[1], p.y[2]));
+  const V16i extent_limit = _mm512_set1_epi32((1 << 14) - 1);
+  const __mmask16 unflagged = _mm512_cmpgt_epi32_mask(min_x, _mm512_set1_epi32(kFlagged + 255));
+  const __mmask16 small = unflagged & _mm512_cmple_epi32_mask(_mm512_sub_epi32(max_x, min_x), extent_limit) &
+                          _mm512_cmple_epi32_mask(_mm512_sub_epi32(max_y, min_y), extent_limit);
+  const V16i area = _mm512_sub_epi32(
+      _mm512_mullo_epi32(_mm512_sub_epi32(p.x[0], p.x[1]), _mm512_sub_epi32(p.y[2], p.y[0])),
+      _mm512_mullo_epi32(_mm512_sub_epi32(p.x[2], p.x[0]), _mm512_sub_epi32(p.y[0], p.y[1])));
+  const __mmask16 counter_clockwise = _mm512_cmpgt_epi32_mask(area, zero);
+  const __mmask16 front = context.raster.front_face == FrontFace::kCcw ? counter_clockwise : __mmask16(~counter_clockwise);
+  __mmask16 kept = _mm512_cmpneq_epi32_mask(area, zero);
+  switch (context.raster.cull_mode) {
+    case CullMode::kNone: break;
+    case CullMode::kBack: kept &= front; break;
+    case CullMode::kFront: kept &= __mmask16(~front); break;
+    case CullMode::kFrontAndBack: kept = 0; break;
+  }
+  const V16i round_up = _mm512_set1_epi32(kSubpixelOne - 1);
+  const V16i x0 = _mm512_max_epi32(_mm512_srai_epi32(_mm512_add_epi32(min_x, round_up), kSubpixelBits), zero);
+  const V16i y0 = _mm512_max_epi32(_mm512_srai_epi32(_mm512_add_epi32(min_y, round_up), kSubpixelBits), zero);
+  const V16i x1 = _mm512_min_epi32(_mm512_srai_epi32(max_x, kSubpixelBits), _mm512_set1_epi32(context.width - 1));
+  const V16i y1 = _mm512_min_epi32(_mm512_srai_epi32(max_y, kSubpixelBits), _mm512_set1_epi32(context.height - 1));
+  const V16i one = _mm512_set1_epi32(1);
+  const V16i columns = _mm512_add_epi32(_mm512_sub_epi32(x1, x0), one);
+  const V16i rows = _mm512_add_epi32(_mm512_sub_epi32(y1, y0), one);
+  kept &= _mm512_cmpgt_epi32_mask(columns, zero) & _mm512_cmpgt_epi32_mask(rows, zero);
+  const __mmask16 many_samples = _mm512_cmpgt_epi32_mask(_mm512_mullo_epi32(columns, rows), _mm512_set1_epi32(16));
+  const V16i four = _mm512_set1_epi32(4);
+  const __mmask16 within_4x4 = kept & _mm512_cmple_epi32_mask(columns, four) & _mm512_cmple_epi32_mask(rows, four);
+  const __mmask16 test_samples = within_4x4 & __mmask16(~many_samples);
+  __mmask16 result = kept & many_samples;
+  if (test_samples) {
+    const __mmask16 swap = _mm512_cmplt_epi32_mask(area, zero);
+    result |= coversSample16(p, swap, x0, y0, columns, rows, test_samples);
+  }
+  // Undecided: not small, or kept with at most 16 samples in bounds wider than 4 x 4.
+  const __mmask16 undecided = __mmask16(~small) | (kept & __mmask16(~(many_samples | within_4x4)));
+  unsigned bits = unsigned(result & small);
+  unsigned scalar = unsigned(undecided);
+  while (scalar) {
+    const int lane = __builtin_ctz(scalar);
+    scalar &= scalar - 1;
+    bits &= ~(1u << lane);
+    if (survivesAt(context, input, t + lane)) bits |= 1u << lane;
+  }
+  return bits;
+}
+
+// cullTriangles8's loop, sixteen triangles a group.
+FFRASTER_TARGET_AVX512 void cullTriangles16(const SetupContext& context, const CullInput& input,
+                                            std::size_t first, std::size_t end,
+                                            std::vector<std::uint32_t>& survivors) {
+  constexpr std::size_t kRun = 16;
+  Positions16 run[kRun];
+  std::size_t t = first;
+  while (t + 16 <= end) {
+    const std::size_t groups = std::min(kRun, (end - t) / 16);
+    for (std::size_t g = 0; g < groups; ++g) run[g] = gatherTriangles16(input, t + 16 * g);
+    for (std::size_t g = 0; g < groups; ++g, t += 16) {
+      unsigned bits = survivors16(context, input, t, run[g]);
+      while (bits) {
+        survivors.push_back(std::uint32_t(t + __builtin_ctz(bits)));
+        bits &= bits - 1;
+      }
+    }
+  }
+  for (; t < end; ++t) {
+    if (survivesAt(context, input, t)) survivors.push_back(std::uint32_t(t));
+  }
+}
+FFRASTER_AVX512_WARNINGS_ON
 #endif
 
 }  // namespace
@@ -310,17 +487,41 @@ void cullVertices(const glm::vec4* clip, std::size_t count, const Viewport& view
   cullVerticesScalar(clip + k, count - k, viewport, out + k);
 }
 
-void cullTriangles(const SetupContext& context, const CullInput& input, std::size_t first,
-                   std::size_t end, std::vector<std::uint32_t>& survivors) {
+namespace culling_detail {
+
+CullPath fastestCullPath() {
 #if FFRASTER_HAVE_AVX2_RASTER
-  if (cpuHasAvx2()) {
+  if (cpuHasAvx512()) return CullPath::kAvx512;
+  if (cpuHasAvx2()) return CullPath::kAvx2;
+#endif
+  return CullPath::kPortable;
+}
+
+void cullTrianglesOn(CullPath path, const SetupContext& context, const CullInput& input, std::size_t first,
+                     std::size_t end, std::vector<std::uint32_t>& survivors) {
+#if FFRASTER_HAVE_AVX2_RASTER
+  if (path == CullPath::kAvx512) {
+    cullTriangles16(context, input, first, end, survivors);
+    return;
+  }
+  if (path == CullPath::kAvx2) {
     cullTriangles8(context, input, first, end, survivors);
     return;
   }
+#else
+  (void)path;
 #endif
   for (std::size_t t = first; t < end; ++t) {
     if (survivesAt(context, input, t)) survivors.push_back(std::uint32_t(t));
   }
+}
+
+}  // namespace culling_detail
+
+void cullTriangles(const SetupContext& context, const CullInput& input, std::size_t first,
+                   std::size_t end, std::vector<std::uint32_t>& survivors) {
+  static const culling_detail::CullPath path = culling_detail::fastestCullPath();  // asked once
+  culling_detail::cullTrianglesOn(path, context, input, first, end, survivors);
 }
 
 }  // namespace ffraster

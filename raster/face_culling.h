@@ -10,10 +10,10 @@
 //   - inside the frustum and accepted by triangleSurvives (triangle_setup.h: non-zero
 //     area, not culled, covers a sample or has bounds of more than 16 samples), or
 //   - partly outside the frustum but not wholly outside one clip plane (to be clipped).
-// The result does not depend on the code path: an AVX2 path tests eight triangles at a
-// time in exact 32-bit integer arithmetic where the triangle is small enough for it
-// (both extents below 2^14 in 1/256 pixel), and hands every other triangle to the
-// scalar test.
+// The result does not depend on the code path: the AVX2 and AVX-512 paths test eight or
+// sixteen triangles at a time in exact 32-bit integer arithmetic where the triangle is
+// small enough for it (both extents below 2^14 in 1/256 pixel), and hand every other
+// triangle to the scalar test.
 #ifndef FFRASTER_RASTER_FACE_CULLING_H
 #define FFRASTER_RASTER_FACE_CULLING_H
 
@@ -81,6 +81,16 @@ inline std::size_t vertexSlot(const std::uint32_t* block_slot, int block_bits, s
 
 void cullTriangles(const SetupContext& context, const CullInput& input, std::size_t first,
                    std::size_t end, std::vector<std::uint32_t>& survivors);
+
+namespace culling_detail {
+// The paths cullTriangles chooses from (eight triangles at a time on AVX2, sixteen on
+// AVX-512), for the tests that hold each to the scalar decision.
+enum class CullPath { kPortable, kAvx2, kAvx512 };
+CullPath fastestCullPath();  // what cullTriangles uses on this CPU and build
+// cullTriangles on `path` (at most fastestCullPath()).
+void cullTrianglesOn(CullPath path, const SetupContext& context, const CullInput& input, std::size_t first,
+                     std::size_t end, std::vector<std::uint32_t>& survivors);
+}  // namespace culling_detail
 
 // The scalar decision for one triangle (what every path must agree with).
 bool triangleMayProduceFragments(const SetupContext& context, const CullVertex& a,

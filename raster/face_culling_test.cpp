@@ -93,6 +93,54 @@ std::vector<std::uint32_t> scalarSurvivors(const SetupContext& context, const Sc
   return kept;
 }
 
+using culling_detail::CullPath;
+
+// The SIMD paths this CPU and build run (none on a portable build or an old CPU).
+std::vector<CullPath> simdPaths() {
+  std::vector<CullPath> paths;
+  const CullPath fastest = culling_detail::fastestCullPath();
+  if (fastest >= CullPath::kAvx2) paths.push_back(CullPath::kAvx2);
+  if (fastest >= CullPath::kAvx512) paths.push_back(CullPath::kAvx512);
+  return paths;
+}
+
+std::vector<std::uint32_t> survivorsOn(CullPath path, const SetupContext& context, const Scene& scene,
+                                       std::size_t first, std::size_t end) {
+  std::vector<std::uint32_t> kept;
+  culling_detail::cullTrianglesOn(path, context, scene.input(), first, end, kept);
+  return kept;
+}
+
+// Each SIMD path (AVX2, AVX-512) against the scalar decision.
+TEST(FaceCulling, EverySimdPathKeepsWhatTheScalarTestKeeps) {
+  std::mt19937 random(20261213);
+  for (CullMode mode : {CullMode::kNone, CullMode::kBack, CullMode::kFront}) {
+    for (FrontFace face : {FrontFace::kCcw, FrontFace::kCw}) {
+      SetupContext context;
+      context.width = 97;
+      context.height = 61;
+      context.raster.cull_mode = mode;
+      context.raster.front_face = face;
+      for (std::uint32_t first_block : {0u, 37u}) {  // the block table, then one run without it
+        const Scene scene = randomScene(random, context.width, context.height, 20011, first_block);
+        const std::vector<std::uint32_t> expected = scalarSurvivors(context, scene);
+        EXPECT_GT(expected.size(), 3000u);
+        for (const CullPath path : simdPaths()) {
+          SCOPED_TRACE(path == CullPath::kAvx512 ? "AVX-512 path" : "AVX2 path");
+          EXPECT_EQ(survivorsOn(path, context, scene, 0, scene.indices.size() / 3), expected);
+          // Ranges not a multiple of the group size, at odd offsets: the tails take the scalar test.
+          std::vector<std::uint32_t> pieces;
+          for (std::size_t begin = 0; begin < 20011; begin += 4093) {
+            const std::vector<std::uint32_t> piece = survivorsOn(path, context, scene, begin, std::min<std::size_t>(begin + 4093, 20011));
+            pieces.insert(pieces.end(), piece.begin(), piece.end());
+          }
+          EXPECT_EQ(pieces, expected);
+        }
+      }
+    }
+  }
+}
+
 TEST(FaceCulling, DispatchedPathKeepsWhatTheScalarTestKeeps) {
   std::mt19937 random(20261212);
   for (CullMode mode : {CullMode::kNone, CullMode::kBack, CullMode::kFront, CullMode::kFrontAndBack}) {
