@@ -174,5 +174,23 @@ TEST(Pipeline, IndexPastTheVerticesThrows) {
   for (std::uint8_t byte : framebuffer.color()) EXPECT_EQ(byte, 0);
 }
 
+// Wherever the bad index sits in a long list (the marking pass takes sixteen indices at a
+// time on AVX2 CPUs, the tail one by one), it is found.
+TEST(Pipeline, IndexPastTheVerticesThrowsAnywhereInALongList) {
+  PipelineState state;
+  const ListShader shader({coloured(-0.9f, -0.9f, {1, 0, 0, 1}), coloured(0.9f, -0.9f, {0, 1, 0, 1}),
+                           coloured(0.0f, 0.9f, {0, 0, 1, 1})});
+  constexpr std::size_t kTriangles = 1000;
+  for (const std::size_t bad : {std::size_t(0), std::size_t(17), std::size_t(1501), 3 * kTriangles - 1}) {
+    std::vector<std::uint32_t> indices;
+    for (std::size_t t = 0; t < kTriangles; ++t) indices.insert(indices.end(), {0u, 1u, 2u});
+    indices[bad] = 3;
+    Framebuffer framebuffer(8, 8);
+    framebuffer.clear(glm::vec4(0.0f));
+    EXPECT_THROW(drawTriangles(state, shader, indices.data(), indices.size(), framebuffer), std::out_of_range)
+        << "bad index at " << bad;
+  }
+}
+
 }  // namespace
 }  // namespace ffraster
