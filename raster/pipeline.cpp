@@ -30,7 +30,7 @@ namespace ffraster {
 
 namespace {
 
-constexpr std::size_t kBatchTriangles = 1 << 16;  // triangles per batch (2^15: 2-3 % slower; 2^17: twice the working set)
+constexpr std::size_t kBatchTriangles = 1 << 17;  // triangles per batch (docs/benchmarks.md: 2^16 2-8 % slower, 2^18 up to twice the working set)
 // Overlap a batch's raster stage with the next batch's front end when its set-ups' bounds
 // hold fewer pixels than this per triangle of the batch (the front end dominates).
 constexpr std::size_t kOverlapBelowPixelsPerTriangle = 4;

@@ -5,7 +5,7 @@
 //
 // Contract: drawTriangles reads `indices` (three per triangle) into vertices produced by
 // `shader`, and renders them into `framebuffer` (not cleared here). Work is split into
-// batches of 64K triangles; each batch is shaded in parallel, its triangles are set up in
+// batches of 128K triangles; each batch is shaded in parallel, its triangles are set up in
 // fixed chunks and binned to screen tiles in primitive order, and tiles are rasterized
 // in parallel, while the next batch is prepared. Chunk boundaries never depend on the
 // thread count, so the output is the same bytes for any `threads` value. An index past
