@@ -5,10 +5,12 @@
 //
 // Contract: drawTriangles reads `indices` (three per triangle) into vertices produced by
 // `shader`, and renders them into `framebuffer` (not cleared here). Work is split into
-// batches of 128K triangles; each batch is shaded in parallel, its triangles are set up in
-// fixed chunks and binned to screen tiles in primitive order, and tiles are rasterized
-// in parallel, while the next batch is prepared. Chunk boundaries never depend on the
-// thread count, so the output is the same bytes for any `threads` value. An index past
+// batches (64K triangles per drawing thread, up to four); each batch is shaded in
+// parallel, its triangles are set up in fixed chunks and binned to screen tiles in
+// primitive order, and tiles are rasterized in parallel, while the next batch is
+// prepared. Every triangle is set up and rasterized the same way whatever batch or chunk
+// it falls in, and each tile receives its triangles in primitive order, so the output is
+// the same bytes for any `threads` value. An index past
 // the shader's vertices throws std::out_of_range before any triangle of its batch is
 // drawn (the check rides on the batch's pass over its indices; earlier batches of the
 // draw may be in the framebuffer already, so its contents are then unspecified).
