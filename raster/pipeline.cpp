@@ -30,12 +30,10 @@ namespace ffraster {
 
 namespace {
 
-// Triangles per batch, per drawing thread (up to four): a batch's joins and tile visits
-// cost more the more threads wait on them, while one thread keeps the batch's set-ups in
-// its caches best with 64K (docs/benchmarks.md: with two threads 128K is 2-8 % faster
-// than 64K, with one thread 4-9 % slower). The batch size changes no byte of the output.
-constexpr std::size_t kBatchTrianglesPerThread = 1 << 16;
-constexpr int kMaxBatchThreads = 4;
+// Triangles per batch (docs/benchmarks.md: with two threads 2^16 is 2-8 % slower, 2^18
+// needs up to twice the working set; with one thread 2^16 would be 4-9 % faster). The
+// batch size changes no byte of the output.
+constexpr std::size_t kBatchTriangles = 1 << 17;
 // Overlap a batch's raster stage with the next batch's front end when its set-ups' bounds
 // hold fewer pixels than this per triangle of the batch (the front end dominates).
 constexpr std::size_t kOverlapBelowPixelsPerTriangle = 4;
@@ -545,9 +543,8 @@ DrawStatistics drawTriangles(const PipelineState& state, const VertexShader& sha
     double raster_seconds = 0.0;
     int set = 0;
     try {
-      const std::size_t batch_triangles = kBatchTrianglesPerThread * std::size_t(std::clamp(threads, 1, kMaxBatchThreads));
-      for (std::size_t first = 0; first < triangle_count; first += batch_triangles) {
-        const std::size_t count = std::min(batch_triangles, triangle_count - first);
+      for (std::size_t first = 0; first < triangle_count; first += kBatchTriangles) {
+        const std::size_t count = std::min(kBatchTriangles, triangle_count - first);
         const std::size_t raster_pixels = context.prepareBatch(indices + 3 * first, count, set, stats);
         rasterizing.wait();
         if (raster_pixels < kOverlapBelowPixelsPerTriangle * count) {
