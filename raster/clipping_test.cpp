@@ -174,21 +174,25 @@ TEST(Pipeline, IndexPastTheVerticesThrows) {
   for (std::uint8_t byte : framebuffer.color()) EXPECT_EQ(byte, 0);
 }
 
-// Wherever the bad index sits in a long list (the marking pass takes sixteen indices at a
-// time on AVX2 CPUs, the tail one by one), it is found.
+// Wherever the bad index sits in a long list (marked in parallel ranges of 3072 indices,
+// sixteen at a time on AVX2 CPUs, the tail one by one), and whatever its block (the
+// recent one, another past the vertices, or far past the block table), it is found.
 TEST(Pipeline, IndexPastTheVerticesThrowsAnywhereInALongList) {
   PipelineState state;
   const ListShader shader({coloured(-0.9f, -0.9f, {1, 0, 0, 1}), coloured(0.9f, -0.9f, {0, 1, 0, 1}),
                            coloured(0.0f, 0.9f, {0, 0, 1, 1})});
-  constexpr std::size_t kTriangles = 1000;
-  for (const std::size_t bad : {std::size_t(0), std::size_t(17), std::size_t(1501), 3 * kTriangles - 1}) {
-    std::vector<std::uint32_t> indices;
-    for (std::size_t t = 0; t < kTriangles; ++t) indices.insert(indices.end(), {0u, 1u, 2u});
-    indices[bad] = 3;
-    Framebuffer framebuffer(8, 8);
-    framebuffer.clear(glm::vec4(0.0f));
-    EXPECT_THROW(drawTriangles(state, shader, indices.data(), indices.size(), framebuffer), std::out_of_range)
-        << "bad index at " << bad;
+  constexpr std::size_t kTriangles = 3000;
+  for (const std::uint32_t bad_index : {3u, 300u, 1u << 30}) {
+    for (const std::size_t at : {std::size_t(0), std::size_t(17), std::size_t(1501), std::size_t(3100),
+                                 std::size_t(6200), 3 * kTriangles - 1}) {
+      std::vector<std::uint32_t> indices;
+      for (std::size_t t = 0; t < kTriangles; ++t) indices.insert(indices.end(), {0u, 1u, 2u});
+      indices[at] = bad_index;
+      Framebuffer framebuffer(8, 8);
+      framebuffer.clear(glm::vec4(0.0f));
+      EXPECT_THROW(drawTriangles(state, shader, indices.data(), indices.size(), framebuffer), std::out_of_range)
+          << "index " << bad_index << " at " << at;
+    }
   }
 }
 

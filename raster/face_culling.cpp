@@ -131,7 +131,7 @@ __attribute__((target("avx2"))) Positions8 gatherTriangles8(const CullInput& inp
       _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x49), c, 0x92),
                                   _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7))};
   Positions8 p;
-  if (input.contiguous_base >= 0) {  // slots below 2^32: the batch's vertex arrays hold them
+  if (input.contiguous_base >= 0) {  // slots below 2^31 (the gathers' signed indices): a batch's arrays are far smaller
     const V8i base = _mm256_set1_epi32(std::int32_t(std::uint32_t(input.contiguous_base)));
     for (int k = 0; k < 3; ++k) gatherVertices8(input.vertices, _mm256_sub_epi32(corner[k], base), p.x[k], p.y[k]);
     return p;
@@ -499,6 +499,8 @@ CullPath fastestCullPath() {
 
 void cullTrianglesOn(CullPath path, const SetupContext& context, const CullInput& input, std::size_t first,
                      std::size_t end, std::vector<std::uint32_t>& survivors) {
+  static const CullPath fastest = fastestCullPath();  // asked once
+  path = std::min(path, fastest);
 #if FFRASTER_HAVE_AVX2_RASTER
   if (path == CullPath::kAvx512) {
     cullTriangles16(context, input, first, end, survivors);
@@ -520,8 +522,8 @@ void cullTrianglesOn(CullPath path, const SetupContext& context, const CullInput
 
 void cullTriangles(const SetupContext& context, const CullInput& input, std::size_t first,
                    std::size_t end, std::vector<std::uint32_t>& survivors) {
-  static const culling_detail::CullPath path = culling_detail::fastestCullPath();  // asked once
-  culling_detail::cullTrianglesOn(path, context, input, first, end, survivors);
+  // The highest path, which cullTrianglesOn lowers to the fastest this CPU runs.
+  culling_detail::cullTrianglesOn(culling_detail::CullPath::kAvx512, context, input, first, end, survivors);
 }
 
 }  // namespace ffraster

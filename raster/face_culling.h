@@ -87,7 +87,7 @@ namespace culling_detail {
 // AVX-512), for the tests that hold each to the scalar decision.
 enum class CullPath { kPortable, kAvx2, kAvx512 };
 CullPath fastestCullPath();  // what cullTriangles uses on this CPU and build
-// cullTriangles on `path` (at most fastestCullPath()).
+// cullTriangles on `path`, or on fastestCullPath() where that is lower.
 void cullTrianglesOn(CullPath path, const SetupContext& context, const CullInput& input, std::size_t first,
                      std::size_t end, std::vector<std::uint32_t>& survivors);
 }  // namespace culling_detail

@@ -114,7 +114,7 @@ std::vector<std::uint32_t> survivorsOn(CullPath path, const SetupContext& contex
 // Each SIMD path (AVX2, AVX-512) against the scalar decision.
 TEST(FaceCulling, EverySimdPathKeepsWhatTheScalarTestKeeps) {
   std::mt19937 random(20261213);
-  for (CullMode mode : {CullMode::kNone, CullMode::kBack, CullMode::kFront}) {
+  for (CullMode mode : {CullMode::kNone, CullMode::kBack, CullMode::kFront, CullMode::kFrontAndBack}) {
     for (FrontFace face : {FrontFace::kCcw, FrontFace::kCw}) {
       SetupContext context;
       context.width = 97;
@@ -124,7 +124,8 @@ TEST(FaceCulling, EverySimdPathKeepsWhatTheScalarTestKeeps) {
       for (std::uint32_t first_block : {0u, 37u}) {  // the block table, then one run without it
         const Scene scene = randomScene(random, context.width, context.height, 20011, first_block);
         const std::vector<std::uint32_t> expected = scalarSurvivors(context, scene);
-        EXPECT_GT(expected.size(), 3000u);
+        // Culling both faces keeps only triangles to clip.
+        EXPECT_GT(expected.size(), mode == CullMode::kFrontAndBack ? 100u : 3000u);
         for (const CullPath path : simdPaths()) {
           SCOPED_TRACE(path == CullPath::kAvx512 ? "AVX-512 path" : "AVX2 path");
           EXPECT_EQ(survivorsOn(path, context, scene, 0, scene.indices.size() / 3), expected);

@@ -60,15 +60,28 @@ struct ChunkBins {
   std::vector<std::uint32_t> survivors;  // batch triangle indices that passed cullTriangles
 };
 
+// A batch's chunks: [0, count) are in use. Entries beyond keep their buffers for the next
+// batch, so a draw's smaller last batch frees and regrows nothing.
+struct ChunkSet {
+  std::vector<ChunkBins> chunks;
+  std::size_t count = 0;
+  void use(std::size_t n) {
+    if (chunks.size() < n) chunks.resize(n);
+    count = n;
+  }
+  ChunkBins& operator[](std::size_t c) { return chunks[c]; }
+  const ChunkBins* begin() const { return chunks.data(); }
+  const ChunkBins* end() const { return chunks.data() + count; }
+};
+
+// The framebuffer's tiles, numbered row by row (the bins' and the raster tasks' index).
 struct TileGrid {
   int columns, rows;
-  TileGrid(int width, int height)
-      : columns((width + kTileSize - 1) / kTileSize), rows((height + kTileSize - 1) / kTileSize) {}
+  explicit TileGrid(const Framebuffer& framebuffer)
+      : columns(framebuffer.tileColumns()), rows(framebuffer.tileRows()) {}
   int count() const { return columns * rows; }
-  PixelRect rect(int tile, int width, int height) const {
-    const int tx = tile % columns, ty = tile / columns;
-    return {tx * kTileSize, ty * kTileSize, std::min((tx + 1) * kTileSize, width),
-            std::min((ty + 1) * kTileSize, height)};
+  PixelRect rect(int tile, const Framebuffer& framebuffer) const {
+    return framebuffer.tileRect(tile % columns, tile / columns);
   }
 };
 
@@ -82,7 +95,7 @@ struct DrawWorkspace {
   std::vector<std::uint8_t> needed;       // by slot: the vertex needs its attributes
   std::vector<std::uint32_t> block_slot;  // per vertex block: its slot, or kNoSlot
   std::vector<std::uint32_t> used_blocks; // the batch's blocks, by slot
-  std::vector<ChunkBins> chunk_sets[2];  // one batch is set up while the previous rasterizes
+  ChunkSet chunk_sets[2];  // one batch is set up while the previous rasterizes
 };
 
 // The raster vertices of shaded vertices (the same window positions cullVertices
@@ -185,7 +198,7 @@ class DrawContext {
  public:
   DrawContext(const PipelineState& state, const VertexShader& shader, Framebuffer& framebuffer,
               DrawWorkspace& workspace)
-      : shader_(shader), framebuffer_(framebuffer), grid_(framebuffer.width(), framebuffer.height()),
+      : shader_(shader), framebuffer_(framebuffer), grid_(framebuffer),
         vertices_(workspace.vertices), cull_vertices_(workspace.cull_vertices), needed_(workspace.needed), block_slot_(workspace.block_slot),
         used_blocks_(workspace.used_blocks), chunk_sets_(workspace.chunk_sets) {
     viewport_ = {framebuffer.width(), framebuffer.height()};
@@ -315,7 +328,7 @@ class DrawContext {
   // flag is set by whichever chunk gets there; the union does not depend on the order.)
   void cullTriangles(const std::uint32_t* indices, std::size_t triangle_count) {
     const std::size_t chunk_count = (triangle_count + kChunkTriangles - 1) / kChunkTriangles;
-    chunks_->resize(chunk_count);
+    chunks_->use(chunk_count);
     const CullInput input{indices, block_slot_.data(), kVertexBlockBits, cull_vertices_.data(), contiguous_base_};
     tbb::parallel_for(std::size_t(0), chunk_count, [&](std::size_t c) {
       ChunkBins& chunk = (*chunks_)[c];
@@ -368,7 +381,7 @@ class DrawContext {
   const RasterVertex& vertex(std::uint32_t index) const { return vertices_[slotOf(index)]; }
 
   void setupAndBin(const std::uint32_t* indices) {
-    tbb::parallel_for(std::size_t(0), chunks_->size(), [&](std::size_t c) {
+    tbb::parallel_for(std::size_t(0), chunks_->count, [&](std::size_t c) {
       ChunkBins& chunk = (*chunks_)[c];
       chunk.setup_count = 0;
       chunk.bounds_pixels = 0;
@@ -414,8 +427,8 @@ class DrawContext {
     // asked for now so that its stores do not wait on them.
     const std::size_t ahead_end = std::min(chunk.setups.size(), base + count + 8);
     if (base + count < ahead_end) {
-      const char* first = reinterpret_cast<const char*>(&chunk.setups[base + count]);
-      const char* last = reinterpret_cast<const char*>(&chunk.setups[ahead_end]);
+      const char* first = reinterpret_cast<const char*>(chunk.setups.data() + base + count);
+      const char* last = reinterpret_cast<const char*>(chunk.setups.data() + ahead_end);
       for (const char* line = first; line < last; line += 64) __builtin_prefetch(line, 1);
     }
     const unsigned accepted = setupTriangles(setup_, pending, count, out);
@@ -466,8 +479,7 @@ class DrawContext {
     }
   }
 
-  void rasterizeTiles(const std::vector<ChunkBins>& chunks) {
-    const int width = framebuffer_.width(), height = framebuffer_.height();
+  void rasterizeTiles(const ChunkSet& chunks) {
     // Only the tiles some chunk binned a triangle to (a batch covers a small part of the
     // screen), in any order: each tile still takes the chunks in primitive order.
     std::vector<std::uint8_t> listed(grid_.count(), 0);
@@ -482,7 +494,7 @@ class DrawContext {
       const int tile = tiles[i];
       // Every triangle binned here has bounds meeting the tile, so the tile's pending
       // clear is done once for all of them.
-      const PreparedTile prepared = prepareTile(grid_.rect(tile, width, height), framebuffer_);
+      const PreparedTile prepared = prepareTile(grid_.rect(tile, framebuffer_), framebuffer_);
       for (const ChunkBins& chunk : chunks) {
         const std::vector<std::uint32_t>& list = chunk.tile_lists[tile];
         for (std::size_t k = 0; k < list.size(); ++k) {  // all < setup_count
@@ -509,8 +521,8 @@ class DrawContext {
   std::vector<std::uint8_t>& needed_;
   std::vector<std::uint32_t>& block_slot_;
   std::vector<std::uint32_t>& used_blocks_;
-  std::vector<ChunkBins> (&chunk_sets_)[2];
-  std::vector<ChunkBins>* chunks_ = nullptr;  // the set prepareBatch fills
+  ChunkSet (&chunk_sets_)[2];
+  ChunkSet* chunks_ = nullptr;  // the set prepareBatch fills
   std::vector<BlockSpan> range_spans_;  // per index range
   std::int64_t contiguous_base_ = -1;    // CullInput::contiguous_base of the batch
 };

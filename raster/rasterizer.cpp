@@ -375,13 +375,21 @@ RasterPath fastestRasterPath() {
 
 namespace {
 
-// The triangle's samples in the non-empty rectangle r, whose pending clears are done.
+RasterPath fastestPath() {
+  static const RasterPath path = fastestRasterPath();  // asked once
+  return path;
+}
+
+// The triangle's samples in the non-empty rectangle r, whose pending clears are done, on
+// `path` or the fastest this CPU has, whichever is lower.
 void rasterizeRect(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
                    const PixelRect& r, const RasterTarget& target) {
+  path = std::min(path, fastestPath());
 #if FFRASTER_HAVE_AVX2_RASTER
   if (path != RasterPath::kPortable && !state.layout.aovs) {
     // Setup checked the whole bounds; otherwise this rectangle (x up to its last group of
-    // eight) is checked here. Both SIMD loops reach no further.
+    // eight) is checked here. No SIMD loop reaches further in x; the block loops step whole
+    // blocks of rows, and a lane past the last row may wrap in int32, but it is masked out.
     const int x_last = r.x0 + (r.x1 - r.x0 + 7) / 8 * 8 - 1;
     if (setup.edges_fit_int32 || edgesFitInt32(setup.edges, r.x0, x_last, r.y0, r.y1 - 1)) {
       std::int32_t start[3];
@@ -427,23 +435,13 @@ void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const Frag
   if (boundsInTile(setup, tile.rect, r)) rasterizeRect(path, setup, state, r, tile.target);
 }
 
-void rasterizeTriangleScalar(const TriangleSetup& setup, const FragmentState& state,
-                             const PixelRect& tile, Framebuffer& framebuffer) {
-  rasterizeTriangleOn(RasterPath::kPortable, setup, state, tile, framebuffer);
-}
-
 }  // namespace raster_detail
 
-namespace {
-raster_detail::RasterPath fastestPath() {
-  static const raster_detail::RasterPath path = raster_detail::fastestRasterPath();  // asked once
-  return path;
-}
-}  // namespace
 
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
                        const PixelRect& tile, Framebuffer& framebuffer) {
-  raster_detail::rasterizeTriangleOn(fastestPath(), setup, state, tile, framebuffer);
+  // The highest path, which rasterizeRect lowers to the fastest this CPU runs.
+  raster_detail::rasterizeTriangleOn(raster_detail::RasterPath::kAvx512, setup, state, tile, framebuffer);
 }
 
 PreparedTile prepareTile(const PixelRect& tile, Framebuffer& framebuffer) {
@@ -451,7 +449,7 @@ PreparedTile prepareTile(const PixelRect& tile, Framebuffer& framebuffer) {
 }
 
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state, const PreparedTile& tile) {
-  raster_detail::rasterizeTriangleOn(fastestPath(), setup, state, tile);
+  raster_detail::rasterizeTriangleOn(raster_detail::RasterPath::kAvx512, setup, state, tile);  // as above
 }
 
 }  // namespace ffraster

@@ -3,7 +3,8 @@
 // colour write (colour sum of 3.9 and conversion to 8 bits).
 //
 // Contract: rasterizeTriangle visits the samples of `setup` inside the pixel rectangle
-// [x0, x1) x [y0, y1) (a tile), in row order, and for each covered sample: evaluates
+// [x0, x1) x [y0, y1) (a tile), each once (row by row, or in blocks of two or four rows
+// on the AVX-512 path), and for each covered sample: evaluates
 // window z, converts it to 24 bits and tests it against the depth buffer; on a pass
 // writes depth (if the test is enabled), the 8-bit colour and, with AOVs, the
 // renormalised eye normal, eye position and uv. Pixels of one tile are only ever written
@@ -43,13 +44,11 @@ namespace raster_detail {
 // CPUs, AOVs and edges beyond int32 take.
 enum class RasterPath { kPortable, kAvx2, kAvx512 };
 RasterPath fastestRasterPath();  // what rasterizeTriangle uses on this CPU and build
-// rasterizeTriangle on `path` (at most fastestRasterPath()).
+// rasterizeTriangle on `path`, or on fastestRasterPath() where that is lower.
 void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
                          const PixelRect& tile, Framebuffer& framebuffer);
 void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
                          const PreparedTile& tile);
-void rasterizeTriangleScalar(const TriangleSetup& setup, const FragmentState& state,
-                             const PixelRect& tile, Framebuffer& framebuffer);
 }  // namespace raster_detail
 
 }  // namespace ffraster

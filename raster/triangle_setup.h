@@ -62,8 +62,9 @@ struct TriangleSetup {
   EdgeFunction edges[3];
   int x_min = 0, y_min = 0, x_max = -1, y_max = -1;  // inclusive pixel bounds in the viewport
   // Every edge value over [x_min, x_max + 7] x [y_min, y_max], eight x steps and a y step
-  // fit int32, so the rasterizer's eight-pixel loop may step edges in int32 anywhere in
-  // the bounds. False means: check per rectangle (never wrong, only slower).
+  // fit int32, so the rasterizer's SIMD loops may step edges in int32 anywhere in the
+  // bounds (lanes of a block of rows past y_max wrap, and are masked out). False means:
+  // check per rectangle (never wrong, only slower).
   bool edges_fit_int32 = false;
   bool front_facing = true;
   AttributePlane z;
@@ -142,7 +143,9 @@ struct SetupInput {
 // setupTriangle(context, *v[0], *v[1], *v[2], *v[2], s[0], s[1], s[2], *out[k]) for each of
 // `count` (at most 8) triangles; bit k of the result is its return value. Eight triangles
 // of the common layout (smooth, one face colour, no separate specular, no AOVs) have their
-// planes set up together on AVX2 CPUs, with the same operations per lane.
+// planes set up together on AVX2 CPUs, and on AVX-512 CPUs their integer half too, in
+// 64-bit lanes (exact: snapped coordinates are bounded by 2^29, so their differences fit
+// the 32-bit operands of vpmuldq), with the same operations per lane.
 unsigned setupTriangles(const SetupContext& context, const SetupInput* in, int count,
                         TriangleSetup* const* out);
 

@@ -161,9 +161,9 @@ void expectSameSetup(const TriangleSetup& a, const TriangleSetup& b, int lane) {
 
 // Random triangles of every size and winding, some degenerate in float (collinear window
 // positions whose snapped area is not zero) or with NaN / huge attributes, small ones and
-// ones far beyond the viewport (edges past int32), a few with a position that does not
-// snap (NaN, 1e30), under every cull mode and front face: the batch of eight gives exactly
-// what setupTriangle gives one by one.
+// ones far beyond the viewport (edges past int32) up to the snapping limit, a few with a
+// position that does not snap (NaN, 1e30), under every cull mode and front face: the
+// batch of eight gives exactly what setupTriangle gives one by one.
 TEST(TriangleSetup, EightAtATimeGivesWhatOneAtATimeGives) {
   std::mt19937 random(3);
   std::uniform_real_distribution<float> value(-0.5f, 1.5f), one_over_w(0.05f, 3.0f);
@@ -172,8 +172,11 @@ TEST(TriangleSetup, EightAtATimeGivesWhatOneAtATimeGives) {
   struct Scale {
     float low, high, max_size;
   };
-  for (const Scale scale : {Scale{-2.0f, 70.0f, 30.0f}, Scale{-3000.0f, 3000.0f, 3000.0f}})
-  for (CullMode cull : {CullMode::kNone, CullMode::kBack, CullMode::kFront})
+  // The last scale reaches the snapping limit (2^29 / 256 = 2 097 152 pixels), where the
+  // 64-bit lanes' 32-bit operands are at their widest.
+  for (const Scale scale : {Scale{-2.0f, 70.0f, 30.0f}, Scale{-3000.0f, 3000.0f, 3000.0f},
+                            Scale{-2097000.0f, 2097000.0f, 2097000.0f}})
+  for (CullMode cull : {CullMode::kNone, CullMode::kBack, CullMode::kFront, CullMode::kFrontAndBack})
   for (FrontFace front_face : {FrontFace::kCcw, FrontFace::kCw}) {
     std::uniform_real_distribution<float> position(scale.low, scale.high), size(0.05f, scale.max_size);
     SetupContext context = contextFor(64, 48, cull);
