@@ -58,7 +58,7 @@ install(TARGETS ffraster_raster ffraster_scene ffraster_fp_flags EXPORT ffraster
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ffraster)
 install(TARGETS ffraster RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY raster scene DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ffraster
-        FILES_MATCHING PATTERN "*.h")
+        FILES_MATCHING PATTERN "*.h" PATTERN "*_test_util.h" EXCLUDE)
 install(EXPORT ffrasterTargets NAMESPACE ffraster:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ffraster)
 configure_package_config_file(cmake/ffrasterConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/ffrasterConfig.cmake

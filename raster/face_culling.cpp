@@ -497,10 +497,16 @@ CullPath fastestCullPath() {
   return CullPath::kPortable;
 }
 
+namespace {
+CullPath fastestPath() {
+  static const CullPath path = fastestCullPath();  // asked once
+  return path;
+}
+}  // namespace
+
 void cullTrianglesOn(CullPath path, const SetupContext& context, const CullInput& input, std::size_t first,
                      std::size_t end, std::vector<std::uint32_t>& survivors) {
-  static const CullPath fastest = fastestCullPath();  // asked once
-  path = std::min(path, fastest);
+  path = std::min(path, fastestPath());
 #if FFRASTER_HAVE_AVX2_RASTER
   if (path == CullPath::kAvx512) {
     cullTriangles16(context, input, first, end, survivors);
@@ -522,8 +528,7 @@ void cullTrianglesOn(CullPath path, const SetupContext& context, const CullInput
 
 void cullTriangles(const SetupContext& context, const CullInput& input, std::size_t first,
                    std::size_t end, std::vector<std::uint32_t>& survivors) {
-  // The highest path, which cullTrianglesOn lowers to the fastest this CPU runs.
-  culling_detail::cullTrianglesOn(culling_detail::CullPath::kAvx512, context, input, first, end, survivors);
+  culling_detail::cullTrianglesOn(culling_detail::fastestPath(), context, input, first, end, survivors);
 }
 
 }  // namespace ffraster

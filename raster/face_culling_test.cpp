@@ -2,6 +2,7 @@
 // CPUs) keeps exactly the triangles the scalar test keeps, in primitive order, for every
 // cull mode and winding, on small, sub-pixel, degenerate, huge, clipped and invalid input.
 #include <raster/face_culling.h>
+#include <raster/simd_paths_test_util.h>
 
 #include <gtest/gtest.h>
 
@@ -95,14 +96,17 @@ std::vector<std::uint32_t> scalarSurvivors(const SetupContext& context, const Sc
 
 using culling_detail::CullPath;
 
-// The SIMD paths this CPU and build run (none on a portable build or an old CPU).
-std::vector<CullPath> simdPaths() {
-  std::vector<CullPath> paths;
-  const CullPath fastest = culling_detail::fastestCullPath();
-  if (fastest >= CullPath::kAvx2) paths.push_back(CullPath::kAvx2);
-  if (fastest >= CullPath::kAvx512) paths.push_back(CullPath::kAvx512);
-  return paths;
+// A 97 x 61 viewport (neither dimension a multiple of anything) with these culling rules.
+SetupContext cullingContext(CullMode mode, FrontFace face) {
+  SetupContext context;
+  context.width = 97;
+  context.height = 61;
+  context.raster.cull_mode = mode;
+  context.raster.front_face = face;
+  return context;
 }
+
+std::vector<CullPath> simdPaths() { return simdPathsUpTo(culling_detail::fastestCullPath()); }
 
 std::vector<std::uint32_t> survivorsOn(CullPath path, const SetupContext& context, const Scene& scene,
                                        std::size_t first, std::size_t end) {
@@ -116,11 +120,7 @@ TEST(FaceCulling, EverySimdPathKeepsWhatTheScalarTestKeeps) {
   std::mt19937 random(20261213);
   for (CullMode mode : {CullMode::kNone, CullMode::kBack, CullMode::kFront, CullMode::kFrontAndBack}) {
     for (FrontFace face : {FrontFace::kCcw, FrontFace::kCw}) {
-      SetupContext context;
-      context.width = 97;
-      context.height = 61;
-      context.raster.cull_mode = mode;
-      context.raster.front_face = face;
+      const SetupContext context = cullingContext(mode, face);
       for (std::uint32_t first_block : {0u, 37u}) {  // the block table, then one run without it
         const Scene scene = randomScene(random, context.width, context.height, 20011, first_block);
         const std::vector<std::uint32_t> expected = scalarSurvivors(context, scene);
@@ -146,11 +146,7 @@ TEST(FaceCulling, DispatchedPathKeepsWhatTheScalarTestKeeps) {
   std::mt19937 random(20261212);
   for (CullMode mode : {CullMode::kNone, CullMode::kBack, CullMode::kFront, CullMode::kFrontAndBack}) {
     for (FrontFace face : {FrontFace::kCcw, FrontFace::kCw}) {
-      SetupContext context;
-      context.width = 97;
-      context.height = 61;
-      context.raster.cull_mode = mode;
-      context.raster.front_face = face;
+      const SetupContext context = cullingContext(mode, face);
       const Scene scene = randomScene(random, context.width, context.height, 20003);
       std::vector<std::uint32_t> kept;
       cullTriangles(context, scene.input(), 0, scene.indices.size() / 3, kept);

@@ -381,10 +381,9 @@ RasterPath fastestPath() {
 }
 
 // The triangle's samples in the non-empty rectangle r, whose pending clears are done, on
-// `path` or the fastest this CPU has, whichever is lower.
+// `path` (one this CPU runs).
 void rasterizeRect(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
                    const PixelRect& r, const RasterTarget& target) {
-  path = std::min(path, fastestPath());
 #if FFRASTER_HAVE_AVX2_RASTER
   if (path != RasterPath::kPortable && !state.layout.aovs) {
     // Setup checked the whole bounds; otherwise this rectangle (x up to its last group of
@@ -426,13 +425,15 @@ void rasterizeRect(RasterPath path, const TriangleSetup& setup, const FragmentSt
 void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
                          const PixelRect& tile, Framebuffer& framebuffer) {
   PixelRect r;
-  if (boundsInTile(setup, tile, r)) rasterizeRect(path, setup, state, r, framebuffer.prepareRect(r));
+  if (boundsInTile(setup, tile, r)) {
+    rasterizeRect(std::min(path, fastestPath()), setup, state, r, framebuffer.prepareRect(r));
+  }
 }
 
 void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
                          const PreparedTile& tile) {
   PixelRect r;
-  if (boundsInTile(setup, tile.rect, r)) rasterizeRect(path, setup, state, r, tile.target);
+  if (boundsInTile(setup, tile.rect, r)) rasterizeRect(std::min(path, fastestPath()), setup, state, r, tile.target);
 }
 
 }  // namespace raster_detail
@@ -440,8 +441,7 @@ void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const Frag
 
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
                        const PixelRect& tile, Framebuffer& framebuffer) {
-  // The highest path, which rasterizeRect lowers to the fastest this CPU runs.
-  raster_detail::rasterizeTriangleOn(raster_detail::RasterPath::kAvx512, setup, state, tile, framebuffer);
+  raster_detail::rasterizeTriangleOn(raster_detail::fastestPath(), setup, state, tile, framebuffer);
 }
 
 PreparedTile prepareTile(const PixelRect& tile, Framebuffer& framebuffer) {
@@ -449,7 +449,7 @@ PreparedTile prepareTile(const PixelRect& tile, Framebuffer& framebuffer) {
 }
 
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state, const PreparedTile& tile) {
-  raster_detail::rasterizeTriangleOn(raster_detail::RasterPath::kAvx512, setup, state, tile);  // as above
+  raster_detail::rasterizeTriangleOn(raster_detail::fastestPath(), setup, state, tile);
 }
 
 }  // namespace ffraster

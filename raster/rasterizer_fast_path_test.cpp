@@ -3,6 +3,7 @@
 // whole sequences of overlapping triangles, drawn tile by tile as the pipeline does. A CPU
 // or build without a path skips it (a FFRASTER_PORTABLE build has none to compare).
 #include <raster/rasterizer.h>
+#include <raster/simd_paths_test_util.h>
 #include <raster/triangle_setup.h>
 
 #include <gtest/gtest.h>
@@ -76,14 +77,7 @@ std::vector<TriangleSetup> randomSetups(const Options& options, std::uint32_t se
 
 using raster_detail::RasterPath;
 
-// The SIMD paths this CPU and build run (none on a portable build or an old CPU).
-std::vector<RasterPath> simdPaths() {
-  std::vector<RasterPath> paths;
-  const RasterPath fastest = raster_detail::fastestRasterPath();
-  if (fastest >= RasterPath::kAvx2) paths.push_back(RasterPath::kAvx2);
-  if (fastest >= RasterPath::kAvx512) paths.push_back(RasterPath::kAvx512);
-  return paths;
-}
+std::vector<RasterPath> simdPaths() { return simdPathsUpTo(raster_detail::fastestRasterPath()); }
 
 // Draws every setup tile by tile, triangles in order within a tile, like the pipeline.
 Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& options, RasterPath path) {
