@@ -2,8 +2,9 @@ cmake_minimum_required(VERSION 3.20)
 project(ffraster VERSION 0.1.0 LANGUAGES CXX)
 
 # ffraster: a deterministic CPU rasterizer reproducing OpenGL 2.1 fixed-function lighting.
-# raster/ is the GL pipeline library (no file formats); scene/ builds geometry and reads
-# scene files; apps/ holds the thin command-line tool; tests/ the GoogleTest suite.
+# raster/ is the GL pipeline library (no file formats); scene/ is the scene model (scene files,
+# geometry); io/ writes and reads image, AOV and mesh files; apps/ holds the thin command-line
+# tool; tests/ the GoogleTest suite.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -39,6 +40,7 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(raster)
 add_subdirectory(scene)
+add_subdirectory(io)
 add_subdirectory(apps)
 if(FFRASTER_BUILD_FUZZERS)
   add_subdirectory(fuzz)
@@ -52,12 +54,12 @@ endif()
 
 # Install: library, headers, tool and a CMake package for find_package(ffraster).
 include(CMakePackageConfigHelpers)
-install(TARGETS ffraster_raster ffraster_scene ffraster_fp_flags EXPORT ffrasterTargets
+install(TARGETS ffraster_raster ffraster_scene ffraster_io ffraster_fp_flags EXPORT ffrasterTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ffraster)
 install(TARGETS ffraster RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY raster scene DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ffraster
+install(DIRECTORY raster scene io DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ffraster
         FILES_MATCHING PATTERN "*.h" PATTERN "*_test_util.h" EXCLUDE)
 install(EXPORT ffrasterTargets NAMESPACE ffraster:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ffraster)
 configure_package_config_file(cmake/ffrasterConfig.cmake.in

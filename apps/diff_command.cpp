@@ -1,6 +1,6 @@
 // `ffraster diff A B [-fail F] [-failpercent P] [-warn W] [-warnpercent P] [-o DIFF]`:
 // compares two images the way OpenImageIO's idiff does and prints the golden tests'
-// statistics (scene/image_compare.h).
+// statistics (apps/image_compare.h).
 //
 // Contract: both images are read through OpenImageIO as 8-bit RGBA (a missing alpha is
 // opaque). Thresholds are in the images' [0, 1] range, one 8-bit step being 1/255; with
@@ -13,8 +13,8 @@
 // command line also exits 2 (the tool's bad-input status) after printing an error.
 #include "command_line.h"
 
-#include <scene/image_compare.h>
-#include <scene/image_file.h>
+#include <apps/image_compare.h>
+#include <io/image_file.h>
 
 #include <cstdio>
 #include <cstdlib>

@@ -6,14 +6,14 @@
 // nothing and exits with status 2.
 #include "command_line.h"
 
-#include <scene/aov_file.h>
+#include <io/aov_file.h>
 #include <scene/default_scene.h>
-#include <scene/frame_sequence.h>
-#include <scene/image_file.h>
-#include <scene/ply_file.h>
-#include <scene/progress.h>
+#include <apps/frame_sequence.h>
+#include <io/image_file.h>
+#include <io/ply_file.h>
+#include <apps/progress.h>
 #include <scene/render.h>
-#include <scene/render_budget.h>
+#include <apps/render_budget.h>
 #include <scene/scene_file.h>
 #include <scene/surface.h>
 

@@ -10,6 +10,6 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(GLU REQUIRED IMPORTED_TARGET glu)
 add_executable(ffraster_bench bench_main.cpp gl_bench.cpp)
 target_include_directories(ffraster_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(ffraster_bench PRIVATE ffraster_gl_oracle ffraster_scene TBB::tbb
+target_link_libraries(ffraster_bench PRIVATE ffraster_gl_oracle ffraster_io ffraster_scene TBB::tbb
   PkgConfig::OSMESA PkgConfig::GLU ffraster_fp_flags)
 target_compile_definitions(ffraster_bench PRIVATE FFRASTER_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -1,9 +1,10 @@
-# Geometry of the tutorial, scene files and image files: everything that knows a format.
+# The scene model: scene files, the tutorial's geometry, matrices, lights and state. No file
+# format but the scene JSON; images, AOVs and meshes are io/.
 file(GLOB FFRASTER_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER FFRASTER_SCENE_SOURCES EXCLUDE REGEX "_test\\.cpp$")
 add_library(ffraster_scene STATIC ${FFRASTER_SCENE_SOURCES})
 target_link_libraries(ffraster_scene PUBLIC ffraster_raster nlohmann_json::nlohmann_json
-  PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR TBB::tbb)
+  PRIVATE TBB::tbb)
 
 # The default scene is reference/default_scene.json, embedded at build time so the file
 # and the tool can never disagree.

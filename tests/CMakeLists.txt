@@ -1,12 +1,14 @@
 # One GoogleTest binary for the unit and golden-image tests (tests beside their code in
-# raster/ and scene/, plus tests/*_test.cpp), registered with CTest.
+# raster/, scene/, io/ and apps/, plus tests/*_test.cpp), registered with CTest.
 include(GoogleTest)
 file(GLOB FFRASTER_TEST_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/raster/*_test.cpp
   ${PROJECT_SOURCE_DIR}/scene/*_test.cpp
+  ${PROJECT_SOURCE_DIR}/io/*_test.cpp
+  ${PROJECT_SOURCE_DIR}/apps/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(ffraster_tests ${FFRASTER_TEST_SOURCES})
-target_link_libraries(ffraster_tests PRIVATE ffraster_scene OpenImageIO::OpenImageIO
+target_link_libraries(ffraster_tests PRIVATE ffraster_cli ffraster_io ffraster_scene OpenImageIO::OpenImageIO
   GTest::gtest GTest::gtest_main TBB::tbb)
 target_compile_definitions(ffraster_tests PRIVATE
   FFRASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,4 +1,4 @@
-// AOV files (scene/aov_file.h) read back through OpenImageIO: channel names and types, unit
+// AOV files (io/aov_file.h) read back through OpenImageIO: channel names and types, unit
 // normals, Z against analytic ray intersections, depth.window against the depth buffer, the
 // background conventions and the camera attributes.
 //
@@ -9,7 +9,7 @@
 // below 1e-5 relative as long as the ray is not grazing, so the pixels compared are those
 // where the analytic surface faces the ray (|cos| >= 0.3) and the tolerance is the issue's
 // 1e-4 relative. The plane is exact (up to float interpolation), checked at 1e-5.
-#include <scene/aov_file.h>
+#include <io/aov_file.h>
 #include <scene/render.h>
 #include <scene/scene_file.h>
 #include <scene/scene_setup.h>

@@ -9,7 +9,7 @@
 // reports it. The pin was found by trying the candidates in kOneUlpCandidates in order on
 // the same scene; the test of all candidates keeps that search reproducible.
 // The cross-build part (GCC vs Clang, -O0 vs -O2) is tools/determinism-check.sh.
-#include <scene/image_compare.h>
+#include <apps/image_compare.h>
 #include <scene/render.h>
 #include <scene/scene_file.h>
 #include <scene/surface.h>

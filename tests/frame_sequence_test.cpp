@@ -1,6 +1,6 @@
-// Frame sequences (scene/frame_sequence.h): range and shard syntax, the shard partition, the
+// Frame sequences (apps/frame_sequence.h): range and shard syntax, the shard partition, the
 // turntable angle formula and camera, and the ####/%04d file-name patterns.
-#include <scene/frame_sequence.h>
+#include <apps/frame_sequence.h>
 
 #include <gtest/gtest.h>
 

@@ -12,8 +12,8 @@
 //   tools/update-references.sh
 // (FFRASTER_UPDATE_REFERENCES=1 <build>/tests/ffraster_tests --gtest_filter='Reference/GoldenImage.*')
 // rewrites only the references whose image changed and lists them.
-#include <scene/image_compare.h>
-#include <scene/image_file.h>
+#include <apps/image_compare.h>
+#include <io/image_file.h>
 #include <scene/render.h>
 #include <scene/scene_file.h>
 

@@ -1,6 +1,6 @@
-// Image comparison (scene/image_compare.h): the statistics, and idiff's verdict rules as
+// Image comparison (apps/image_compare.h): the statistics, and idiff's verdict rules as
 // `ffraster diff` applies them (-fail, -failpercent, -warn, -warnpercent in [0, 1] units).
-#include <scene/image_compare.h>
+#include <apps/image_compare.h>
 
 #include <gtest/gtest.h>
 

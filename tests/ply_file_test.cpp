@@ -1,5 +1,5 @@
 // PLY export writes the mesh exactly as drawn: reading it back gives the same bits.
-#include <scene/ply_file.h>
+#include <io/ply_file.h>
 #include <scene/surface.h>
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // `ffraster render` through the real tool: AOV files, turntable sequences, shards, mesh
 // export, the memory budget, and bad input (exit status 2, nothing written).
-#include <scene/frame_sequence.h>
-#include <scene/ply_file.h>
+#include <apps/frame_sequence.h>
+#include <io/ply_file.h>
 #include <scene/scene_file.h>
 #include <scene/surface.h>
 

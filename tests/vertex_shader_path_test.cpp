@@ -1,6 +1,6 @@
 // The vertex-shader path ("evaluate": "vertex_shader") gives the same image as the mesh
 // path, bit for bit, for every normal kind and on dense meshes (issue: the whole tutorial).
-#include <scene/image_compare.h>
+#include <apps/image_compare.h>
 #include <scene/render.h>
 #include <scene/scene_file.h>
 

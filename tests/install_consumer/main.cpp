@@ -1,5 +1,5 @@
 // Renders a scene file with the installed ffraster library: the README's few lines.
-#include <scene/image_file.h>
+#include <io/image_file.h>
 #include <scene/render.h>
 #include <scene/scene_file.h>
 

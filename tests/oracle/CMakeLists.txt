@@ -19,7 +19,7 @@ target_link_libraries(ffraster_gl_oracle PUBLIC glm::glm PRIVATE PkgConfig::OSME
   ffraster_fp_flags)
 
 add_library(ffraster_conformance_suite STATIC conformance_suite.cpp)
-target_link_libraries(ffraster_conformance_suite PUBLIC ffraster_gl_oracle ffraster_scene
+target_link_libraries(ffraster_conformance_suite PUBLIC ffraster_gl_oracle ffraster_io ffraster_scene
   PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 
 set(FFRASTER_CONFORMANCE_DEFINITIONS

@@ -11,7 +11,7 @@
 #include <tests/oracle/conformance_suite.h>
 #include <tests/oracle/gl_context.h>
 #include <tests/oracle/gl_oracle.h>
-#include <scene/ply_file.h>
+#include <io/ply_file.h>
 #include <scene/scene_file.h>
 #include <scene/surface.h>
 

@@ -6,8 +6,8 @@
 // vertex-shader path's parameter grid) and the pipeline's per-batch working set.
 // checkRenderBudget throws RenderBudgetError, whose message gives both numbers, when the
 // estimate exceeds `limit_bytes`. defaultMemoryLimit is half the machine's physical memory.
-#ifndef FFRASTER_SCENE_RENDER_BUDGET_H
-#define FFRASTER_SCENE_RENDER_BUDGET_H
+#ifndef FFRASTER_APPS_RENDER_BUDGET_H
+#define FFRASTER_APPS_RENDER_BUDGET_H
 
 #include <scene/scene.h>
 
@@ -26,4 +26,4 @@ void checkRenderBudget(const Scene& scene, bool aovs, std::uint64_t limit_bytes)
 
 }  // namespace ffraster
 
-#endif  // FFRASTER_SCENE_RENDER_BUDGET_H
+#endif  // FFRASTER_APPS_RENDER_BUDGET_H

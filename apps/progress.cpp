@@ -1,5 +1,5 @@
 // Progress: see progress.h for the contract.
-#include <scene/progress.h>
+#include <apps/progress.h>
 
 #include <algorithm>
 #include <cmath>

@@ -4,8 +4,8 @@
 // OpenImageIO writer knows or whose directory is missing or not writable. writeImage
 // writes to a temporary file beside the target and renames it over the target, so a
 // failed run never leaves a partial image. Errors throw ImageFileError naming the path.
-#ifndef FFRASTER_SCENE_IMAGE_FILE_H
-#define FFRASTER_SCENE_IMAGE_FILE_H
+#ifndef FFRASTER_IO_IMAGE_FILE_H
+#define FFRASTER_IO_IMAGE_FILE_H
 
 #include <raster/framebuffer.h>
 
@@ -38,6 +38,6 @@ void writeAtomically(const std::string& path, WriteFn&& write);
 
 }  // namespace ffraster
 
-#include <scene/image_file_impl.h>
+#include <io/image_file_impl.h>
 
-#endif  // FFRASTER_SCENE_IMAGE_FILE_H
+#endif  // FFRASTER_IO_IMAGE_FILE_H

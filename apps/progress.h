@@ -5,8 +5,8 @@
 // a frame is done. ProgressBar draws that line with a carriage return on `stream` after each
 // frame and ends it with a newline; it draws nothing when constructed disabled. Use
 // progressWanted(quiet) to decide: stderr is a terminal and the user did not ask for quiet.
-#ifndef FFRASTER_SCENE_PROGRESS_H
-#define FFRASTER_SCENE_PROGRESS_H
+#ifndef FFRASTER_APPS_PROGRESS_H
+#define FFRASTER_APPS_PROGRESS_H
 
 #include <chrono>
 #include <cstdio>
@@ -35,4 +35,4 @@ class ProgressBar {
 
 }  // namespace ffraster
 
-#endif  // FFRASTER_SCENE_PROGRESS_H
+#endif  // FFRASTER_APPS_PROGRESS_H

@@ -1,5 +1,5 @@
 // Frame sequences: see frame_sequence.h for the contract.
-#include <scene/frame_sequence.h>
+#include <apps/frame_sequence.h>
 
 #include <raster/det_math.h>
 

@@ -1,7 +1,7 @@
 // PLY export: see ply_file.h for the contract.
-#include <scene/ply_file.h>
+#include <io/ply_file.h>
 
-#include <scene/image_file.h>
+#include <io/image_file.h>
 
 #include <algorithm>
 #include <cstring>

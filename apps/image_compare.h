@@ -12,10 +12,10 @@
 // more than warn_percent % exceed `warn`, else PASS. The defaults (1e-6, 0 %) are idiff's
 // and make any difference of an 8-bit image a failure: exact comparison.
 // differenceImage makes an amplified picture of the differences for a reviewer.
-#ifndef FFRASTER_SCENE_IMAGE_COMPARE_H
-#define FFRASTER_SCENE_IMAGE_COMPARE_H
+#ifndef FFRASTER_APPS_IMAGE_COMPARE_H
+#define FFRASTER_APPS_IMAGE_COMPARE_H
 
-#include <scene/image_file.h>
+#include <io/image_file.h>
 
 #include <array>
 #include <cstdint>
@@ -65,4 +65,4 @@ Rgba8Image imageFromFramebuffer(const Framebuffer& framebuffer);
 
 }  // namespace ffraster
 
-#endif  // FFRASTER_SCENE_IMAGE_COMPARE_H
+#endif  // FFRASTER_APPS_IMAGE_COMPARE_H

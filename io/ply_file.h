@@ -6,8 +6,8 @@
 // surface parameters) and a face element with a uchar-counted uint list of the triangle's
 // vertex indices, counter-clockwise from the front. Written to a temporary file and
 // renamed; errors throw ImageFileError naming the path.
-#ifndef FFRASTER_SCENE_PLY_FILE_H
-#define FFRASTER_SCENE_PLY_FILE_H
+#ifndef FFRASTER_IO_PLY_FILE_H
+#define FFRASTER_IO_PLY_FILE_H
 
 #include <scene/mesh.h>
 
@@ -21,4 +21,4 @@ Mesh readPly(const std::string& path);
 
 }  // namespace ffraster
 
-#endif  // FFRASTER_SCENE_PLY_FILE_H
+#endif  // FFRASTER_IO_PLY_FILE_H

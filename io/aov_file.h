@@ -20,8 +20,8 @@
 // "ffraster/scene" (scene_file.h's canonical JSON). Written to a temporary file
 // beside the target and renamed; errors throw ImageFileError naming the path. The
 // framebuffer must have its AOV planes (RenderOptions.aovs).
-#ifndef FFRASTER_SCENE_AOV_FILE_H
-#define FFRASTER_SCENE_AOV_FILE_H
+#ifndef FFRASTER_IO_AOV_FILE_H
+#define FFRASTER_IO_AOV_FILE_H
 
 #include <raster/framebuffer.h>
 #include <scene/scene.h>
@@ -52,4 +52,4 @@ void writeAovFile(const std::string& path, const Scene& scene, const Framebuffer
 
 }  // namespace ffraster
 
-#endif  // FFRASTER_SCENE_AOV_FILE_H
+#endif  // FFRASTER_IO_AOV_FILE_H

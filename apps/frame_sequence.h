@@ -15,8 +15,8 @@
 //    "out.0007.png") or a printf integer conversion "%d" / "%0Nd". expandFramePattern
 //    replaces every pattern in the path by the frame number; a path without one is returned
 //    unchanged.
-#ifndef FFRASTER_SCENE_FRAME_SEQUENCE_H
-#define FFRASTER_SCENE_FRAME_SEQUENCE_H
+#ifndef FFRASTER_APPS_FRAME_SEQUENCE_H
+#define FFRASTER_APPS_FRAME_SEQUENCE_H
 
 #include <scene/scene.h>
 
@@ -53,4 +53,4 @@ std::string expandFramePattern(const std::string& path, int frame);
 
 }  // namespace ffraster
 
-#endif  // FFRASTER_SCENE_FRAME_SEQUENCE_H
+#endif  // FFRASTER_APPS_FRAME_SEQUENCE_H

@@ -1,6 +1,6 @@
 // Template part of image_file.h: the write-then-rename used by every output file.
-#ifndef FFRASTER_SCENE_IMAGE_FILE_IMPL_H
-#define FFRASTER_SCENE_IMAGE_FILE_IMPL_H
+#ifndef FFRASTER_IO_IMAGE_FILE_IMPL_H
+#define FFRASTER_IO_IMAGE_FILE_IMPL_H
 
 #include <cstdio>
 #include <filesystem>
@@ -39,4 +39,4 @@ void writeAtomically(const std::string& path, WriteFn&& write) {
 
 }  // namespace ffraster
 
-#endif  // FFRASTER_SCENE_IMAGE_FILE_IMPL_H
+#endif  // FFRASTER_IO_IMAGE_FILE_IMPL_H

@@ -1,5 +1,5 @@
 // Image comparison: see image_compare.h for the contract.
-#include <scene/image_compare.h>
+#include <apps/image_compare.h>
 
 #include <algorithm>
 #include <cstdlib>

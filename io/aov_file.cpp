@@ -1,7 +1,7 @@
 // AOV files through the OpenEXR library: see aov_file.h for the contract.
-#include <scene/aov_file.h>
+#include <io/aov_file.h>
 
-#include <scene/image_file.h>
+#include <io/image_file.h>
 #include <scene/scene_file.h>
 #include <scene/scene_setup.h>
 

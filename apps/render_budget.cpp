@@ -1,5 +1,5 @@
 // Render budget: see render_budget.h for the contract.
-#include <scene/render_budget.h>
+#include <apps/render_budget.h>
 
 #include <raster/framebuffer.h>
 #include <scene/mesh.h>

@@ -1,5 +1,5 @@
 // Image files through OpenImageIO: see image_file.h for the contract.
-#include <scene/image_file.h>
+#include <io/image_file.h>
 
 #include <OpenImageIO/imageio.h>
 
