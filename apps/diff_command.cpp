@@ -124,6 +124,8 @@ int runDiff(const DiffArguments& args) {
     b = readImage(args.b);
   } catch (const ImageFileError& e) {
     return fail(kExitFileError, e.what());
+  } catch (const IoError& e) {
+    return fail(kExitFileError, e.what());
   }
   const ImageDifference difference = compareImages(a, b);
   const CompareVerdict verdict = judgeDifference(difference, args.thresholds);
@@ -132,6 +134,8 @@ int runDiff(const DiffArguments& args) {
     try {
       writeImage(args.output_path, differenceImage(a, b));
     } catch (const ImageFileError& e) {
+      return fail(kExitFileError, e.what());
+    } catch (const IoError& e) {
       return fail(kExitFileError, e.what());
     }
   }

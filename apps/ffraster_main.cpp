@@ -2,6 +2,8 @@
 // subcommand (apps/*_command.cpp) calls the library.
 #include "command_line.h"
 
+#include <io/file_writer.h>
+
 #include <cstdio>
 #include <exception>
 
@@ -16,6 +18,8 @@ int fail(int status, const std::string& message) {
 
 int main(int argc, char** argv) {
   using namespace ffraster;
+  // An interrupted run removes its half-written temporaries and exits 128 + the signal.
+  installTemporaryCleanupOnSignals();
   CLI::App app{"ffraster: OpenGL 2.1 fixed-function lighting on the CPU, bit for bit"};
   app.require_subcommand(1);
   CommandResult result;

@@ -7,6 +7,7 @@
 #include "command_line.h"
 
 #include <io/aov_file.h>
+#include <io/file_writer.h>
 #include <scene/default_scene.h>
 #include <apps/frame_sequence.h>
 #include <io/image_file.h>
@@ -152,7 +153,11 @@ int runRender(const RenderArguments& args) {
   } catch (const RenderBudgetError& e) {
     return fail(kExitBadInput, e.what());
   }
-  renderPlan(args, plan);
+  try {
+    renderPlan(args, plan);
+  } catch (const IoError& e) {
+    return fail(kExitIoFailure, e.what());
+  }
   return 0;
 }
 

@@ -1,6 +1,7 @@
 // AOV files through the OpenEXR library: see aov_file.h for the contract.
 #include <io/aov_file.h>
 
+#include <io/file_writer.h>
 #include <io/image_file.h>
 #include <scene/scene_file.h>
 #include <scene/scene_setup.h>
@@ -10,6 +11,7 @@
 #include <OpenEXR/ImfFloatAttribute.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
@@ -129,20 +131,60 @@ Imf::Compression toImf(ExrCompression compression) {
   return table[static_cast<int>(compression)];
 }
 
+// OpenEXR's output stream over the atomic file writer. OpenEXR writes the line offset table
+// from OutputFile's destructor, which swallows exceptions, so the first failure is kept here
+// and thrown again after the OutputFile is gone.
+class AtomicExrStream : public Imf::OStream {
+ public:
+  explicit AtomicExrStream(AtomicFile& file) : Imf::OStream(file.target().c_str()), file_(file) {}
+  void write(const char c[], int n) override { guard([&] { file_.write(c, std::size_t(n)); }); }
+  std::uint64_t tellp() override { return file_.tell(); }
+  void seekp(std::uint64_t position) override { guard([&] { file_.seek(position); }); }
+  void throwIfFailed() const {
+    if (!error_.empty()) throw IoError(error_);
+  }
+
+ private:
+  template <typename Fn>
+  void guard(Fn&& fn) {
+    throwIfFailed();
+    try {
+      fn();
+    } catch (const IoError& e) {
+      error_ = e.what();
+      throw;
+    }
+  }
+  AtomicFile& file_;
+  std::string error_;
+};
+
 void writeExr(const std::string& path, const Scene& scene, int width, int height,
-              std::vector<Plane>& planes, ExrCompression compression) {
+              std::vector<Plane>& planes, ExrCompression compression, const FileMetadata& metadata) {
   Imf::Header header(width, height);  // display window = data window, increasing y
   header.compression() = toImf(compression);
   addCameraAttributes(header, scene);
+  for (const auto& [key, value] : metadata) header.insert(key, Imf::StringAttribute(value));
   Imf::FrameBuffer slices;
   for (Plane& plane : planes) {
     header.channels().insert(plane.name, Imf::Channel(Imf::FLOAT));
     slices.insert(plane.name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(plane.values.data()),
                                          sizeof(float), sizeof(float) * std::size_t(width)));
   }
-  Imf::OutputFile file(path.c_str(), header);
-  file.setFrameBuffer(slices);
-  file.writePixels(height);
+  AtomicFile file(path);
+  AtomicExrStream stream(file);
+  try {
+    Imf::OutputFile exr(stream, header);
+    exr.setFrameBuffer(slices);
+    exr.writePixels(height);
+  } catch (const IoError&) {
+    throw;
+  } catch (const std::exception& e) {
+    stream.throwIfFailed();  // OpenEXR's own message about a failed write is less precise
+    throw ImageFileError(path + ": " + e.what());
+  }
+  stream.throwIfFailed();
+  file.commit();
 }
 
 }  // namespace
@@ -165,16 +207,10 @@ void checkAovOutputPath(const std::string& path) {
 }
 
 void writeAovFile(const std::string& path, const Scene& scene, const Framebuffer& framebuffer,
-                  const AovFileOptions& options) {
+                  const AovFileOptions& options, const FileMetadata& metadata) {
   if (!framebuffer.hasAovs()) throw ImageFileError(path + ": the render has no AOV planes");
   std::vector<Plane> planes = buildPlanes(scene, framebuffer, options);
-  writeAtomically(path, [&](const std::string& temporary) {
-    try {
-      writeExr(temporary, scene, framebuffer.width(), framebuffer.height(), planes, options.compression);
-    } catch (const std::exception& e) {
-      throw ImageFileError(path + ": " + e.what());
-    }
-  });
+  writeExr(path, scene, framebuffer.width(), framebuffer.height(), planes, options.compression, metadata);
 }
 
 }  // namespace ffraster

@@ -17,12 +17,15 @@
 // (OpenEXR's conventions, see docs/aovs.md), "ffraster/near", "ffraster/far",
 // "ffraster/projection" ("perspective" or "orthographic"), then "ffraster/fovy" (vertical,
 // degrees) or "ffraster/orthoWindow" (box2f: left, bottom - right, top), and the scene as
-// "ffraster/scene" (scene_file.h's canonical JSON). Written to a temporary file
-// beside the target and renamed; errors throw ImageFileError naming the path. The
-// framebuffer must have its AOV planes (RenderOptions.aovs).
+// "ffraster/scene" (scene_file.h's canonical JSON), then each metadata pair as a string
+// attribute (io/file_metadata.h). Written through the atomic file writer
+// (io/file_writer.h): a failing file system throws IoError naming the file and the reason;
+// other errors ImageFileError naming the path. The framebuffer must have its AOV planes
+// (RenderOptions.aovs).
 #ifndef FFRASTER_IO_AOV_FILE_H
 #define FFRASTER_IO_AOV_FILE_H
 
+#include <io/file_metadata.h>
 #include <raster/framebuffer.h>
 #include <scene/scene.h>
 
@@ -48,7 +51,7 @@ const std::map<std::string, ExrCompression>& exrCompressionNames();
 // or not writable.
 void checkAovOutputPath(const std::string& path);
 void writeAovFile(const std::string& path, const Scene& scene, const Framebuffer& framebuffer,
-                  const AovFileOptions& options = {});
+                  const AovFileOptions& options = {}, const FileMetadata& metadata = {});
 
 }  // namespace ffraster
 

@@ -1,12 +1,19 @@
-// Image files: the beauty image written through OpenImageIO, format by file extension.
+// Image files: the beauty image, format by file extension. PNG through ffraster's own
+// encoder and libpng (io/png_file.h); every other format through OpenImageIO.
 //
-// Contract: checkImageOutputPath refuses, before any rendering, a path whose extension no
-// OpenImageIO writer knows or whose directory is missing or not writable. writeImage
-// writes to a temporary file beside the target and renames it over the target, so a
-// failed run never leaves a partial image. Errors throw ImageFileError naming the path.
+// Contract: checkImageOutputPath refuses (ImageFileError), before any rendering, a path
+// whose extension no writer knows or whose directory is missing or not writable, or that
+// is a directory. writeImage encodes in memory and writes the bytes through the atomic
+// file writer (io/file_writer.h): a failed write leaves no partial image and an existing
+// target byte-identical, and throws IoError naming the file and the system's reason.
+// metadata goes into the file as text (io/file_metadata.h). readImage reads any image as
+// 8-bit RGBA (a missing alpha opaque): ImageFileError for a file it cannot decode,
+// IoError for one it cannot open.
 #ifndef FFRASTER_IO_IMAGE_FILE_H
 #define FFRASTER_IO_IMAGE_FILE_H
 
+#include <io/file_metadata.h>
+#include <io/file_writer.h>
 #include <raster/framebuffer.h>
 
 #include <cstdint>
@@ -16,6 +23,8 @@
 
 namespace ffraster {
 
+// A file that is not what its name or contents promise (bad input, exit status 2 for the
+// tool's output paths); a failing file system is IoError instead.
 struct ImageFileError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -27,17 +36,22 @@ struct Rgba8Image {
   std::vector<std::uint8_t> pixels;
 };
 
+inline constexpr int kDefaultPngCompression = 6;
+
+struct ImageWriteOptions {
+  int png_compression = kDefaultPngCompression;  // zlib level 0..9; PNG only
+};
+
 void checkImageOutputPath(const std::string& path);
-void writeImage(const std::string& path, const Framebuffer& framebuffer);
-void writeImage(const std::string& path, const Rgba8Image& image);
+void writeImage(const std::string& path, const Framebuffer& framebuffer, const ImageWriteOptions& options = {},
+                const FileMetadata& metadata = {});
+void writeImage(const std::string& path, const Rgba8Image& image, const ImageWriteOptions& options = {},
+                const FileMetadata& metadata = {});
 Rgba8Image readImage(const std::string& path);
 
-// Writes with `write(temporary_path)` then renames onto `path`; removes the temporary on failure.
-template <typename WriteFn>
-void writeAtomically(const std::string& path, WriteFn&& write);
+// The directory a path's file lives in ("." for a bare name).
+std::string parentDirectory(const std::string& path);
 
 }  // namespace ffraster
-
-#include <io/image_file_impl.h>
 
 #endif  // FFRASTER_IO_IMAGE_FILE_H

@@ -1,6 +1,7 @@
 // PLY export: see ply_file.h for the contract.
 #include <io/ply_file.h>
 
+#include <io/file_writer.h>
 #include <io/image_file.h>
 
 #include <algorithm>
@@ -74,12 +75,10 @@ T getLittleEndian(std::istream& in) {
 void writePly(const std::string& path, const Mesh& mesh) {
   const std::string header = plyHeader(mesh);
   const std::string body = plyBody(mesh);
-  writeAtomically(path, [&](const std::string& temporary) {
-    std::ofstream out(temporary, std::ios::binary);
-    out.write(header.data(), std::streamsize(header.size()));
-    out.write(body.data(), std::streamsize(body.size()));
-    if (!out.flush()) throw ImageFileError(path + ": cannot write the mesh");
-  });
+  AtomicFile file(path);
+  file.write(header);
+  file.write(body);
+  file.commit();
 }
 
 Mesh readPly(const std::string& path) {

@@ -4,8 +4,8 @@
 // Contract: writePly writes binary little-endian PLY 1.0: a vertex element with float
 // properties x y z nx ny nz u v (positions after displacement, the chosen normals, the
 // surface parameters) and a face element with a uchar-counted uint list of the triangle's
-// vertex indices, counter-clockwise from the front. Written to a temporary file and
-// renamed; errors throw ImageFileError naming the path.
+// vertex indices, counter-clockwise from the front. Written through the atomic file writer
+// (io/file_writer.h): a failing file system throws IoError naming the file and the reason.
 #ifndef FFRASTER_IO_PLY_FILE_H
 #define FFRASTER_IO_PLY_FILE_H
 

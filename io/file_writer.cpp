@@ -1,0 +1,178 @@
+// The atomic file writer and its signal-safe registry of temporaries: see file_writer.h.
+#include <io/file_writer.h>
+
+#include <atomic>
+#include <cerrno>
+#include <climits>
+#include <csignal>
+#include <cstring>
+#include <fcntl.h>
+#include <filesystem>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace ffraster {
+
+namespace {
+
+// The registry: a fixed array a signal handler can walk without locks or allocation. A slot
+// is claimed (kFree -> kFilling) by compare-and-swap, its path copied, then published
+// (kLive). The handler unlinks only live slots. A slot is released after the rename, so a
+// signal between the rename and the release unlinks a name that no longer exists: harmless.
+enum SlotState : int { kFree = 0, kFilling = 1, kLive = 2 };
+
+struct TemporarySlot {
+  std::atomic<int> state{kFree};
+  char path[PATH_MAX];
+};
+
+constexpr int kSlotCount = 64;
+TemporarySlot g_temporaries[kSlotCount];
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs lock-free atomics");
+
+// Returns the slot or -1 when the registry is full or the path too long; such a temporary
+// is still written safely, only not removed by a signal.
+int registerTemporary(const std::string& path) {
+  if (path.size() >= PATH_MAX) return -1;
+  for (int i = 0; i < kSlotCount; ++i) {
+    int expected = kFree;
+    if (g_temporaries[i].state.compare_exchange_strong(expected, kFilling)) {
+      std::memcpy(g_temporaries[i].path, path.c_str(), path.size() + 1);
+      g_temporaries[i].state.store(kLive);
+      return i;
+    }
+  }
+  return -1;
+}
+
+void releaseTemporary(int slot) {
+  if (slot >= 0) g_temporaries[slot].state.store(kFree);
+}
+
+extern "C" void removeTemporariesAndExit(int signal_number) {
+  for (TemporarySlot& slot : g_temporaries) {
+    if (slot.state.load() == kLive) ::unlink(slot.path);
+  }
+  ::_exit(128 + signal_number);
+}
+
+std::string temporaryName(const std::string& target, unsigned attempt) {
+  static std::atomic<unsigned> counter{0};
+  const std::filesystem::path path(target);
+  std::filesystem::path temporary = path;
+  temporary.replace_filename("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
+                             std::to_string(counter.fetch_add(1) + attempt) + path.extension().string());
+  return temporary.string();
+}
+
+std::string directoryOf(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  return parent.empty() ? std::string(".") : parent.string();
+}
+
+// After the rename: makes the new directory entry durable. Some file systems cannot fsync a
+// directory (EINVAL); the file itself is already synced there.
+void syncDirectory(const std::string& target) {
+  const std::string directory = directoryOf(target);
+  const int fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) throw IoError(systemErrorMessage(target, errno) + " (opening the directory to sync it)");
+  const int result = ::fsync(fd);
+  const int error = errno;
+  ::close(fd);
+  if (result != 0 && error != EINVAL) {
+    throw IoError(systemErrorMessage(target, error) + " (syncing the directory)");
+  }
+}
+
+}  // namespace
+
+std::string systemErrorMessage(const std::string& path, int error_number) {
+  return path + ": " + std::strerror(error_number);
+}
+
+AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
+  for (unsigned attempt = 0;; ++attempt) {
+    temporary_ = temporaryName(target_, attempt);
+    // Registered before it exists, so no signal can fall between creating it and recording it.
+    slot_ = registerTemporary(temporary_);
+    fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd_ >= 0) return;
+    const int error = errno;
+    releaseTemporary(slot_);
+    slot_ = -1;
+    if (error != EEXIST || attempt > 100) throw IoError(systemErrorMessage(target_, error));
+  }
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) discard();
+}
+
+void AtomicFile::discard() noexcept {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  ::unlink(temporary_.c_str());
+  releaseTemporary(slot_);
+  slot_ = -1;
+}
+
+void AtomicFile::fail(const char* what, int error_number) {
+  discard();
+  std::string message = systemErrorMessage(target_, error_number);
+  if (what) message += std::string(" (") + what + ")";
+  throw IoError(message);
+}
+
+void AtomicFile::write(const void* data, std::size_t size) {
+  if (fd_ < 0) throw IoError(target_ + ": write after the file was closed");
+  const char* bytes = static_cast<const char*>(data);
+  while (size > 0) {
+    const ssize_t written = ::write(fd_, bytes, size);
+    if (written < 0) {
+      if (errno == EINTR) continue;
+      fail(nullptr, errno);
+    }
+    if (written == 0) fail(nullptr, ENOSPC);  // a regular file makes progress or says why
+    bytes += written;
+    size -= std::size_t(written);
+    position_ += std::uint64_t(written);
+  }
+}
+
+void AtomicFile::seek(std::uint64_t offset) {
+  if (fd_ < 0) throw IoError(target_ + ": seek after the file was closed");
+  if (::lseek(fd_, off_t(offset), SEEK_SET) < 0) fail("seeking", errno);
+  position_ = offset;
+}
+
+void AtomicFile::commit() {
+  if (fd_ < 0) throw IoError(target_ + ": commit after the file was closed");
+  if (::fsync(fd_) != 0) fail("syncing", errno);
+  const int result = ::close(fd_);
+  fd_ = -1;
+  if (result != 0) fail("closing", errno);
+  if (::rename(temporary_.c_str(), target_.c_str()) != 0) fail("renaming the finished file into place", errno);
+  committed_ = true;
+  releaseTemporary(slot_);
+  slot_ = -1;
+  syncDirectory(target_);
+}
+
+void writeFileAtomically(const std::string& target, const void* data, std::size_t size) {
+  AtomicFile file(target);
+  file.write(data, size);
+  file.commit();
+}
+
+void installTemporaryCleanupOnSignals() {
+  struct sigaction action {};
+  action.sa_handler = removeTemporariesAndExit;
+  sigemptyset(&action.sa_mask);
+  sigaddset(&action.sa_mask, SIGINT);
+  sigaddset(&action.sa_mask, SIGTERM);
+  action.sa_flags = 0;
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+}
+
+}  // namespace ffraster

@@ -1,0 +1,294 @@
+// PNG files: the band-parallel encoder and the libpng reader; see png_file.h.
+#include <io/png_file.h>
+
+#include <io/file_writer.h>
+
+#include <png.h>
+#include <tbb/parallel_for.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <csetjmp>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+namespace ffraster {
+
+namespace {
+
+// ---- Chunks -------------------------------------------------------------------------------
+
+void putBigEndian32(std::string& out, std::uint32_t value) {
+  const char bytes[4] = {char(value >> 24), char(value >> 16), char(value >> 8), char(value)};
+  out.append(bytes, 4);
+}
+
+// A whole chunk: length, type, data, CRC of type and data.
+void putChunk(std::string& out, const char type[4], const std::string& data) {
+  putBigEndian32(out, std::uint32_t(data.size()));
+  const std::size_t crc_start = out.size();
+  out.append(type, 4);
+  out += data;
+  const uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(out.data() + crc_start), uInt(out.size() - crc_start));
+  putBigEndian32(out, std::uint32_t(crc));
+}
+
+std::string headerChunkData(int width, int height) {
+  std::string data;
+  putBigEndian32(data, std::uint32_t(width));
+  putBigEndian32(data, std::uint32_t(height));
+  data += std::string{char(8), char(6), char(0), char(0), char(0)};  // 8-bit RGBA, deflate, no interlace
+  return data;
+}
+
+std::string textChunkData(const std::string& key, const std::string& value) {
+  if (key.empty() || key.size() > 79 || key.find('\0') != std::string::npos || value.find('\0') != std::string::npos) {
+    throw ImageFileError("PNG text key '" + key + "': needs 1-79 bytes and no NUL in key or value");
+  }
+  return key + '\0' + value;
+}
+
+// ---- Filtering ----------------------------------------------------------------------------
+
+constexpr int kBytesPerPixel = 4;
+
+int paeth(int a, int b, int c) {
+  const int p = a + b - c;
+  const int pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+  if (pa <= pb && pa <= pc) return a;
+  return pb <= pc ? b : c;
+}
+
+// Filter `type` of `row` (above: the previous row, or zeros) into out[0..n).
+void filterRow(int type, const std::uint8_t* row, const std::uint8_t* above, std::size_t n, std::uint8_t* out) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const int a = i >= kBytesPerPixel ? row[i - kBytesPerPixel] : 0;
+    const int b = above[i];
+    const int c = i >= kBytesPerPixel ? above[i - kBytesPerPixel] : 0;
+    int predictor = 0;
+    switch (type) {
+      case 1: predictor = a; break;
+      case 2: predictor = b; break;
+      case 3: predictor = (a + b) / 2; break;
+      case 4: predictor = paeth(a, b, c); break;
+      default: break;
+    }
+    out[i] = std::uint8_t(row[i] - predictor);
+  }
+}
+
+// libpng's heuristic: the filtered row whose bytes, read as signed, sum smallest in magnitude.
+std::uint64_t filteredCost(const std::uint8_t* bytes, std::size_t n) {
+  std::uint64_t sum = 0;
+  for (std::size_t i = 0; i < n; ++i) sum += bytes[i] < 128 ? bytes[i] : 256 - bytes[i];
+  return sum;
+}
+
+// One filtered row: the filter byte, then the bytes.
+void filterBestRow(const std::uint8_t* row, const std::uint8_t* above, std::size_t n, bool none_only,
+                   std::uint8_t* out, std::vector<std::uint8_t>& scratch) {
+  if (none_only) {
+    out[0] = 0;
+    std::memcpy(out + 1, row, n);
+    return;
+  }
+  scratch.resize(n);
+  std::uint64_t best_cost = ~std::uint64_t(0);
+  for (int type = 0; type < 5; ++type) {
+    filterRow(type, row, above, n, scratch.data());
+    const std::uint64_t cost = filteredCost(scratch.data(), n);
+    if (cost < best_cost) {
+      best_cost = cost;
+      out[0] = std::uint8_t(type);
+      std::memcpy(out + 1, scratch.data(), n);
+    }
+  }
+}
+
+std::vector<std::uint8_t> filterImage(int width, int height, const std::uint8_t* rgba, bool none_only) {
+  const std::size_t row_bytes = std::size_t(width) * kBytesPerPixel;
+  std::vector<std::uint8_t> filtered(std::size_t(height) * (row_bytes + 1));
+  const std::vector<std::uint8_t> zeros(row_bytes, 0);
+  tbb::parallel_for(0, height, [&](int y) {
+    thread_local std::vector<std::uint8_t> scratch;
+    const std::uint8_t* above = y > 0 ? rgba + (y - 1) * row_bytes : zeros.data();
+    filterBestRow(rgba + y * row_bytes, above, row_bytes, none_only, filtered.data() + y * (row_bytes + 1), scratch);
+  });
+  return filtered;
+}
+
+// ---- Deflate in bands ---------------------------------------------------------------------
+
+struct DeflatedBand {
+  std::string bytes;
+  uLong adler = 0;
+  std::size_t input_size = 0;
+};
+
+DeflatedBand deflateBand(const std::uint8_t* start, std::size_t size, const std::uint8_t* stream_start,
+                         int level, bool last) {
+  z_stream z{};
+  if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::bad_alloc();
+  // Primed with the window before the band, so splitting costs almost nothing in size.
+  const std::size_t dictionary = std::min<std::size_t>(32768, std::size_t(start - stream_start));
+  if (dictionary > 0) deflateSetDictionary(&z, start - dictionary, uInt(dictionary));
+  DeflatedBand band;
+  band.bytes.resize(deflateBound(&z, uLong(size)) + 16);
+  z.next_in = const_cast<Bytef*>(start);
+  z.avail_in = uInt(size);
+  z.next_out = reinterpret_cast<Bytef*>(band.bytes.data());
+  z.avail_out = uInt(band.bytes.size());
+  const int result = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
+  const bool complete = last ? result == Z_STREAM_END : (result == Z_OK && z.avail_in == 0);
+  band.bytes.resize(band.bytes.size() - z.avail_out);
+  deflateEnd(&z);
+  if (!complete) throw std::runtime_error("PNG: deflate did not finish a band");
+  band.adler = adler32(adler32(0L, Z_NULL, 0), start, uInt(size));
+  band.input_size = size;
+  return band;
+}
+
+// The zlib header: deflate, 32 KiB window, FLEVEL from the level (informative only).
+std::string zlibHeader(int level) {
+  const int flevel = level <= 1 ? 0 : level <= 5 ? 1 : level == 6 ? 2 : 3;
+  const int cmf = 0x78;
+  int flg = flevel << 6;
+  flg += 31 - ((cmf * 256 + flg) % 31);
+  return std::string{char(cmf), char(flg)};
+}
+
+std::string imageData(int width, int height, const std::uint8_t* rgba, int level) {
+  const std::vector<std::uint8_t> filtered = filterImage(width, height, rgba, level == 0);
+  const std::size_t row_bytes = std::size_t(width) * kBytesPerPixel + 1;
+  const int bands = (height + kPngBandRows - 1) / kPngBandRows;
+  std::vector<DeflatedBand> deflated(std::size_t(std::max(bands, 1)));
+  tbb::parallel_for(0, bands, [&](int b) {
+    const int first = b * kPngBandRows, last = std::min(height, first + kPngBandRows);
+    deflated[b] = deflateBand(filtered.data() + first * row_bytes, std::size_t(last - first) * row_bytes,
+                              filtered.data(), level, b == bands - 1);
+  });
+  if (bands == 0) deflated[0] = deflateBand(filtered.data(), 0, filtered.data(), level, true);
+  std::string data = zlibHeader(level);
+  uLong adler = adler32(0L, Z_NULL, 0);
+  for (const DeflatedBand& band : deflated) {
+    data += band.bytes;
+    adler = adler32_combine(adler, band.adler, z_off_t(band.input_size));
+  }
+  putBigEndian32(data, std::uint32_t(adler));
+  return data;
+}
+
+// ---- Reading ------------------------------------------------------------------------------
+
+struct PngReadError {
+  std::string message;
+};
+
+extern "C" void throwPngError(png_structp png, png_const_charp message) {
+  auto* error = static_cast<PngReadError*>(png_get_error_ptr(png));
+  error->message = message;
+  png_longjmp(png, 1);
+}
+
+extern "C" void ignorePngWarning(png_structp, png_const_charp) {}
+
+struct FileCloser {
+  void operator()(std::FILE* file) const { std::fclose(file); }
+};
+
+void collectText(png_structp png, png_infop info, FileMetadata& text) {
+  png_textp entries = nullptr;
+  const int count = png_get_text(png, info, &entries, nullptr);
+  for (int i = 0; i < count; ++i) {
+    const std::size_t length = entries[i].compression >= PNG_ITXT_COMPRESSION_NONE ? entries[i].itxt_length
+                                                                                   : entries[i].text_length;
+    text.emplace_back(entries[i].key, std::string(entries[i].text ? entries[i].text : "", length));
+  }
+}
+
+// Asks libpng for 8-bit RGBA whatever the file holds.
+void requestRgba8(png_structp png, png_infop info) {
+  png_set_expand(png);
+  png_set_strip_16(png);
+  png_set_gray_to_rgb(png);
+  png_set_add_alpha(png, 0xff, PNG_FILLER_AFTER);
+  png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+}
+
+// The libpng calls; returns false after a libpng error (error.message set).
+bool decodePng(std::FILE* file, PngContents& contents, PngReadError& error) {
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, throwPngError, ignorePngWarning);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  png_infop end_info = info ? png_create_info_struct(png) : nullptr;
+  if (!end_info) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    error.message = "out of memory";
+    return false;
+  }
+  std::vector<png_bytep> rows;
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, &end_info);
+    return false;
+  }
+  png_init_io(png, file);
+  png_read_info(png, info);
+  requestRgba8(png, info);
+  Rgba8Image& image = contents.image;
+  image.width = int(png_get_image_width(png, info));
+  image.height = int(png_get_image_height(png, info));
+  image.pixels.resize(std::size_t(image.width) * image.height * 4);
+  rows.resize(std::size_t(image.height));
+  for (int y = 0; y < image.height; ++y) rows[y] = image.pixels.data() + std::size_t(y) * image.width * 4;
+  png_read_image(png, rows.data());
+  png_read_end(png, end_info);
+  collectText(png, info, contents.text);
+  collectText(png, end_info, contents.text);
+  png_destroy_read_struct(&png, &info, &end_info);
+  return true;
+}
+
+}  // namespace
+
+std::string encodePng(int width, int height, const std::uint8_t* rgba, int compression, const FileMetadata& metadata) {
+  if (width <= 0 || height <= 0) throw ImageFileError("PNG: the image is empty");
+  const int level = std::clamp(compression, 0, 9);
+  std::string out("\x89PNG\r\n\x1a\n", 8);
+  putChunk(out, "IHDR", headerChunkData(width, height));
+  for (const auto& [key, value] : metadata) putChunk(out, "tEXt", textChunkData(key, value));
+  putChunk(out, "IDAT", imageData(width, height, rgba, level));
+  putChunk(out, "IEND", std::string());
+  return out;
+}
+
+void writePng(const std::string& path, int width, int height, const std::uint8_t* rgba, int compression,
+              const FileMetadata& metadata) {
+  std::string bytes;
+  try {
+    bytes = encodePng(width, height, rgba, compression, metadata);
+  } catch (const ImageFileError& e) {
+    throw ImageFileError(path + ": " + e.what());
+  }
+  writeFileAtomically(path, bytes);
+}
+
+bool hasPngSignature(const std::string& path) {
+  std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
+  unsigned char signature[8];
+  return file && std::fread(signature, 1, 8, file.get()) == 8 && png_sig_cmp(signature, 0, 8) == 0;
+}
+
+PngContents readPng(const std::string& path) {
+  std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
+  if (!file) throw IoError(systemErrorMessage(path, errno));
+  PngContents contents;
+  PngReadError error;
+  if (!decodePng(file.get(), contents, error)) throw ImageFileError(path + ": " + error.message);
+  return contents;
+}
+
+}  // namespace ffraster

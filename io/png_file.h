@@ -1,0 +1,43 @@
+// PNG files: 8-bit RGBA written by ffraster's own band-parallel encoder (zlib), read
+// through libpng.
+//
+// Contract: encodePng gives the bytes of a PNG of an 8-bit RGBA image (row 0 on top):
+// IHDR (colour type 6, bit depth 8, not interlaced), one tEXt chunk per metadata pair in
+// order, one IDAT, IEND. The rows are filtered one by one (compression 0: filter None;
+// otherwise libpng's heuristic, the filter with the least sum of absolute values) and
+// deflated in fixed bands of kPngBandRows rows, in parallel on the caller's TBB arena, each
+// band primed with the 32 KiB before it and ended by a sync flush, into one zlib stream
+// whose Adler-32 is combined from the bands' (as pigz does). The bands do not depend on the
+// thread count, so neither do the bytes. compression is zlib's level 0..9.
+// readPng decodes any PNG libpng can read into 8-bit RGBA (grey and palette expanded,
+// 16-bit reduced, a missing alpha opaque) with its text chunks; a truncated or corrupt file
+// (a bad CRC, a bad Adler-32, missing rows) throws ImageFileError naming the path.
+#ifndef FFRASTER_IO_PNG_FILE_H
+#define FFRASTER_IO_PNG_FILE_H
+
+#include <io/file_metadata.h>
+#include <io/image_file.h>
+
+#include <cstdint>
+#include <string>
+
+namespace ffraster {
+
+inline constexpr int kPngBandRows = 32;
+
+std::string encodePng(int width, int height, const std::uint8_t* rgba, int compression,
+                      const FileMetadata& metadata = {});
+// encodePng, then the bytes through the atomic file writer (IoError on failure).
+void writePng(const std::string& path, int width, int height, const std::uint8_t* rgba, int compression,
+              const FileMetadata& metadata = {});
+
+struct PngContents {
+  Rgba8Image image;
+  FileMetadata text;
+};
+PngContents readPng(const std::string& path);
+bool hasPngSignature(const std::string& path);
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_IO_PNG_FILE_H
