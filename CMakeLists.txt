@@ -61,6 +61,7 @@ install(TARGETS ffraster_raster ffraster_scene ffraster_io ffraster_fp_flags EXP
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ffraster)
 install(TARGETS ffraster RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ffraster_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY raster scene io DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ffraster
         FILES_MATCHING PATTERN "*.h" PATTERN "*_test_util.h" EXCLUDE)
 install(EXPORT ffrasterTargets NAMESPACE ffraster:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ffraster)

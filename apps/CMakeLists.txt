@@ -11,3 +11,5 @@ add_executable(ffraster ${FFRASTER_APP_SOURCES})
 target_link_libraries(ffraster PRIVATE ffraster_cli CLI11::CLI11 TBB::tbb)
 # The tool lands at build/ffraster, as the README promises.
 set_target_properties(ffraster PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# Formats other than PNG and EXR come from the OpenImageIO module beside the tool.
+add_dependencies(ffraster ffraster_oiio)

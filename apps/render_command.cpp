@@ -35,6 +35,7 @@ struct RenderArguments {
   std::string shard = "0/1";
   double orbit_degrees = 0.0;
   AovFileOptions aov_options;
+  ImageWriteOptions image_options;
   std::uint64_t max_memory = defaultMemoryLimit();
   int threads = 0;
   bool quiet = false;
@@ -114,7 +115,7 @@ void renderFrame(const RenderArguments& args, const RenderPlan& plan, int frame)
   options.threads = args.threads;
   options.aovs = !args.aov_path.empty();
   const Framebuffer framebuffer = renderScene(scene, options);
-  writeImage(framePath(plan, args.output_path, frame), framebuffer);
+  writeImage(framePath(plan, args.output_path, frame), framebuffer, args.image_options);
   if (options.aovs) writeAovFile(framePath(plan, args.aov_path, frame), scene, framebuffer, args.aov_options);
 }
 
@@ -170,6 +171,13 @@ void addAovOptions(CLI::App& command, RenderArguments& args) {
                      "Z of background pixels (default +inf; Cycles uses 1e10)");
   command.add_option("--exr-compression", args.aov_options.compression, "AOV file compression (default zip)")
       ->transform(CLI::CheckedTransformer(exrCompressionNames()));
+  command.add_option("--aov-channels", args.aov_options.channels,
+                     "write only these AOV channel groups, comma-separated: R,G,B,A,N,Z,depth.window,P,uv (default all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(aovChannelNames()));
+  const std::map<std::string, AovType> types{{"float", AovType::kFloat}, {"half", AovType::kHalf}};
+  command.add_option("--aov-type", args.aov_options.type, "half: N and uv as 16-bit HALF; Z, depth.window, P stay float (default float)")
+      ->transform(CLI::CheckedTransformer(types));
 }
 
 void addSequenceOptions(CLI::App& command, RenderArguments& args) {
@@ -189,6 +197,10 @@ void addRenderCommand(CLI::App& app, CommandResult& result) {
   command->add_option("scene", args->scene_path, "scene file (JSON); default: the built-in bumpy torus");
   command->add_option("-o,--output", args->output_path, "output image (.png, .tif, .exr, ...)")->required();
   command->add_option("--threads", args->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  command->add_option("--png-compression", args->image_options.png_compression,
+                      "zlib level of PNG output, 0 (none, fastest) to 9 (smallest); default " +
+                          std::to_string(kDefaultPngCompression))
+      ->check(CLI::Range(0, 9));
   addAovOptions(*command, *args);
   addSequenceOptions(*command, *args);
   command->add_option("--export-mesh", args->mesh_path, "also write the mesh as drawn to this PLY file");

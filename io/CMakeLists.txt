@@ -5,4 +5,16 @@ file(GLOB FFRASTER_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 list(FILTER FFRASTER_IO_SOURCES EXCLUDE REGEX "_test\\.cpp$")
 add_library(ffraster_io STATIC ${FFRASTER_IO_SOURCES})
 target_link_libraries(ffraster_io PUBLIC ffraster_scene
-  PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB TBB::tbb)
+  PRIVATE OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB TBB::tbb ${CMAKE_DL_LIBS})
+# Where the loader looks for the OpenImageIO module once installed (io/oiio_loader.h).
+target_compile_definitions(ffraster_io PRIVATE
+  FFRASTER_INSTALL_LIBDIR="${CMAKE_INSTALL_FULL_LIBDIR}" FFRASTER_RELATIVE_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
+
+# Every use of OpenImageIO, in a module opened with dlopen only when a format other than
+# PNG is written or read: Debian's OpenImageIO maps ~260 libraries, which cost ~0.45 s at
+# start-up. Built next to the tool (build/), installed in the libdir.
+add_library(ffraster_oiio MODULE oiio/oiio_module.cpp)
+target_include_directories(ffraster_oiio PRIVATE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(ffraster_oiio PRIVATE glm::glm ffraster_fp_flags OpenImageIO::OpenImageIO)
+set_target_properties(ffraster_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+  CXX_VISIBILITY_PRESET hidden)

@@ -15,6 +15,10 @@
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
+#include <Imath/half.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cctype>
@@ -26,22 +30,26 @@ namespace ffraster {
 
 namespace {
 
-// One FLOAT channel of the file, top row first.
-struct Plane {
-  std::string name;
-  std::vector<float> values;
+// The channels that are not stored in the framebuffer as the file has them, computed in one
+// pass into one interleaved array (the others are read from the framebuffer's planes
+// through strides). N is computed even in eye space: the transform by the identity in
+// double maps some -0.0 components to +0.0, as the files have always had them.
+struct DerivedPixel {
+  float r, g, b, a;
+  float nx, ny, nz;
+  float z, window_depth;
 };
 
-enum PlaneIndex { kR, kG, kB, kA, kNx, kNy, kNz, kZ, kWindowDepth, kPx, kPy, kPz, kU, kV, kPlaneCount };
+// N and uv rounded to HALF, for --aov-type half (OpenEXR writes a slice of the channel's own
+// type only).
+struct HalfPixel {
+  Imath::half nx, ny, nz, u, v;
+};
 
-const char* const kPlaneNames[kPlaneCount] = {"R",   "G",   "B",   "A",   "N.X", "N.Y",  "N.Z",
-                                              "Z",   "depth.window", "P.X", "P.Y", "P.Z", "uv.U", "uv.V"};
-
-std::vector<Plane> emptyPlanes(std::size_t pixels) {
-  std::vector<Plane> planes(kPlaneCount);
-  for (int k = 0; k < kPlaneCount; ++k) planes[k] = {kPlaneNames[k], std::vector<float>(pixels, 0.0f)};
-  return planes;
-}
+struct ComputedPlanes {
+  std::vector<DerivedPixel> derived;
+  std::vector<HalfPixel> halves;  // empty unless AovType::kHalf
+};
 
 // What turns an eye-space normal into the normal the file stores.
 glm::dmat3 normalTransform(const Scene& scene, NormalSpace space) {
@@ -50,33 +58,107 @@ glm::dmat3 normalTransform(const Scene& scene, NormalSpace space) {
   return glm::transpose(glm::dmat3(viewMatrix(scene.camera)));
 }
 
-void fillPixel(std::vector<Plane>& planes, std::size_t i, const Framebuffer& framebuffer,
-               const glm::dmat3& normal_transform, float depth_background) {
+DerivedPixel derivePixel(std::size_t i, const Framebuffer& framebuffer, const glm::dmat3& normal_transform,
+                         float depth_background) {
+  DerivedPixel pixel{};
   const std::uint8_t* rgba = framebuffer.color().data() + 4 * i;
-  for (int c = 0; c < 3; ++c) planes[kR + c].values[i] = float(rgba[c]) / 255.0f;
-  planes[kWindowDepth].values[i] = float(double(framebuffer.depth()[i]) / double(kDepthMax));
+  pixel.r = float(rgba[0]) / 255.0f;
+  pixel.g = float(rgba[1]) / 255.0f;
+  pixel.b = float(rgba[2]) / 255.0f;
+  pixel.window_depth = float(double(framebuffer.depth()[i]) / double(kDepthMax));
   const glm::vec3 position = framebuffer.aovs().eye_position[i];
   if (position == glm::vec3(0.0f)) {
-    planes[kZ].values[i] = depth_background;
-    return;
+    pixel.z = depth_background;
+    return pixel;
   }
   const glm::vec3 normal = glm::vec3(normal_transform * glm::dvec3(framebuffer.aovs().eye_normal[i]));
-  const glm::vec2 uv = framebuffer.aovs().uv[i];
-  const float values[] = {1.0f, normal.x, normal.y, normal.z, -position.z};
-  for (int k = 0; k < 5; ++k) planes[kA + k].values[i] = values[k];
-  for (int k = 0; k < 3; ++k) planes[kPx + k].values[i] = position[k];
-  planes[kU].values[i] = uv.x;
-  planes[kV].values[i] = uv.y;
+  pixel.a = 1.0f;
+  pixel.nx = normal.x;
+  pixel.ny = normal.y;
+  pixel.nz = normal.z;
+  pixel.z = -position.z;
+  return pixel;
 }
 
-std::vector<Plane> buildPlanes(const Scene& scene, const Framebuffer& framebuffer, const AovFileOptions& options) {
-  const std::size_t pixels = std::size_t(framebuffer.width()) * framebuffer.height();
-  std::vector<Plane> planes = emptyPlanes(pixels);
+HalfPixel halfPixel(const DerivedPixel& derived, const glm::vec2& uv) {
+  return {Imath::half(derived.nx), Imath::half(derived.ny), Imath::half(derived.nz), Imath::half(uv.x),
+          Imath::half(uv.y)};
+}
+
+ComputedPlanes computePlanes(const Scene& scene, const Framebuffer& framebuffer, const AovFileOptions& options) {
+  const int width = framebuffer.width();
+  const std::size_t pixels = std::size_t(width) * framebuffer.height();
+  ComputedPlanes planes;
+  planes.derived.resize(pixels);
+  if (options.type == AovType::kHalf) planes.halves.resize(pixels);
   const glm::dmat3 normal_transform = normalTransform(scene, options.normal_space);
-  for (std::size_t i = 0; i < pixels; ++i) {
-    fillPixel(planes, i, framebuffer, normal_transform, options.depth_background);
-  }
+  // Resolve any pending clear once, before the rows run in parallel.
+  (void)framebuffer.color();
+  tbb::parallel_for(0, framebuffer.height(), [&](int y) {
+    for (std::size_t i = std::size_t(y) * width, end = i + width; i < end; ++i) {
+      planes.derived[i] = derivePixel(i, framebuffer, normal_transform, options.depth_background);
+      if (!planes.halves.empty()) planes.halves[i] = halfPixel(planes.derived[i], framebuffer.aovs().uv[i]);
+    }
+  });
   return planes;
+}
+
+// One channel of the file: its name, its type (in the file and in memory), and where the
+// value of pixel (0, 0) is, pixels x_stride bytes apart, rows width * x_stride apart.
+// Other writers of extra channels (IDs, ...) append to this list.
+struct ExrChannel {
+  std::string name;
+  Imf::PixelType type;
+  const void* first;
+  std::size_t x_stride;
+};
+
+// The channels in the order of docs/aovs.md, grouped as --aov-channels names them.
+struct ChannelGroup {
+  const char* name;
+  std::vector<ExrChannel> channels;
+};
+
+// N and uv from the HALF copies when there are any, else as FLOAT.
+std::vector<ChannelGroup> channelGroups(const Framebuffer& framebuffer, const ComputedPlanes& planes) {
+  const DerivedPixel* d = planes.derived.data();
+  const std::size_t ds = sizeof(DerivedPixel), hs = sizeof(HalfPixel);
+  const std::size_t v3 = sizeof(glm::vec3), v2 = sizeof(glm::vec2);
+  const float* p = &framebuffer.aovs().eye_position.data()->x;
+  const float* uv = &framebuffer.aovs().uv.data()->x;
+  ChannelGroup normal{"N", {{"N.X", Imf::FLOAT, &d->nx, ds}, {"N.Y", Imf::FLOAT, &d->ny, ds}, {"N.Z", Imf::FLOAT, &d->nz, ds}}};
+  ChannelGroup surface{"uv", {{"uv.U", Imf::FLOAT, uv, v2}, {"uv.V", Imf::FLOAT, uv + 1, v2}}};
+  if (!planes.halves.empty()) {
+    const HalfPixel* h = planes.halves.data();
+    normal.channels = {{"N.X", Imf::HALF, &h->nx, hs}, {"N.Y", Imf::HALF, &h->ny, hs}, {"N.Z", Imf::HALF, &h->nz, hs}};
+    surface.channels = {{"uv.U", Imf::HALF, &h->u, hs}, {"uv.V", Imf::HALF, &h->v, hs}};
+  }
+  return {
+      {"R", {{"R", Imf::FLOAT, &d->r, ds}}},
+      {"G", {{"G", Imf::FLOAT, &d->g, ds}}},
+      {"B", {{"B", Imf::FLOAT, &d->b, ds}}},
+      {"A", {{"A", Imf::FLOAT, &d->a, ds}}},
+      normal,
+      {"Z", {{"Z", Imf::FLOAT, &d->z, ds}}},
+      {"depth.window", {{"depth.window", Imf::FLOAT, &d->window_depth, ds}}},
+      {"P", {{"P.X", Imf::FLOAT, p, v3}, {"P.Y", Imf::FLOAT, p + 1, v3}, {"P.Z", Imf::FLOAT, p + 2, v3}}},
+      surface,
+  };
+}
+
+bool wanted(const AovFileOptions& options, const std::string& group) {
+  return options.channels.empty() ||
+         std::find(options.channels.begin(), options.channels.end(), group) != options.channels.end();
+}
+
+std::vector<ExrChannel> selectedChannels(const Framebuffer& framebuffer, const ComputedPlanes& planes,
+                                         const AovFileOptions& options) {
+  std::vector<ExrChannel> selected;
+  for (const ChannelGroup& group : channelGroups(framebuffer, planes)) {
+    if (!wanted(options, group.name)) continue;
+    selected.insert(selected.end(), group.channels.begin(), group.channels.end());
+  }
+  return selected;
 }
 
 // glm is column-major with column vectors; Imath multiplies row vectors (p * M). The
@@ -160,17 +242,19 @@ class AtomicExrStream : public Imf::OStream {
 };
 
 void writeExr(const std::string& path, const Scene& scene, int width, int height,
-              std::vector<Plane>& planes, ExrCompression compression, const FileMetadata& metadata) {
+              const std::vector<ExrChannel>& channels, ExrCompression compression, const FileMetadata& metadata) {
   Imf::Header header(width, height);  // display window = data window, increasing y
   header.compression() = toImf(compression);
   addCameraAttributes(header, scene);
   for (const auto& [key, value] : metadata) header.insert(key, Imf::StringAttribute(value));
   Imf::FrameBuffer slices;
-  for (Plane& plane : planes) {
-    header.channels().insert(plane.name, Imf::Channel(Imf::FLOAT));
-    slices.insert(plane.name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(plane.values.data()),
-                                         sizeof(float), sizeof(float) * std::size_t(width)));
+  for (const ExrChannel& channel : channels) {
+    header.channels().insert(channel.name, Imf::Channel(channel.type));
+    slices.insert(channel.name, Imf::Slice(channel.type, const_cast<char*>(static_cast<const char*>(channel.first)),
+                                           channel.x_stride, channel.x_stride * std::size_t(width)));
   }
+  // OpenEXR compresses line blocks on its own pool; the file does not depend on its size.
+  Imf::setGlobalThreadCount(tbb::this_task_arena::max_concurrency());
   AtomicFile file(path);
   AtomicExrStream stream(file);
   try {
@@ -189,6 +273,11 @@ void writeExr(const std::string& path, const Scene& scene, int width, int height
 
 }  // namespace
 
+const std::vector<std::string>& aovChannelNames() {
+  static const std::vector<std::string> names = {"R", "G", "B", "A", "N", "Z", "depth.window", "P", "uv"};
+  return names;
+}
+
 const std::map<std::string, ExrCompression>& exrCompressionNames() {
   static const std::map<std::string, ExrCompression> names = {
       {"none", ExrCompression::kNone}, {"rle", ExrCompression::kRle},     {"zips", ExrCompression::kZips},
@@ -203,14 +292,15 @@ void checkAovOutputPath(const std::string& path) {
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return char(std::tolower(c)); });
   if (extension != ".exr") throw ImageFileError(path + ": AOV files are OpenEXR; the name must end in .exr");
-  checkImageOutputPath(path);
+  checkOutputLocation(path);
 }
 
 void writeAovFile(const std::string& path, const Scene& scene, const Framebuffer& framebuffer,
                   const AovFileOptions& options, const FileMetadata& metadata) {
   if (!framebuffer.hasAovs()) throw ImageFileError(path + ": the render has no AOV planes");
-  std::vector<Plane> planes = buildPlanes(scene, framebuffer, options);
-  writeExr(path, scene, framebuffer.width(), framebuffer.height(), planes, options.compression, metadata);
+  const ComputedPlanes planes = computePlanes(scene, framebuffer, options);
+  const std::vector<ExrChannel> channels = selectedChannels(framebuffer, planes, options);
+  writeExr(path, scene, framebuffer.width(), framebuffer.height(), channels, options.compression, metadata);
 }
 
 }  // namespace ffraster

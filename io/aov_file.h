@@ -3,7 +3,8 @@
 //
 // Contract: writeAovFile writes a scan-line OpenEXR file, data window = display window =
 // the whole image, row 0 on top (EXR's y grows downward, like the framebuffer), with FLOAT
-// channels (see docs/aovs.md for the full listing):
+// channels (see docs/aovs.md for the full listing; options.channels keeps only some groups,
+// options.type = kHalf stores N and uv as HALF):
 //   R G B        the beauty exactly as the 8-bit image holds it, value / 255
 //   A            coverage: 1 where the surface was drawn, 0 on the background
 //   N.X N.Y N.Z  the unit normal used for lighting (eye space, or world space)
@@ -11,8 +12,10 @@
 //   depth.window the 24-bit z-buffer value / (2^24 - 1) as the depth test saw it
 //   P.X P.Y P.Z  eye-space position (GL eye space: camera at 0 looking down -z)
 //   uv.U uv.V    the surface parameters
-// A pixel is covered when its eye-space position is not (0, 0, 0) (the rasterizer leaves the
-// cleared AOV planes untouched elsewhere). Background: A = 0, N = P = uv = 0, depth.window
+// P and uv are written straight from the framebuffer's planes (OpenEXR slices with
+// strides), the rest from one computed pass; ZIP and the other codecs run on OpenEXR's
+// thread pool, sized to the caller's TBB arena. A pixel is covered when its eye-space
+// position is not (0, 0, 0) (the rasterizer leaves the cleared AOV planes untouched elsewhere). Background: A = 0, N = P = uv = 0, depth.window
 // as the buffer holds it (1 after the clear). Attributes: worldToCamera and worldToNDC
 // (OpenEXR's conventions, see docs/aovs.md), "ffraster/near", "ffraster/far",
 // "ffraster/projection" ("perspective" or "orthographic"), then "ffraster/fovy" (vertical,
@@ -32,17 +35,26 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace ffraster {
 
 enum class NormalSpace { kEye, kWorld };
 enum class ExrCompression { kNone, kRle, kZips, kZip, kPiz, kPxr24, kB44, kB44a, kDwaa, kDwab };
+// kHalf stores N and uv as HALF (as Cycles does); every other channel stays FLOAT.
+enum class AovType { kFloat, kHalf };
 
 struct AovFileOptions {
   NormalSpace normal_space = NormalSpace::kEye;
   float depth_background = std::numeric_limits<float>::infinity();
   ExrCompression compression = ExrCompression::kZip;
+  std::vector<std::string> channels;  // aovChannelNames() entries; empty: all
+  AovType type = AovType::kFloat;
 };
+
+// The channel groups --aov-channels takes: R G B A N (N.X N.Y N.Z) Z depth.window
+// P (P.X P.Y P.Z) uv (uv.U uv.V).
+const std::vector<std::string>& aovChannelNames();
 
 // "none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab".
 const std::map<std::string, ExrCompression>& exrCompressionNames();

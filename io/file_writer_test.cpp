@@ -3,6 +3,7 @@
 #include <io/file_writer.h>
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -95,6 +96,34 @@ TEST(FileWriter, TargetThatIsADirectoryFailsAndLeavesNoTemporary) {
   }
   EXPECT_TRUE(fs::is_directory(target));
   EXPECT_EQ(entriesIn(directory), 1);
+  fs::remove_all(directory);
+}
+
+// In a child process that, when run as root (which ignores permission bits), drops to
+// nobody first: the exit status says whether the write failed as it should.
+int writeAsUnprivilegedChild(const fs::path& target) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::geteuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) ::_exit(2);
+    try {
+      writeFileAtomically(target.string(), std::string("x"));
+    } catch (const IoError& e) {
+      const std::string message = e.what();
+      ::_exit(message.find(target.string() + ": Permission denied") == 0 ? 0 : 3);
+    }
+    ::_exit(1);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(FileWriter, ReadOnlyDirectoryFailsWithPermissionDeniedAndWritesNothing) {
+  const fs::path directory = scratchDirectory("readonly");
+  fs::permissions(directory, fs::perms(0555));
+  EXPECT_EQ(writeAsUnprivilegedChild(directory / "out.png"), 0) << "1: written, 2: cannot drop root, 3: message";
+  EXPECT_EQ(entriesIn(directory), 0);
+  fs::permissions(directory, fs::perms(0755));
   fs::remove_all(directory);
 }
 

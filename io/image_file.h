@@ -1,5 +1,6 @@
 // Image files: the beauty image, format by file extension. PNG through ffraster's own
-// encoder and libpng (io/png_file.h); every other format through OpenImageIO.
+// encoder and libpng (io/png_file.h); every other format through OpenImageIO, in a module
+// loaded only when such a format is asked for (io/oiio_loader.h).
 //
 // Contract: checkImageOutputPath refuses (ImageFileError), before any rendering, a path
 // whose extension no writer knows or whose directory is missing or not writable, or that
@@ -43,6 +44,9 @@ struct ImageWriteOptions {
 };
 
 void checkImageOutputPath(const std::string& path);
+// The format-free part of that check: the directory exists and is writable, the path is not
+// a directory.
+void checkOutputLocation(const std::string& path);
 void writeImage(const std::string& path, const Framebuffer& framebuffer, const ImageWriteOptions& options = {},
                 const FileMetadata& metadata = {});
 void writeImage(const std::string& path, const Rgba8Image& image, const ImageWriteOptions& options = {},

@@ -7,7 +7,7 @@ file(GLOB FFRASTER_TEST_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/io/*_test.cpp
   ${PROJECT_SOURCE_DIR}/apps/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(ffraster_tests ${FFRASTER_TEST_SOURCES})
+add_executable(ffraster_tests ${FFRASTER_TEST_SOURCES} oiio_module_environment.cpp)
 target_link_libraries(ffraster_tests PRIVATE ffraster_cli ffraster_io ffraster_scene OpenImageIO::OpenImageIO
   GTest::gtest GTest::gtest_main TBB::tbb)
 target_compile_definitions(ffraster_tests PRIVATE
@@ -21,4 +21,5 @@ endif()
 
 # tests/bad_input_test.cpp runs the real tool.
 target_compile_definitions(ffraster_tests PRIVATE FFRASTER_TOOL_PATH="$<TARGET_FILE:ffraster>")
-add_dependencies(ffraster_tests ffraster)
+add_dependencies(ffraster_tests ffraster ffraster_oiio)
+target_compile_definitions(ffraster_tests PRIVATE FFRASTER_OIIO_MODULE_PATH="$<TARGET_FILE:ffraster_oiio>")

@@ -15,6 +15,7 @@
 #include <scene/scene_setup.h>
 
 #include <OpenImageIO/imageio.h>
+#include <Imath/half.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -120,6 +121,40 @@ TEST(AovFile, ChannelsAreFloatWithTheDocumentedNames) {
   EXPECT_EQ(image.spec.get_string_attribute("compression"), "zip");
   EXPECT_EQ(image.spec.x, 0);
   EXPECT_EQ(image.spec.full_width, 160);
+}
+
+TEST(AovFile, ChosenChannelsOnlyAndHalfForNormalsAndUvOnly) {
+  AovFileOptions options;
+  options.channels = {"N", "Z", "uv", "P"};
+  options.type = AovType::kHalf;
+  Framebuffer framebuffer(1, 1);
+  const ExrImage half = readExr(writeAovsOf(smoothTorusScene(), "ffraster_aov_half.exr", &framebuffer, options));
+  options.type = AovType::kFloat;
+  const ExrImage full = readExr(writeAovsOf(smoothTorusScene(), "ffraster_aov_float.exr", nullptr, options));
+  EXPECT_EQ(half.spec.nchannels, 9);
+  EXPECT_EQ(full.spec.nchannels, 9);
+  for (const char* name : {"N.X", "N.Y", "N.Z", "uv.U", "uv.V"}) {
+    EXPECT_EQ(half.spec.channelformat(half.spec.channelindex(name)), OIIO::TypeDesc::HALF) << name;
+    EXPECT_EQ(full.spec.channelformat(full.spec.channelindex(name)), OIIO::TypeDesc::FLOAT) << name;
+  }
+  for (const char* name : {"Z", "P.X", "P.Y", "P.Z"}) {
+    EXPECT_EQ(half.spec.channelformat(half.spec.channelindex(name)), OIIO::TypeDesc::FLOAT) << name;
+  }
+  EXPECT_LT(half.spec.channelindex("R"), 0);
+  EXPECT_LT(half.spec.channelindex("depth.window"), 0);
+  // HALF is the FLOAT value rounded; the FLOAT channels are untouched.
+  int compared = 0;
+  for (int y = 0; y < half.spec.height; y += 7) {
+    for (int x = 0; x < half.spec.width; x += 5) {
+      for (const char* name : {"N.Y", "uv.U"}) {
+        EXPECT_EQ(half.at(x, y, name), float(Imath::half(full.at(x, y, name)))) << name << " " << x << "," << y;
+      }
+      EXPECT_EQ(half.at(x, y, "Z"), full.at(x, y, "Z"));
+      EXPECT_EQ(half.at(x, y, "P.X"), framebuffer.aovs().eye_position[std::size_t(y) * half.spec.width + x].x);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100);
 }
 
 TEST(AovFile, NormalsAreUnitWhereCoveredAndZeroOnTheBackground) {
