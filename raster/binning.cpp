@@ -1,0 +1,50 @@
+// Binning (set-ups sorted to tiles, and the tile pass): see binning.h for the contract.
+#include <raster/binning.h>
+
+#include <tbb/parallel_for.h>
+
+namespace ffraster {
+
+void clearBins(ChunkBins& chunk, const TileGrid& grid) {
+  chunk.setup_count = 0;
+  chunk.bounds_pixels = 0;
+  for (std::uint32_t tile : chunk.touched_tiles) {  // before resizing: the grid may differ
+    if (tile < chunk.tile_lists.size()) chunk.tile_lists[tile].clear();
+  }
+  chunk.touched_tiles.clear();
+  chunk.tile_lists.resize(grid.count());
+}
+
+void rasterizeBinnedTiles(const ChunkSet& chunks, const TileGrid& grid, const FragmentState& fragment,
+                          Framebuffer& framebuffer) {
+  // Only the tiles some chunk binned a triangle to (a batch covers a small part of the
+  // screen), in any order: each tile still takes the chunks in primitive order.
+  std::vector<std::uint8_t> listed(grid.count(), 0);
+  std::vector<int> tiles;
+  for (const ChunkBins& chunk : chunks) {
+    for (std::uint32_t tile : chunk.touched_tiles) {
+      if (!listed[tile]) tiles.push_back(int(tile));
+      listed[tile] = 1;
+    }
+  }
+  tbb::parallel_for(std::size_t(0), tiles.size(), [&](std::size_t i) {
+    const int tile = tiles[i];
+    // Every triangle binned here has bounds meeting the tile, so the tile's pending
+    // clear is done once for all of them.
+    const PreparedTile prepared = prepareTile(grid.rect(tile, framebuffer), framebuffer);
+    for (const ChunkBins& chunk : chunks) {
+      const std::vector<std::uint32_t>& list = chunk.tile_lists[tile];
+      for (std::size_t k = 0; k < list.size(); ++k) {  // all < setup_count
+        // The set-up two triangles ahead, often written by the other core: its lines
+        // arrive while this one is drawn (4k_262k -2 %, hd_262k -3 %, 2 threads).
+        if (k + 2 < list.size()) {
+          const char* next = reinterpret_cast<const char*>(&chunk.setups[list[k + 2]]);
+          for (std::size_t line = 0; line < sizeof(TriangleSetup); line += 64) __builtin_prefetch(next + line);
+        }
+        rasterizeTriangle(chunk.setups[list[k]], fragment, prepared);
+      }
+    }
+  });
+}
+
+}  // namespace ffraster

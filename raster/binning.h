@@ -1,0 +1,86 @@
+// Binning: a batch's set-up triangles sorted to the screen tiles their bounds touch, in
+// primitive order, and the tile pass that rasterizes them (llvmpipe's lp_setup bins and
+// lp_rast tasks, one chunk list per tile).
+//
+// Contract: a batch is cut into chunks of kChunkTriangles triangles, each with its own
+// ChunkBins, so chunks are set up and binned in parallel. bin() appends a set-up (the
+// chunk's next record) to the list of every tile its pixel bounds touch; within a chunk
+// the lists are in the order bin() was called. rasterizeBinnedTiles() rasterizes every tile
+// some chunk binned to, tiles in parallel and in any order, each taking the chunks in
+// order and each chunk's list in order, so every pixel sees its triangles in primitive
+// order and the bytes do not depend on the threads.
+#ifndef FFRASTER_RASTER_BINNING_H
+#define FFRASTER_RASTER_BINNING_H
+
+#include <raster/framebuffer.h>
+#include <raster/rasterizer.h>
+#include <raster/triangle_setup.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace ffraster {
+
+inline constexpr std::size_t kChunkTriangles = 1 << 10;  // setup/binning unit, fixed for determinism
+
+// What setup produced for one chunk of triangles, binned to tiles in primitive order.
+struct ChunkBins {
+  // setups[0, setup_count) are this batch's; entries beyond are capacity kept for reuse
+  // (set-up happens in place: no copy, no zero-initialisation per triangle).
+  std::vector<TriangleSetup> setups;
+  std::size_t setup_count = 0;
+  std::vector<std::vector<std::uint32_t>> tile_lists;  // per tile: indices into setups
+  std::vector<std::uint32_t> touched_tiles;  // the tiles whose list is not empty
+  std::size_t bounds_pixels = 0;  // pixels in the bounds of the set-ups
+  std::vector<std::uint32_t> survivors;  // batch triangle indices that passed cullTriangles
+};
+
+// A batch's chunks: [0, count) are in use. Entries beyond keep their buffers for the next
+// batch, so a draw's smaller last batch frees and regrows nothing.
+struct ChunkSet {
+  std::vector<ChunkBins> chunks;
+  std::size_t count = 0;
+  void use(std::size_t n) {
+    if (chunks.size() < n) chunks.resize(n);
+    count = n;
+  }
+  ChunkBins& operator[](std::size_t c) { return chunks[c]; }
+  const ChunkBins* begin() const { return chunks.data(); }
+  const ChunkBins* end() const { return chunks.data() + count; }
+};
+
+// The framebuffer's tiles, numbered row by row (the bins' and the raster tasks' index).
+struct TileGrid {
+  int columns, rows;
+  explicit TileGrid(const Framebuffer& framebuffer)
+      : columns(framebuffer.tileColumns()), rows(framebuffer.tileRows()) {}
+  int count() const { return columns * rows; }
+  PixelRect rect(int tile, const Framebuffer& framebuffer) const {
+    return framebuffer.tileRect(tile % columns, tile / columns);
+  }
+};
+
+// Empties a chunk's bins for a new batch on `grid` (keeping their capacity).
+void clearBins(ChunkBins& chunk, const TileGrid& grid);
+
+// Appends the set-up at chunk.setup_count to the lists of the tiles its bounds touch.
+inline void bin(const TriangleSetup& setup, ChunkBins& chunk, const TileGrid& grid) {
+  const auto index = std::uint32_t(chunk.setup_count++);
+  chunk.bounds_pixels += std::size_t(setup.x_max - setup.x_min + 1) * std::size_t(setup.y_max - setup.y_min + 1);
+  for (int ty = setup.y_min / kTileSize; ty <= setup.y_max / kTileSize; ++ty) {
+    for (int tx = setup.x_min / kTileSize; tx <= setup.x_max / kTileSize; ++tx) {
+      const int tile = ty * grid.columns + tx;
+      std::vector<std::uint32_t>& list = chunk.tile_lists[tile];
+      if (list.empty()) chunk.touched_tiles.push_back(std::uint32_t(tile));
+      list.push_back(index);
+    }
+  }
+}
+
+void rasterizeBinnedTiles(const ChunkSet& chunks, const TileGrid& grid, const FragmentState& fragment,
+                          Framebuffer& framebuffer);
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_RASTER_BINNING_H

@@ -1,0 +1,138 @@
+// Primitive assembly (cull, clip, set up and bin a batch's triangles): see
+// primitive_assembly.h for the contract.
+#include <raster/primitive_assembly.h>
+
+#include <raster/clipping.h>
+#include <raster/face_culling.h>
+#include <raster/raster_vertex.h>
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+namespace ffraster {
+
+namespace {
+
+// One chunk's set-up and binning: the triangles it keeps, pending groups of eight and the
+// clipped ones, into its bins.
+class ChunkAssembly {
+ public:
+  ChunkAssembly(const SetupContext& setup, const BatchVertices& vertices, const Viewport& viewport,
+                const TileGrid& grid, ChunkBins& chunk)
+      : setup_(setup), vertices_(vertices), viewport_(viewport), grid_(grid), chunk_(chunk) {}
+
+  void run(const std::uint32_t* indices) {
+    clearBins(chunk_, grid_);
+    // Triangles inside the frustum are set up eight at a time; one to be clipped first
+    // lets those before it through, so binning stays in primitive order.
+    SetupInput pending[8];
+    int pending_count = 0;
+    for (std::uint32_t t : chunk_.survivors) {
+      const std::uint32_t* tri = indices + 3 * std::size_t(t);
+      SetupInput& next = pending[pending_count];
+      bool inside = true;
+      for (int k = 0; k < 3; ++k) {  // the compact CullVertex says whether it is inside
+        const std::size_t slot = vertices_.slotOf(tri[k]);
+        const CullVertex& cull = vertices_.cullVertexAt(slot);
+        next.v[k] = &vertices_.vertexAt(slot);
+        next.s[k] = snappedPosition(cull);
+        inside = inside && !cull.flagged();
+      }
+      if (inside) {
+        if (++pending_count == 8) setUpAndBinPending(pending, pending_count);
+        continue;
+      }
+      setUpAndBinPending(pending, pending_count);
+      clipAndSetUp(tri);
+    }
+    setUpAndBinPending(pending, pending_count);
+  }
+
+ private:
+  // Sets up the pending triangles into the chunk's next records and bins those accepted.
+  void setUpAndBinPending(const SetupInput* pending, int& count) {
+    if (count == 0) return;
+    ChunkBins& chunk = chunk_;
+    const std::size_t base = chunk.setup_count;
+    if (chunk.setups.size() < base + count) chunk.setups.resize(base + count);
+    TriangleSetup* out[8];
+    for (int k = 0; k < count; ++k) out[k] = &chunk.setups[base + k];
+    // The next group's records, last read by a raster task (often on the other core):
+    // asked for now so that its stores do not wait on them.
+    const std::size_t ahead_end = std::min(chunk.setups.size(), base + count + 8);
+    if (base + count < ahead_end) {
+      const char* first = reinterpret_cast<const char*>(chunk.setups.data() + base + count);
+      const char* last = reinterpret_cast<const char*>(chunk.setups.data() + ahead_end);
+      for (const char* line = first; line < last; line += 64) __builtin_prefetch(line, 1);
+    }
+    const unsigned accepted = setupTriangles(setup_, pending, count, out);
+    for (int k = 0; k < count; ++k) {
+      if (!(accepted >> k & 1)) continue;
+      // Culling kept only triangles setup accepts; should one be refused, close the gap.
+      if (chunk.setup_count != base + k) chunk.setups[chunk.setup_count] = chunk.setups[base + k];
+      bin(chunk.setups[chunk.setup_count], chunk, grid_);
+    }
+    count = 0;
+  }
+
+  // A triangle partly outside the frustum (those inside go to setUpAndBinPending):
+  // trivially reject, or clip, then set up and bin the pieces.
+  void clipAndSetUp(const std::uint32_t* tri) {
+    const RasterVertex& a = vertices_.vertex(tri[0]);
+    const RasterVertex& b = vertices_.vertex(tri[1]);
+    const RasterVertex& c = vertices_.vertex(tri[2]);
+    if (clipMask(a) & clipMask(b) & clipMask(c)) return;
+    ClippedPolygon polygon;
+    clipTriangle(a, b, c, viewport_, polygon);
+    for (int i = 2; i < polygon.count; ++i) {
+      emit(polygon.vertices[i - 1], polygon.vertices[i], polygon.vertices[0], c);
+    }
+  }
+
+  void emit(const RasterVertex& a, const RasterVertex& b, const RasterVertex& c, const RasterVertex& provoking) {
+    // Set up in place into the next record: a rejected triangle (only clipped pieces get
+    // here and fail) leaves it to be overwritten. Fields a rejected or earlier triangle
+    // left behind are never read (the layout is fixed per draw).
+    if (chunk_.setup_count == chunk_.setups.size()) chunk_.setups.emplace_back();
+    TriangleSetup& setup = chunk_.setups[chunk_.setup_count];
+    if (setupTriangle(setup_, a, b, c, provoking, setup)) bin(setup, chunk_, grid_);
+  }
+
+  const SetupContext& setup_;
+  const BatchVertices& vertices_;
+  const Viewport& viewport_;
+  const TileGrid& grid_;
+  ChunkBins& chunk_;
+};
+
+}  // namespace
+
+// Keeps, per chunk and in primitive order, the triangles that may produce fragments:
+// inside the frustum and accepted by setup's position tests, or to be clipped. (A vertex's
+// flag is set by whichever chunk gets there; the union does not depend on the order.)
+void cullChunks(const SetupContext& setup, BatchVertices& vertices, const std::uint32_t* indices,
+                std::size_t triangle_count, ChunkSet& chunks) {
+  const std::size_t chunk_count = (triangle_count + kChunkTriangles - 1) / kChunkTriangles;
+  chunks.use(chunk_count);
+  const CullInput input = vertices.cullInput(indices);
+  tbb::parallel_for(std::size_t(0), chunk_count, [&](std::size_t c) {
+    ChunkBins& chunk = chunks[c];
+    chunk.survivors.clear();
+    const std::size_t end = std::min(triangle_count, (c + 1) * kChunkTriangles);
+    cullTriangles(setup, input, c * kChunkTriangles, end, chunk.survivors);
+    for (std::uint32_t t : chunk.survivors) {
+      const std::uint32_t* tri = indices + 3 * std::size_t(t);
+      for (int k = 0; k < 3; ++k) vertices.markNeeded(tri[k]);
+    }
+  });
+}
+
+void setUpAndBinChunks(const SetupContext& setup, const BatchVertices& vertices, const Viewport& viewport,
+                       const std::uint32_t* indices, const TileGrid& grid, ChunkSet& chunks) {
+  tbb::parallel_for(std::size_t(0), chunks.count, [&](std::size_t c) {
+    ChunkAssembly(setup, vertices, viewport, grid, chunks[c]).run(indices);
+  });
+}
+
+}  // namespace ffraster
