@@ -37,7 +37,10 @@ struct Rgba8Image {
   std::vector<std::uint8_t> pixels;
 };
 
-inline constexpr int kDefaultPngCompression = 6;
+// Level 4: for an HD frame 9 % larger than level 6 (the former OpenImageIO default) for less
+// than half its deflate time; level 1-2 save a quarter more time for 20-26 % more bytes
+// (docs/file-output.md).
+inline constexpr int kDefaultPngCompression = 4;
 
 struct ImageWriteOptions {
   int png_compression = kDefaultPngCompression;  // zlib level 0..9; PNG only

@@ -27,14 +27,22 @@ void putBigEndian32(std::string& out, std::uint32_t value) {
   out.append(bytes, 4);
 }
 
-// A whole chunk: length, type, data, CRC of type and data.
-void putChunk(std::string& out, const char type[4], const std::string& data) {
-  putBigEndian32(out, std::uint32_t(data.size()));
+// A whole chunk: length, type, data (appended by `put_data`), CRC of type and data.
+template <typename PutData>
+void putChunkWith(std::string& out, const char type[4], PutData&& put_data) {
+  const std::size_t length_at = out.size();
+  putBigEndian32(out, 0);
   const std::size_t crc_start = out.size();
   out.append(type, 4);
-  out += data;
+  put_data(out);
+  const std::uint32_t length = std::uint32_t(out.size() - crc_start - 4);
+  for (int k = 0; k < 4; ++k) out[length_at + k] = char(length >> (24 - 8 * k));
   const uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(out.data() + crc_start), uInt(out.size() - crc_start));
   putBigEndian32(out, std::uint32_t(crc));
+}
+
+void putChunk(std::string& out, const char type[4], const std::string& data) {
+  putChunkWith(out, type, [&](std::string& o) { o += data; });
 }
 
 std::string headerChunkData(int width, int height) {
@@ -63,21 +71,31 @@ int paeth(int a, int b, int c) {
   return pb <= pc ? b : c;
 }
 
-// Filter `type` of `row` (above: the previous row, or zeros) into out[0..n).
+// Filter `type` of `row` (above: the previous row, or zeros) into out[0..n). One loop per
+// type, so each is a simple pass the compiler vectorises.
 void filterRow(int type, const std::uint8_t* row, const std::uint8_t* above, std::size_t n, std::uint8_t* out) {
-  for (std::size_t i = 0; i < n; ++i) {
-    const int a = i >= kBytesPerPixel ? row[i - kBytesPerPixel] : 0;
-    const int b = above[i];
-    const int c = i >= kBytesPerPixel ? above[i - kBytesPerPixel] : 0;
-    int predictor = 0;
-    switch (type) {
-      case 1: predictor = a; break;
-      case 2: predictor = b; break;
-      case 3: predictor = (a + b) / 2; break;
-      case 4: predictor = paeth(a, b, c); break;
-      default: break;
-    }
-    out[i] = std::uint8_t(row[i] - predictor);
+  constexpr std::size_t bpp = kBytesPerPixel;
+  switch (type) {
+    case 0:
+      std::memcpy(out, row, n);
+      return;
+    case 1:
+      for (std::size_t i = 0; i < bpp; ++i) out[i] = row[i];
+      for (std::size_t i = bpp; i < n; ++i) out[i] = std::uint8_t(row[i] - row[i - bpp]);
+      return;
+    case 2:
+      for (std::size_t i = 0; i < n; ++i) out[i] = std::uint8_t(row[i] - above[i]);
+      return;
+    case 3:
+      for (std::size_t i = 0; i < bpp; ++i) out[i] = std::uint8_t(row[i] - above[i] / 2);
+      for (std::size_t i = bpp; i < n; ++i) out[i] = std::uint8_t(row[i] - (row[i - bpp] + above[i]) / 2);
+      return;
+    default:
+      for (std::size_t i = 0; i < bpp; ++i) out[i] = std::uint8_t(row[i] - above[i]);  // paeth(0, b, 0) = b
+      for (std::size_t i = bpp; i < n; ++i) {
+        out[i] = std::uint8_t(row[i] - paeth(row[i - bpp], above[i], above[i - bpp]));
+      }
+      return;
   }
 }
 
@@ -109,14 +127,17 @@ void filterBestRow(const std::uint8_t* row, const std::uint8_t* above, std::size
   }
 }
 
-std::vector<std::uint8_t> filterImage(int width, int height, const std::uint8_t* rgba, bool none_only) {
+// Not value-initialised: every byte is written, and zeroing 8 MB is a measurable part of a frame.
+using ByteBuffer = std::unique_ptr<std::uint8_t[]>;
+
+ByteBuffer filterImage(int width, int height, const std::uint8_t* rgba, bool none_only) {
   const std::size_t row_bytes = std::size_t(width) * kBytesPerPixel;
-  std::vector<std::uint8_t> filtered(std::size_t(height) * (row_bytes + 1));
+  ByteBuffer filtered(new std::uint8_t[std::size_t(height) * (row_bytes + 1)]);
   const std::vector<std::uint8_t> zeros(row_bytes, 0);
   tbb::parallel_for(0, height, [&](int y) {
     thread_local std::vector<std::uint8_t> scratch;
     const std::uint8_t* above = y > 0 ? rgba + (y - 1) * row_bytes : zeros.data();
-    filterBestRow(rgba + y * row_bytes, above, row_bytes, none_only, filtered.data() + y * (row_bytes + 1), scratch);
+    filterBestRow(rgba + y * row_bytes, above, row_bytes, none_only, filtered.get() + y * (row_bytes + 1), scratch);
   });
   return filtered;
 }
@@ -124,7 +145,8 @@ std::vector<std::uint8_t> filterImage(int width, int height, const std::uint8_t*
 // ---- Deflate in bands ---------------------------------------------------------------------
 
 struct DeflatedBand {
-  std::string bytes;
+  ByteBuffer bytes;
+  std::size_t size = 0;
   uLong adler = 0;
   std::size_t input_size = 0;
 };
@@ -137,14 +159,15 @@ DeflatedBand deflateBand(const std::uint8_t* start, std::size_t size, const std:
   const std::size_t dictionary = std::min<std::size_t>(32768, std::size_t(start - stream_start));
   if (dictionary > 0) deflateSetDictionary(&z, start - dictionary, uInt(dictionary));
   DeflatedBand band;
-  band.bytes.resize(deflateBound(&z, uLong(size)) + 16);
+  const std::size_t capacity = deflateBound(&z, uLong(size)) + 16;
+  band.bytes.reset(new std::uint8_t[capacity]);
   z.next_in = const_cast<Bytef*>(start);
   z.avail_in = uInt(size);
-  z.next_out = reinterpret_cast<Bytef*>(band.bytes.data());
-  z.avail_out = uInt(band.bytes.size());
+  z.next_out = band.bytes.get();
+  z.avail_out = uInt(capacity);
   const int result = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
   const bool complete = last ? result == Z_STREAM_END : (result == Z_OK && z.avail_in == 0);
-  band.bytes.resize(band.bytes.size() - z.avail_out);
+  band.size = capacity - z.avail_out;
   deflateEnd(&z);
   if (!complete) throw std::runtime_error("PNG: deflate did not finish a band");
   band.adler = adler32(adler32(0L, Z_NULL, 0), start, uInt(size));
@@ -161,25 +184,27 @@ std::string zlibHeader(int level) {
   return std::string{char(cmf), char(flg)};
 }
 
-std::string imageData(int width, int height, const std::uint8_t* rgba, int level) {
-  const std::vector<std::uint8_t> filtered = filterImage(width, height, rgba, level == 0);
+// The IDAT chunk's data, appended to `out` (its length and CRC around it by the caller).
+void appendImageData(std::string& out, int width, int height, const std::uint8_t* rgba, int level) {
+  const ByteBuffer filtered = filterImage(width, height, rgba, level == 0);
   const std::size_t row_bytes = std::size_t(width) * kBytesPerPixel + 1;
   const int bands = (height + kPngBandRows - 1) / kPngBandRows;
-  std::vector<DeflatedBand> deflated(std::size_t(std::max(bands, 1)));
+  std::vector<DeflatedBand> deflated(static_cast<std::size_t>(bands));
   tbb::parallel_for(0, bands, [&](int b) {
     const int first = b * kPngBandRows, last = std::min(height, first + kPngBandRows);
-    deflated[b] = deflateBand(filtered.data() + first * row_bytes, std::size_t(last - first) * row_bytes,
-                              filtered.data(), level, b == bands - 1);
+    deflated[b] = deflateBand(filtered.get() + first * row_bytes, std::size_t(last - first) * row_bytes,
+                              filtered.get(), level, b == bands - 1);
   });
-  if (bands == 0) deflated[0] = deflateBand(filtered.data(), 0, filtered.data(), level, true);
-  std::string data = zlibHeader(level);
+  std::size_t total = 2 + 4;
+  for (const DeflatedBand& band : deflated) total += band.size;
+  out.reserve(out.size() + total + 64);
+  out += zlibHeader(level);
   uLong adler = adler32(0L, Z_NULL, 0);
   for (const DeflatedBand& band : deflated) {
-    data += band.bytes;
+    out.append(reinterpret_cast<const char*>(band.bytes.get()), band.size);
     adler = adler32_combine(adler, band.adler, z_off_t(band.input_size));
   }
-  putBigEndian32(data, std::uint32_t(adler));
-  return data;
+  putBigEndian32(out, std::uint32_t(adler));
 }
 
 // ---- Reading ------------------------------------------------------------------------------
@@ -260,7 +285,7 @@ std::string encodePng(int width, int height, const std::uint8_t* rgba, int compr
   std::string out("\x89PNG\r\n\x1a\n", 8);
   putChunk(out, "IHDR", headerChunkData(width, height));
   for (const auto& [key, value] : metadata) putChunk(out, "tEXt", textChunkData(key, value));
-  putChunk(out, "IDAT", imageData(width, height, rgba, level));
+  putChunkWith(out, "IDAT", [&](std::string& o) { appendImageData(o, width, height, rgba, level); });
   putChunk(out, "IEND", std::string());
   return out;
 }
