@@ -2,7 +2,8 @@
 // compares two images the way OpenImageIO's idiff does and prints the golden tests'
 // statistics (apps/image_compare.h).
 //
-// Contract: both images are read through OpenImageIO as 8-bit RGBA (a missing alpha is
+// Contract: both images are read as 8-bit RGBA, PNG through libpng, other formats through
+// the OpenImageIO module (io/image_file.h, loaded only for them; a missing alpha is
 // opaque). Thresholds are in the images' [0, 1] range, one 8-bit step being 1/255; with
 // the defaults (idiff's 1e-6) any difference fails. Options take one or two leading
 // dashes (idiff spells them -fail; --fail works too). With -o the amplified difference
