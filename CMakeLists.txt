@@ -19,6 +19,10 @@ include(GNUInstallDirs)
 option(FFRASTER_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FFRASTER_BUILD_ORACLE "Build the OpenGL (Mesa OSMesa) conformance oracle for the tests" ON)
 option(FFRASTER_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+# The core alone: raster/, scene/, the raw-pixel driver (tools/raw) and, with the tests, the
+# core's own GoogleTest subset. Needs only GLM, oneTBB and nlohmann-json, so it cross-compiles
+# for any CPU Debian has those for (.ci/steps/40-arm64.sh builds it for aarch64).
+option(FFRASTER_CORE_ONLY "Build only the core libraries, the raw-pixel driver and the core tests" OFF)
 
 # Determinism is a build setting: no FMA contraction, no fast-math, IEEE semantics everywhere.
 # The FP flags are part of the interface on purpose: a user's translation unit that
@@ -33,13 +37,24 @@ find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(ffrasterSanitizers)  # FFRASTER_SANITIZE, and libFuzzer instrumentation for fuzz/
-include(ffrasterFindOpenImageIO)
-find_package(OpenEXR REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(CLI11 REQUIRED)
+if(NOT FFRASTER_CORE_ONLY)
+  include(ffrasterFindOpenImageIO)
+  find_package(OpenEXR REQUIRED)
+  find_package(CLI11 REQUIRED)
+endif()
 
 add_subdirectory(raster)
 add_subdirectory(scene)
+add_subdirectory(tools/raw)
+if(FFRASTER_CORE_ONLY)
+  if(FFRASTER_BUILD_TESTS)
+    enable_testing()
+    find_package(GTest REQUIRED)
+    add_subdirectory(tests/core)
+  endif()
+  return()  # no io/, apps/, bench/, fuzzers nor install rules
+endif()
 add_subdirectory(io)
 add_subdirectory(apps)
 if(FFRASTER_BUILD_FUZZERS)

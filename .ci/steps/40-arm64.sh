@@ -1,0 +1,162 @@
+#!/usr/bin/env bash
+# CI step: ARM64, for real. Cross-compiles the core (raster/, scene/, FFRASTER_CORE_ONLY=ON)
+# for aarch64 with Debian's crossbuild-essential-arm64 and arm64 libraries (multiarch, see
+# cmake/aarch64-linux-gnu.cmake), then runs it under qemu-aarch64-static on several CPU
+# models and fails unless, for every scene of reference/*.json and of
+# tests/conformance/index.json, the colour bytes equal the x86 bytes exactly:
+#   - reference scenes: the golden reference/NAME.png (its pixels, decoded on x86);
+#   - conformance scenes (no goldens): the x86 build's own render with the same driver;
+#   - every scene: the depth buffer equals the x86 render's too.
+# The driver is tools/raw/render_raw.cpp (raw RGBA8 / uint32 depth, compared with cmp). It
+# prints what the emulated CPU offers (NEON, SVE with its vector length, SVE2) and, when
+# Highway is installed, the target Highway's dynamic dispatch picks there, so the log says
+# which code path each CPU model ran; the step itself does not care which kernels the core
+# has. Then the core's GoogleTest subset (tests/core) runs under qemu on each CPU model of
+# FFRASTER_ARM64_TEST_CPUS.
+#
+# CPU models (qemu 7.2 linux-user; note that its default CPU is `max`, not a NEON-only one):
+#   cortex-a72                          ARMv8.0: NEON only
+#   max                                 NEON, SVE and SVE2, 512-bit vectors
+#   max,sve-default-vector-length=16    NEON, SVE and SVE2, 128-bit vectors
+#   a64fx                               NEON and SVE (no SVE2), 512-bit vectors
+# Environment: FFRASTER_ARM64_DIR (default build-arm64), FFRASTER_ARM64_CPUS,
+# FFRASTER_ARM64_TEST_CPUS (default "cortex-a72 max"; empty skips the unit tests),
+# FFRASTER_BUILD_DIR (the native build, default build: tools/setup.sh built it).
+# Measured on the shared 2-core machine at load ~10: 7 min 28 s with the cross build already
+# done (renders 40-51 s per CPU model, unit tests 65-73 s per model; 1 min 43 s CPU in all).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+root=$PWD
+work=${FFRASTER_ARM64_DIR:-$root/build-arm64}
+native=${FFRASTER_BUILD_DIR:-$root/build}
+cpus=(${FFRASTER_ARM64_CPUS:-cortex-a72 max max,sve-default-vector-length=16 a64fx})
+test_cpus=(${FFRASTER_ARM64_TEST_CPUS-cortex-a72 max})
+threads=2
+start=$SECONDS
+
+install_cross_packages() {
+  local packages=(qemu-user-static crossbuild-essential-arm64 libtbb-dev:arm64 libgtest-dev:arm64 libhwy-dev:arm64)
+  local missing=() p sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  if ! dpkg --print-foreign-architectures | grep -qx arm64; then
+    "${sudo_cmd[@]}" dpkg --add-architecture arm64
+    "${sudo_cmd[@]}" apt-get update -q
+  fi
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    "${sudo_cmd[@]}" apt-get update -q
+    "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+  fi
+}
+
+build_cross() {
+  echo "--- cross-compile the core for aarch64 into $work"
+  cmake -S "$root" -B "$work" -DCMAKE_TOOLCHAIN_FILE="$root/cmake/aarch64-linux-gnu.cmake" \
+    -DFFRASTER_CORE_ONLY=ON -DCMAKE_BUILD_TYPE=Release >"$work/configure.log" ||
+    { cat "$work/configure.log"; exit 2; }
+  local targets=(ffraster_render_raw)
+  [ ${#test_cpus[@]} -eq 0 ] || targets+=(ffraster_core_tests)
+  cmake --build "$work" -j "$(nproc)" --target "${targets[@]}" >"$work/build.log" 2>&1 ||
+    { tail -40 "$work/build.log"; exit 2; }
+  ! command -v file >/dev/null || file -b "$work/tools/raw/ffraster_render_raw" | sed "s/^/    /"
+}
+
+# The native (x86-64) driver: from the README's build (tools/setup.sh), configured if absent.
+build_native() {
+  if [ ! -f "$native/CMakeCache.txt" ]; then
+    cmake -S "$root" -B "$native" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  fi
+  cmake --build "$native" -j "$(nproc)" --target ffraster_render_raw >"$work/native-build.log" 2>&1 ||
+    { tail -40 "$work/native-build.log"; exit 2; }
+}
+
+# Every scene the step checks: reference/*.json, then the conformance index's files. A
+# conformance scene missing from the index fails the step (nothing is skipped unnoticed).
+list_scenes() {
+  ls "$root"/reference/*.json
+  local index=$root/tests/conformance/index.json listed file
+  listed=$(grep -o '"file": *"[^"]*"' "$index" | sed 's/.*"\([^"]*\)"$/\1/')
+  for file in $listed; do echo "$root/tests/conformance/$file"; done
+  for file in "$root"/tests/conformance/*.json; do
+    [ "$(basename "$file")" = index.json ] && continue
+    grep -qx "$(basename "$file")" <<<"$listed" ||
+      { echo "40-arm64: $file is not listed in $index" >&2; return 2; }
+  done
+}
+
+key_of() {
+  local rel=${1#"$root"/}
+  rel=${rel%.json}
+  echo "${rel//\//__}"
+}
+
+# The x86 bytes each aarch64 render must equal: the golden's pixels for a reference scene
+# (and the native render must equal them too), the native render for a conformance scene.
+expected_bytes() {
+  local scene key golden
+  mkdir -p "$work/out/x86"
+  for scene in "${scenes[@]}"; do
+    key=$(key_of "$scene")
+    "$native/tools/raw/ffraster_render_raw" "$scene" "$work/out/x86/$key.rgba" "$work/out/x86/$key.depth" \
+      --threads "$threads" >/dev/null
+    golden=${scene%.json}.png
+    if [[ $scene == "$root"/reference/* ]]; then
+      "$native/tools/raw/ffraster_render_raw" --image "$golden" "$work/out/x86/$key.golden.rgba" >/dev/null
+      cmp -s "$work/out/x86/$key.golden.rgba" "$work/out/x86/$key.rgba" ||
+        { echo "40-arm64: the x86 render of $key differs from $golden" >&2; exit 1; }
+      mv "$work/out/x86/$key.golden.rgba" "$work/out/x86/$key.rgba"  # compare with the golden's own bytes
+    fi
+  done
+}
+
+# Renders every scene on one emulated CPU model; prints mismatches, returns their count.
+check_cpu() {
+  local cpu=$1 dir=$work/out/${1//[,=]/_} scene key mismatches=0 line
+  mkdir -p "$dir"
+  for scene in "${scenes[@]}"; do
+    key=$(key_of "$scene")
+    line=$(timeout 600 qemu-aarch64-static -cpu "$cpu" "$work/tools/raw/ffraster_render_raw" \
+      "$scene" "$dir/$key.rgba" "$dir/$key.depth" --threads "$threads") ||
+      { echo "40-arm64: -cpu $cpu failed to render $scene" >&2; exit 2; }
+    cmp -s "$dir/$key.rgba" "$work/out/x86/$key.rgba" || { echo "DIFFERS (colour): $key on -cpu $cpu"; mismatches=$((mismatches + 1)); }
+    cmp -s "$dir/$key.depth" "$work/out/x86/$key.depth" || { echo "DIFFERS (depth): $key on -cpu $cpu"; mismatches=$((mismatches + 1)); }
+  done
+  echo "    -cpu $cpu: ${line#*(}" | sed 's/)$//'
+  echo "    -cpu $cpu: $(( ${#scenes[@]} - mismatches )) of ${#scenes[@]} scenes byte-identical to x86 ($((SECONDS - cpu_start)) s)"
+  [ "$mismatches" -eq 0 ]
+}
+
+main() {
+  install_cross_packages
+  mkdir -p "$work"
+  rm -rf "$work/out"
+  build_cross
+  build_native
+  mapfile -t scenes < <(list_scenes)
+  echo "--- x86 bytes: ${#scenes[@]} scenes (goldens for reference/, native renders for conformance/)"
+  expected_bytes
+  local failed=0 cpu cpu_start
+  for cpu in "${cpus[@]}"; do
+    echo "--- aarch64 under qemu -cpu $cpu: ${#scenes[@]} scenes, --threads $threads"
+    cpu_start=$SECONDS
+    check_cpu "$cpu" || failed=1
+  done
+  for cpu in "${test_cpus[@]}"; do
+    echo "--- core unit tests (tests/core) under qemu -cpu $cpu"
+    cpu_start=$SECONDS
+    timeout 1200 qemu-aarch64-static -cpu "$cpu" "$work/tests/core/ffraster_core_tests" --gtest_brief=1 \
+      >"$work/core-tests.${cpu//[,=]/_}.log" 2>&1 || { tail -40 "$work/core-tests.${cpu//[,=]/_}.log"; failed=1; }
+    grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$work/core-tests.${cpu//[,=]/_}.log" | sed "s/^/    /"
+    echo "    ($((SECONDS - cpu_start)) s)"
+  done
+  if [ "$failed" -ne 0 ]; then
+    echo "40-arm64: FAIL ($((SECONDS - start)) s)"
+    exit 1
+  fi
+  echo "40-arm64: PASS: ${#scenes[@]} scenes x ${#cpus[@]} CPU models (${cpus[*]}) equal x86 byte for byte; core tests on ${test_cpus[*]:-none} ($((SECONDS - start)) s)"
+}
+
+main "$@"
