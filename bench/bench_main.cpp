@@ -202,7 +202,9 @@ std::string markdownTable(const std::vector<SceneResult>& results, const Argumen
   std::ostringstream out;
   out << "Measured " << today() << " on " << machineDescription() << "; llvmpipe: " << renderer
       << "; ffraster with " << args.threads << " threads; median of " << args.frames
-      << " frames after " << args.warmup << " warm-up frames, alternating.\n\n"
+      << " frames after " << args.warmup
+      << " warm-up frames, alternating; glibc's mmap and trim thresholds at 1 GiB (llvmpipe's "
+         "freed frame memory stays in the process).\n\n"
       << "| scene | triangles | pixels | llvmpipe ms | ffraster ms | ratio (x llvmpipe) | "
          "ffraster 1 thread ms | speed-up 1 -> "
       << args.threads << " | buildMesh ms | vertex-shader path ms | identical bytes |\n"
@@ -269,6 +271,7 @@ int main(int argc, char** argv) {
   using namespace ffraster::bench;
   try {
     const Arguments args = parseArguments(argc, argv);
+    keepFreedMemoryInProcess();  // before any GL context: llvmpipe at its best (gl_bench.h)
     std::vector<SceneResult> results;
     std::string renderer;
     for (const std::string& path : args.scenes) {

@@ -10,6 +10,8 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <malloc.h>
+
 #include <stdexcept>
 
 namespace ffraster::bench {
@@ -21,6 +23,12 @@ struct GlBenchRenderer::Impl {
   glm::vec4 clear_color;
   Impl(int w, int h) : context(w, h) {}
 };
+
+void keepFreedMemoryInProcess() {
+  if (mallopt(M_MMAP_THRESHOLD, 1 << 30) != 1 || mallopt(M_TRIM_THRESHOLD, 1 << 30) != 1) {
+    throw std::runtime_error("mallopt refused the 1 GiB mmap / trim thresholds");
+  }
+}
 
 GlBenchRenderer::GlBenchRenderer(const Scene& scene, const Mesh& mesh)
     : impl_(std::make_unique<Impl>(scene.image.width, scene.image.height)) {

@@ -19,6 +19,15 @@
 
 namespace ffraster::bench {
 
+// A fair llvmpipe: glibc serves large blocks with mmap and trims the heap top when blocks
+// are freed, so in a short-lived process llvmpipe's per-frame scene memory goes back to
+// the kernel after every frame and is faulted in again on the next (hd_262k: 94 ms a frame
+// in a fresh process, 30 ms without this, 26 ms with it). Raising both thresholds to 1 GiB
+// keeps freed memory in the process, as a long-running GL program's heap would. Call it
+// before the first context is made; it is process-wide, so ffraster's frames run with it
+// too (its buffers are kept across frames anyway).
+void keepFreedMemoryInProcess();
+
 class GlBenchRenderer {
  public:
   GlBenchRenderer(const Scene& scene, const Mesh& mesh);
