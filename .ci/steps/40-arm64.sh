@@ -22,7 +22,9 @@
 # Environment: FFRASTER_ARM64_DIR (default build-arm64), FFRASTER_ARM64_CPUS,
 # FFRASTER_ARM64_TEST_CPUS (default "cortex-a72 max"; empty skips the unit tests),
 # FFRASTER_BUILD_DIR (the native build, default build: tools/setup.sh built it).
-# Measured on the shared 2-core machine at load ~10: 7 min 28 s with the cross build already
+# It fails when it should: built with -ffp-contract=fast instead of off (GCC then fuses
+# multiply-adds on aarch64), 35 of 36 scenes differ on cortex-a72 (depth in 35, colour in
+# 20). Measured on the shared 2-core machine at load ~10: 7 min 28 s with the cross build already
 # done (renders 40-51 s per CPU model, unit tests 65-73 s per model; 1 min 43 s CPU in all).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -114,15 +116,17 @@ expected_bytes() {
 
 # Renders every scene on one emulated CPU model; prints mismatches, returns their count.
 check_cpu() {
-  local cpu=$1 dir=$work/out/${1//[,=]/_} scene key mismatches=0 line
+  local cpu=$1 dir=$work/out/${1//[,=]/_} scene key mismatches=0 line differs
   mkdir -p "$dir"
   for scene in "${scenes[@]}"; do
     key=$(key_of "$scene")
     line=$(timeout 600 qemu-aarch64-static -cpu "$cpu" "$work/tools/raw/ffraster_render_raw" \
       "$scene" "$dir/$key.rgba" "$dir/$key.depth" --threads "$threads") ||
       { echo "40-arm64: -cpu $cpu failed to render $scene" >&2; exit 2; }
-    cmp -s "$dir/$key.rgba" "$work/out/x86/$key.rgba" || { echo "DIFFERS (colour): $key on -cpu $cpu"; mismatches=$((mismatches + 1)); }
-    cmp -s "$dir/$key.depth" "$work/out/x86/$key.depth" || { echo "DIFFERS (depth): $key on -cpu $cpu"; mismatches=$((mismatches + 1)); }
+    differs=""
+    cmp -s "$dir/$key.rgba" "$work/out/x86/$key.rgba" || differs="colour"
+    cmp -s "$dir/$key.depth" "$work/out/x86/$key.depth" || differs="${differs:+$differs and }depth"
+    [ -z "$differs" ] || { echo "DIFFERS ($differs): $key on -cpu $cpu"; mismatches=$((mismatches + 1)); }
   done
   echo "    -cpu $cpu: ${line#*(}" | sed 's/)$//'
   echo "    -cpu $cpu: $(( ${#scenes[@]} - mismatches )) of ${#scenes[@]} scenes byte-identical to x86 ($((SECONDS - cpu_start)) s)"
