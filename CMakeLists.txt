@@ -41,6 +41,8 @@ find_package(nlohmann_json REQUIRED)
 if(NOT FFRASTER_CORE_ONLY)
   include(ffrasterFindOpenImageIO)
   find_package(OpenEXR REQUIRED)
+  find_package(PNG REQUIRED)
+  find_package(ZLIB REQUIRED)
   find_package(CLI11 REQUIRED)
 endif()
 
