@@ -37,6 +37,7 @@ include(ffrasterFindOpenImageIO)
 find_package(OpenEXR REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of the frame stamps (apps/frame_stamp.h)
 
 add_subdirectory(raster)
 add_subdirectory(scene)

@@ -1,9 +1,10 @@
 # The command-line tool: one file a subcommand, all calling the libraries. The helpers that
 # only the tool needs (frame patterns and shards, progress, the memory budget, the diff
 # verdict) are the static library ffraster_cli, which the tests link too.
-add_library(ffraster_cli STATIC frame_sequence.cpp progress.cpp render_budget.cpp image_compare.cpp)
+add_library(ffraster_cli STATIC frame_sequence.cpp progress.cpp render_budget.cpp image_compare.cpp
+  render_plan.cpp frame_stamp.cpp frame_pipeline.cpp)
 target_include_directories(ffraster_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(ffraster_cli PUBLIC ffraster_io ffraster_scene)
+target_link_libraries(ffraster_cli PUBLIC ffraster_io ffraster_scene PRIVATE OpenSSL::Crypto)
 
 file(GLOB FFRASTER_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/ffraster_main.cpp)

@@ -1,149 +1,41 @@
-// `ffraster render [SCENE] -o OUT [--aovs AOVS.exr] [--frames A-B --orbit DEG --shard I/N] ...`:
-// a scene file in; a beauty image, optionally an OpenEXR file of AOVs and a PLY of the mesh,
-// for one frame or a turntable sequence, out.
-// Everything that can be refused (scene, frame range, shard, every output path of every frame
-// of the shard, the memory budget) is checked before rendering starts, so bad input writes
-// nothing and exits with status 2.
+// `ffraster render [SCENE...] -o OUT [--aovs AOVS.exr] [--frames A-B --orbit DEG --shard I/N]
+// [--skip-existing] ...`: scene files in; for each, a beauty image, optionally an OpenEXR file
+// of AOVs and a PLY of the mesh, for one frame or a turntable sequence, out.
+// Everything that can be refused (scenes, frame range, shard, every output path of every frame
+// of the shard, the memory budget) is checked before rendering starts (render_plan.h), so bad
+// input writes nothing and exits with status 2. A failure to write exits with status 3, a
+// signal with 128 + N (command_line.h); nothing else is left half-done.
 #include "command_line.h"
 
-#include <io/aov_file.h>
-#include <scene/default_scene.h>
-#include <apps/frame_sequence.h>
-#include <io/image_file.h>
-#include <io/ply_file.h>
+#include <apps/frame_pipeline.h>
 #include <apps/progress.h>
-#include <scene/render.h>
 #include <apps/render_budget.h>
+#include <apps/render_plan.h>
+#include <io/image_file.h>
 #include <scene/scene_file.h>
-#include <scene/surface.h>
 
-#include <filesystem>
+#include <cstdio>
 #include <memory>
-#include <unistd.h>
 
 namespace ffraster {
 
 namespace {
 
-struct RenderArguments {
-  std::string scene_path;  // empty: the embedded default scene
-  std::string output_path;
-  std::string aov_path;    // empty: no AOV file
-  std::string mesh_path;   // empty: no PLY export
-  std::string frames;      // empty: one frame, paths taken literally
-  std::string shard = "0/1";
-  double orbit_degrees = 0.0;
-  AovFileOptions aov_options;
-  std::uint64_t max_memory = defaultMemoryLimit();
-  int threads = 0;
-  bool quiet = false;
-};
-
-// What the checks produced: the scene and the frames this shard renders.
-struct RenderPlan {
-  Scene scene;
-  FrameRange range;
-  std::vector<int> frames;
-  bool sequence = false;  // --frames given: paths are frame patterns
-};
-
-// A bad-input error that is not the scene's.
-struct BadInput : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-std::string framePath(const RenderPlan& plan, const std::string& pattern, int frame) {
-  return plan.sequence ? expandFramePattern(pattern, frame) : pattern;
-}
-
-void checkMeshOutputPath(const std::string& path) {
-  const std::filesystem::path target(path);
-  if (target.extension() != ".ply") throw BadInput(path + ": the mesh is written as PLY; the name must end in .ply");
-  const std::string directory = target.parent_path().empty() ? "." : target.parent_path().string();
-  std::error_code error;
-  if (!std::filesystem::is_directory(directory, error)) {
-    throw BadInput(path + ": directory " + directory + " does not exist");
+// Two framebuffers in flight (one drawing, one encoding) when the budget holds both; else one.
+int framesInFlight(const RenderArguments& args, const RenderPlan& plan) {
+  for (const ScenePlan& scene : plan.scenes) {
+    const bool aovs = !args.aov_path.empty();
+    const std::uint64_t second = Framebuffer::bytesNeeded(scene.scene.image.width, scene.scene.image.height, aovs);
+    if (estimateRenderBytes(scene.scene, aovs) + second > args.max_memory) return 1;
   }
-  if (::access(directory.c_str(), W_OK) != 0) throw BadInput(path + ": directory " + directory + " is not writable");
-  if (std::filesystem::is_directory(target, error)) throw BadInput(path + ": is a directory");
+  return 2;
 }
 
-void checkSequencePatterns(const RenderArguments& args, const RenderPlan& plan) {
-  if (plan.range.count() == 1) return;
-  for (const std::string* path : {&args.output_path, &args.aov_path}) {
-    if (!path->empty() && !hasFramePattern(*path)) {
-      throw BadInput(*path + ": " + std::to_string(plan.range.count()) +
-                     " frames need a frame pattern in the name (out.####.png or out.%04d.png)");
-    }
-  }
-}
-
-void checkOutputPaths(const RenderArguments& args, const RenderPlan& plan) {
-  checkSequencePatterns(args, plan);
-  if (!args.aov_path.empty() && args.aov_path == args.output_path) {
-    throw BadInput(args.aov_path + ": the AOV file and the beauty image need different names");
-  }
-  for (const int frame : plan.frames) {
-    checkImageOutputPath(framePath(plan, args.output_path, frame));
-    if (!args.aov_path.empty()) checkAovOutputPath(framePath(plan, args.aov_path, frame));
-  }
-  if (!args.mesh_path.empty()) checkMeshOutputPath(args.mesh_path);
-}
-
-RenderPlan planRender(const RenderArguments& args, Scene scene) {
-  RenderPlan plan;
-  plan.scene = std::move(scene);
-  plan.sequence = !args.frames.empty();
-  plan.range = plan.sequence ? parseFrameRange(args.frames) : FrameRange{};
-  plan.frames = shardFrames(plan.range, parseShard(args.shard));
-  checkOutputPaths(args, plan);
-  checkRenderBudget(plan.scene, !args.aov_path.empty(), args.max_memory);
-  return plan;
-}
-
-Scene frameScene(const RenderArguments& args, const RenderPlan& plan, int frame) {
-  Scene scene = plan.scene;
-  scene.camera = orbitCamera(scene.camera, orbitAngleDegrees(plan.range, args.orbit_degrees, frame));
-  return scene;
-}
-
-void renderFrame(const RenderArguments& args, const RenderPlan& plan, int frame) {
-  const Scene scene = frameScene(args, plan, frame);
-  RenderOptions options;
-  options.threads = args.threads;
-  options.aovs = !args.aov_path.empty();
-  const Framebuffer framebuffer = renderScene(scene, options);
-  writeImage(framePath(plan, args.output_path, frame), framebuffer);
-  if (options.aovs) writeAovFile(framePath(plan, args.aov_path, frame), scene, framebuffer, args.aov_options);
-}
-
-void renderPlan(const RenderArguments& args, const RenderPlan& plan) {
-  // The camera moves, the object does not: one mesh serves every frame.
-  if (!args.mesh_path.empty()) writePly(args.mesh_path, buildMesh(plan.scene.object));
-  ProgressBar progress(int(plan.frames.size()), progressWanted(args.quiet));
-  for (const int frame : plan.frames) {
-    renderFrame(args, plan, frame);
-    progress.frameDone();
-  }
-  progress.finish();
-}
-
-Scene loadScene(const RenderArguments& args) {
+int planOrFail(const RenderArguments& args, RenderPlan& plan) {
   try {
-    return args.scene_path.empty() ? defaultScene() : loadSceneFile(args.scene_path);
-  } catch (const SceneError& e) {
-    // File-level errors already name the file; format errors start with the JSON path.
-    const std::string source = args.scene_path.empty() ? "default scene" : args.scene_path;
-    const std::string message = e.what();
-    throw BadInput(message.rfind(source, 0) == 0 ? message : source + ": " + message);
-  }
-}
-
-int runRender(const RenderArguments& args) {
-  RenderPlan plan;
-  try {
-    plan = planRender(args, loadScene(args));
-  } catch (const BadInput& e) {
+    plan = planRender(args);
+    return 0;
+  } catch (const RenderInputError& e) {
     return fail(kExitBadInput, e.what());
   } catch (const ImageFileError& e) {
     return fail(kExitBadInput, e.what());
@@ -152,7 +44,30 @@ int runRender(const RenderArguments& args) {
   } catch (const RenderBudgetError& e) {
     return fail(kExitBadInput, e.what());
   }
-  renderPlan(args, plan);
+}
+
+int runRender(const RenderArguments& args) {
+  RenderPlan plan;
+  if (const int status = planOrFail(args, plan); status != 0) return status;
+  const bool show_progress = progressWanted(args.quiet);
+  if (args.skip_existing) {
+    skipUpToDateOutputs(plan, args.aov_options);
+    if (show_progress && plan.skipped_frames > 0) {
+      std::fprintf(stderr, "ffraster: %d frame(s) already up to date, skipped\n", plan.skipped_frames);
+    }
+  }
+  FramePipelineOptions options;
+  options.threads = args.threads;
+  options.frames_in_flight = framesInFlight(args, plan);
+  options.aov_options = args.aov_options;
+  ProgressBar progress(int(plan.frames.size()), show_progress);
+  try {
+    renderPlannedFrames(plan, options, progress);
+  } catch (const ImageFileError& e) {
+    progress.finish();
+    return fail(kExitIoFailure, e.what());
+  }
+  progress.finish();
   return 0;
 }
 
@@ -173,6 +88,8 @@ void addSequenceOptions(CLI::App& command, RenderArguments& args) {
                      "turn the camera about world z through camera.center by DEGREES over the range "
                      "(frame f: DEGREES * (f - A) / (B - A + 1))");
   command.add_option("--shard", args.shard, "render only the frames whose index in the range is I modulo N (0-based I)");
+  command.add_flag("--skip-existing", args.skip_existing,
+                   "render only frames whose files are missing, damaged or made from another scene or camera");
   command.add_flag("-q,--quiet", args.quiet, "no progress bar");
 }
 
@@ -180,9 +97,12 @@ void addSequenceOptions(CLI::App& command, RenderArguments& args) {
 
 void addRenderCommand(CLI::App& app, CommandResult& result) {
   auto args = std::make_shared<RenderArguments>();
+  args->max_memory = defaultMemoryLimit();
   CLI::App* command = app.add_subcommand("render", "render a scene file to an image");
-  command->add_option("scene", args->scene_path, "scene file (JSON); default: the built-in bumpy torus");
-  command->add_option("-o,--output", args->output_path, "output image (.png, .tif, .exr, ...)")->required();
+  command->add_option("scene", args->scene_paths,
+                      "scene files (JSON); default: the built-in bumpy torus. With several, paths need {name}");
+  command->add_option("-o,--output", args->output_path,
+                      "output image (.png, .tif, .exr, ...); {name}: the scene file's stem")->required();
   command->add_option("--threads", args->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 1024));
   addAovOptions(*command, *args);
   addSequenceOptions(*command, *args);

@@ -130,10 +130,11 @@ Imf::Compression toImf(ExrCompression compression) {
 }
 
 void writeExr(const std::string& path, const Scene& scene, int width, int height,
-              std::vector<Plane>& planes, ExrCompression compression) {
+              std::vector<Plane>& planes, ExrCompression compression, const ImageMetadata& metadata) {
   Imf::Header header(width, height);  // display window = data window, increasing y
   header.compression() = toImf(compression);
   addCameraAttributes(header, scene);
+  for (const auto& [key, value] : metadata) header.insert(key, Imf::StringAttribute(value));
   Imf::FrameBuffer slices;
   for (Plane& plane : planes) {
     header.channels().insert(plane.name, Imf::Channel(Imf::FLOAT));
@@ -165,12 +166,12 @@ void checkAovOutputPath(const std::string& path) {
 }
 
 void writeAovFile(const std::string& path, const Scene& scene, const Framebuffer& framebuffer,
-                  const AovFileOptions& options) {
+                  const AovFileOptions& options, const ImageMetadata& metadata) {
   if (!framebuffer.hasAovs()) throw ImageFileError(path + ": the render has no AOV planes");
   std::vector<Plane> planes = buildPlanes(scene, framebuffer, options);
   writeAtomically(path, [&](const std::string& temporary) {
     try {
-      writeExr(temporary, scene, framebuffer.width(), framebuffer.height(), planes, options.compression);
+      writeExr(temporary, scene, framebuffer.width(), framebuffer.height(), planes, options.compression, metadata);
     } catch (const std::exception& e) {
       throw ImageFileError(path + ": " + e.what());
     }

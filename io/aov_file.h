@@ -23,6 +23,7 @@
 #ifndef FFRASTER_IO_AOV_FILE_H
 #define FFRASTER_IO_AOV_FILE_H
 
+#include <io/image_metadata.h>
 #include <raster/framebuffer.h>
 #include <scene/scene.h>
 
@@ -47,8 +48,9 @@ const std::map<std::string, ExrCompression>& exrCompressionNames();
 // Refuses (ImageFileError) a path that does not end in .exr or whose directory is missing
 // or not writable.
 void checkAovOutputPath(const std::string& path);
+// `metadata`: extra string attributes (image_metadata.h).
 void writeAovFile(const std::string& path, const Scene& scene, const Framebuffer& framebuffer,
-                  const AovFileOptions& options = {});
+                  const AovFileOptions& options = {}, const ImageMetadata& metadata = {});
 
 }  // namespace ffraster
 

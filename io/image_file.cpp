@@ -15,10 +15,12 @@ std::string parentDirectory(const std::string& path) {
   return parent.empty() ? std::string(".") : parent.string();
 }
 
-void writeRgba8(const std::string& path, int width, int height, const std::uint8_t* pixels) {
+void writeRgba8(const std::string& path, int width, int height, const std::uint8_t* pixels,
+                const ImageMetadata& metadata = {}) {
   auto output = OIIO::ImageOutput::create(path);
   if (!output) throw ImageFileError(path + ": no image format for this extension");
-  const OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
+  OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
+  for (const auto& [key, value] : metadata) spec.attribute(key, value);
   if (!output->open(path, spec) || !output->write_image(OIIO::TypeDesc::UINT8, pixels) ||
       !output->close()) {
     throw ImageFileError(path + ": " + output->geterror());
@@ -50,9 +52,9 @@ void writeImage(const std::string& path, const Rgba8Image& image) {
   });
 }
 
-void writeImage(const std::string& path, const Framebuffer& framebuffer) {
+void writeImage(const std::string& path, const Framebuffer& framebuffer, const ImageMetadata& metadata) {
   writeAtomically(path, [&](const std::string& temporary) {
-    writeRgba8(temporary, framebuffer.width(), framebuffer.height(), framebuffer.color().data());
+    writeRgba8(temporary, framebuffer.width(), framebuffer.height(), framebuffer.color().data(), metadata);
   });
 }
 

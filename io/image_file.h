@@ -7,6 +7,7 @@
 #ifndef FFRASTER_IO_IMAGE_FILE_H
 #define FFRASTER_IO_IMAGE_FILE_H
 
+#include <io/image_metadata.h>
 #include <raster/framebuffer.h>
 
 #include <cstdint>
@@ -28,7 +29,8 @@ struct Rgba8Image {
 };
 
 void checkImageOutputPath(const std::string& path);
-void writeImage(const std::string& path, const Framebuffer& framebuffer);
+// `metadata`: string attributes recorded in the file (image_metadata.h).
+void writeImage(const std::string& path, const Framebuffer& framebuffer, const ImageMetadata& metadata = {});
 void writeImage(const std::string& path, const Rgba8Image& image);
 Rgba8Image readImage(const std::string& path);
 

@@ -1,6 +1,7 @@
 // `ffraster render` through the real tool: AOV files, turntable sequences, shards, mesh
 // export, the memory budget, and bad input (exit status 2, nothing written).
 #include <apps/frame_sequence.h>
+#include <apps/frame_stamp.h>
 #include <io/ply_file.h>
 #include <scene/scene_file.h>
 #include <scene/surface.h>
@@ -15,6 +16,7 @@
 #include <string>
 #include <fstream>
 #include <iterator>
+#include <set>
 
 namespace ffraster {
 namespace {
@@ -51,10 +53,10 @@ struct ToolRun {
   std::string error_output;
 };
 
-// Runs `ffraster render scene.json ARGS` in `directory`, stderr to a file outside it.
-ToolRun render(const fs::path& directory, const std::string& args) {
+// Runs `SHELL_PREFIX ffraster ARGS` in `directory`, stderr to a file outside it.
+ToolRun runTool(const fs::path& directory, const std::string& args, const std::string& shell_prefix = "") {
   const fs::path stderr_path = directory.string() + ".stderr";
-  const std::string command = "cd '" + directory.string() + "' && '" + kTool + "' render scene.json " + args +
+  const std::string command = "cd '" + directory.string() + "' && " + shell_prefix + " '" + kTool + "' " + args +
                               " 2> '" + stderr_path.string() + "' > /dev/null";
   const int raw = std::system(command.c_str());
   ToolRun run;
@@ -62,6 +64,9 @@ ToolRun render(const fs::path& directory, const std::string& args) {
   run.error_output = readFile(stderr_path);
   return run;
 }
+
+// Runs `ffraster render scene.json ARGS` in `directory`.
+ToolRun render(const fs::path& directory, const std::string& args) { return runTool(directory, "render scene.json " + args); }
 
 std::vector<std::string> filesIn(const fs::path& directory) {
   std::vector<std::string> names;
@@ -150,6 +155,158 @@ TEST(RenderCommand, MemoryBudgetMessageGivesBothNumbers) {
   const ToolRun run = render(directory, "-o out.png --max-memory 2M");
   EXPECT_EQ(run.status, 2);
   EXPECT_NE(run.error_output.find("2097152 bytes"), std::string::npos) << run.error_output;
+}
+
+}  // namespace
+}  // namespace ffraster
+
+// ---- Sequences, many scenes, resume (apps/frame_pipeline.h, apps/render_plan.h) ----------
+
+namespace ffraster {
+namespace {
+
+const std::string kOtherSceneJson = R"({"version": 1, "image": {"width": 36, "height": 28},
+  "camera": {"eye": [3.5, 0.5, 2.0]}, "object": {"segments": [12, 24], "bumps": {"height": 0.2}}})";
+
+void expectSameFiles(const fs::path& expected, const fs::path& actual, const std::string& context) {
+  const std::vector<std::string> names = filesIn(expected);
+  ASSERT_EQ(names, filesIn(actual)) << context;
+  for (const std::string& name : names) {
+    EXPECT_TRUE(readFile(expected / name) == readFile(actual / name)) << context << ": " << name;
+  }
+}
+
+// The overlapped pipeline (frame n + 1 drawn while frame n is written, two framebuffers in
+// flight) writes the bytes of processes that each render one frame alone, for any thread count.
+TEST(RenderSequence, OverlappedSequenceEqualsOneFramePerProcessForAnyThreadCount) {
+  const std::string sequence = "-o 'out.####.png' --aovs 'aov.####.exr' --frames 1-5 --orbit 360";
+  const fs::path alone = freshDirectory("seq_alone");
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_EQ(render(alone, sequence + " --threads 1 --shard " + std::to_string(k) + "/5").status, 0);
+  }
+  EXPECT_EQ(filesIn(alone).size(), 11u);
+  for (const char* threads : {"1", "2", "3"}) {
+    const fs::path together = freshDirectory(std::string("seq_threads") + threads);
+    const ToolRun run = render(together, sequence + " --threads " + threads);
+    ASSERT_EQ(run.status, 0) << run.error_output;
+    expectSameFiles(alone, together, std::string("--threads ") + threads);
+  }
+}
+
+TEST(RenderSequence, EveryFileRecordsTheStampOfItsFrame) {
+  const fs::path directory = freshDirectory("stamps");
+  ASSERT_EQ(render(directory, "-o 'out.#.png' --aovs 'aov.#.exr' --frames 0-1 --orbit 90").status, 0);
+  Scene frame1 = parseScene(kSceneJson);
+  frame1.camera = orbitCamera(frame1.camera, 45.0);
+  EXPECT_TRUE(fileHasStamp((directory / "out.1.png").string(), beautyStamp(frame1)));
+  EXPECT_TRUE(fileHasStamp((directory / "aov.1.exr").string(), aovStamp(frame1, AovFileOptions{})));
+  EXPECT_FALSE(fileHasStamp((directory / "out.0.png").string(), beautyStamp(frame1)));
+  AovFileOptions world;
+  world.normal_space = NormalSpace::kWorld;
+  EXPECT_NE(aovStamp(frame1, world), aovStamp(frame1, AovFileOptions{}));
+  EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");  // FIPS 180-2
+}
+
+TEST(RenderSequence, ManyScenesInOneProcessEqualEachRenderedAlone) {
+  const fs::path directory = freshDirectory("many");
+  std::ofstream(directory / "other.json") << kOtherSceneJson;
+  fs::create_directories(directory / "out");
+  const ToolRun run = runTool(directory, "render scene.json other.json -o 'out/{name}.####.png' "
+                                         "--aovs 'out/{name}_aovs.####.exr' --frames 1-2 --orbit 30 --export-mesh 'out/{name}.ply'");
+  ASSERT_EQ(run.status, 0) << run.error_output;
+  EXPECT_EQ(filesIn(directory / "out").size(), 10u);  // 2 scenes x (2 PNG + 2 EXR + 1 PLY)
+  for (const char* name : {"scene", "other"}) {
+    const fs::path alone = freshDirectory(std::string("many_alone_") + name);
+    fs::copy_file(directory / (std::string(name) + ".json"), alone / "this.json", fs::copy_options::overwrite_existing);
+    ASSERT_EQ(runTool(alone, "render this.json -o 'b.####.png' --aovs 'a.####.exr' --frames 1-2 --orbit 30").status, 0);
+    for (const char* frame : {"0001", "0002"}) {
+      EXPECT_TRUE(readFile(alone / ("b." + std::string(frame) + ".png")) ==
+                  readFile(directory / "out" / (std::string(name) + "." + frame + ".png"))) << name << frame;
+      EXPECT_TRUE(readFile(alone / ("a." + std::string(frame) + ".exr")) ==
+                  readFile(directory / "out" / (std::string(name) + "_aovs." + frame + ".exr"))) << name << frame;
+    }
+  }
+  EXPECT_TRUE(readFile(directory / "out" / "scene.0001.png") != readFile(directory / "out" / "other.0001.png"));
+}
+
+// Every scene is checked before the first is drawn: one bad scene or path writes nothing.
+TEST(RenderSequence, ManyScenesBadInputExitsTwoAndWritesNothing) {
+  const char* const cases[] = {
+      "render scene.json missing.json -o 'out/{name}.png'",
+      "render scene.json broken.json -o 'out/{name}.png'",
+      "render scene.json other.json -o 'out/fixed.png'",                     // no {name}: they would overwrite
+      "render scene.json other.json -o 'out/{name}.png' --aovs out/a.exr",   // same for the AOVs
+      "render scene.json other.json -o 'out/{name}.png' --export-mesh out/m.ply",
+      "render scene.json sub/scene.json -o 'out/{name}.png'",                // two stems alike
+      "render scene.json other.json -o 'missing/{name}.png'",
+      "render scene.json -o 'out/{name}.tif' --skip-existing",               // no stamp in TIFF
+      "render scene.json -o 'out/{name}.png' --aovs 'out/{name}.png'",
+  };
+  for (const char* args : cases) {
+    const fs::path directory = freshDirectory("many_bad");
+    std::ofstream(directory / "other.json") << kOtherSceneJson;
+    std::ofstream(directory / "broken.json") << R"({"version": 1, "image": {"width": -4}})";
+    fs::create_directories(directory / "sub");
+    std::ofstream(directory / "sub" / "scene.json") << kOtherSceneJson;
+    fs::create_directories(directory / "out");
+    const ToolRun run = runTool(directory, args);
+    EXPECT_EQ(run.status, 2) << args;
+    EXPECT_EQ(run.error_output.rfind("ffraster: error: ", 0), 0u) << args << ": " << run.error_output;
+    EXPECT_TRUE(filesIn(directory / "out").empty()) << args;
+  }
+}
+
+fs::file_time_type anHourAgo() { return fs::file_time_type::clock::now() - std::chrono::hours(1); }
+
+// --skip-existing re-renders a missing file, a truncated one and one made from another scene,
+// and leaves every file that is up to date untouched (its mtime, set an hour back, stays).
+TEST(RenderSequence, SkipExistingRendersOnlyMissingDamagedAndStaleFiles) {
+  const std::string sequence = "-o 'out.####.png' --aovs 'aov.####.exr' --frames 1-4 --orbit 360";
+  const fs::path expected = freshDirectory("resume_expected"), directory = freshDirectory("resume");
+  ASSERT_EQ(render(expected, sequence).status, 0);
+  ASSERT_EQ(render(directory, sequence).status, 0);
+  const fs::file_time_type old_time = anHourAgo();
+  for (const std::string& name : filesIn(directory)) fs::last_write_time(directory / name, old_time);
+
+  fs::remove(directory / "out.0002.png");                                          // missing
+  const std::string exr = readFile(directory / "aov.0003.exr");                    // damaged
+  std::ofstream(directory / "aov.0003.exr", std::ios::binary | std::ios::trunc) << exr.substr(0, exr.size() / 2);
+  const fs::path other = freshDirectory("resume_other", kOtherSceneJson);          // another scene
+  ASSERT_EQ(render(other, sequence).status, 0);
+  fs::copy_file(other / "out.0004.png", directory / "out.0004.png", fs::copy_options::overwrite_existing);
+  fs::last_write_time(directory / "out.0004.png", old_time);
+  fs::last_write_time(directory / "aov.0003.exr", old_time);
+
+  const ToolRun run = render(directory, sequence + " --skip-existing");
+  ASSERT_EQ(run.status, 0) << run.error_output;
+  expectSameFiles(expected, directory, "after the resume");
+  const std::set<std::string> rewritten{"out.0002.png", "aov.0003.exr", "out.0004.png"};
+  for (const std::string& name : filesIn(directory)) {
+    if (name == "scene.json") continue;
+    if (rewritten.count(name)) {
+      EXPECT_NE(fs::last_write_time(directory / name), old_time) << name << " was not re-rendered";
+    } else {
+      EXPECT_EQ(fs::last_write_time(directory / name), old_time) << name << " was rewritten";
+    }
+  }
+  // Same run again: nothing to do, nothing written.
+  for (const std::string& name : filesIn(directory)) fs::last_write_time(directory / name, old_time);
+  ASSERT_EQ(render(directory, sequence + " --skip-existing").status, 0);
+  for (const std::string& name : filesIn(directory)) EXPECT_EQ(fs::last_write_time(directory / name), old_time) << name;
+  // Other AOV settings: the AOV files are stale, the beauty images are not.
+  ASSERT_EQ(render(directory, sequence + " --skip-existing --normal-space world").status, 0);
+  EXPECT_EQ(fs::last_write_time(directory / "out.0001.png"), old_time);
+  EXPECT_NE(fs::last_write_time(directory / "aov.0001.exr"), old_time);
+}
+
+// A write that fails while the sequence runs (the file-size limit, SIGXFSZ ignored) is an I/O
+// failure: exit status 3, not 2, and the frames before it stay.
+TEST(RenderSequence, WriteFailureExitsThree) {
+  const fs::path directory = freshDirectory("io_failure");
+  const ToolRun run = runTool(directory, "render scene.json -o 'out.#.png' --aovs 'aov.#.exr' --frames 1-3 "
+                                         "--exr-compression none", "trap '' XFSZ; ulimit -f 32;");
+  EXPECT_EQ(run.status, 3) << run.error_output;
+  EXPECT_NE(run.error_output.find("aov.1.exr"), std::string::npos) << run.error_output;
 }
 
 }  // namespace

@@ -1,0 +1,169 @@
+// Frame pipeline: see frame_pipeline.h for the contract.
+#include <apps/frame_pipeline.h>
+
+#include <apps/frame_stamp.h>
+#include <io/image_file.h>
+#include <io/ply_file.h>
+#include <scene/render.h>
+#include <scene/surface.h>
+
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+namespace ffraster {
+
+namespace {
+
+struct DrawnFrame {
+  const FramePlan* plan;
+  Scene scene;  // with the frame's camera, for the AOV file's attributes and the stamps
+  Framebuffer framebuffer;
+};
+
+// The hand-over between the drawing thread and the writer: a slot is reserved before a
+// frame is drawn and released once it is written, so at most `capacity` frames exist.
+class FrameHandOver {
+ public:
+  explicit FrameHandOver(int capacity) : capacity_(capacity) {}
+
+  // Waits for a free slot; false once the writer has given up.
+  bool reserve() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    room_.wait(lock, [&] { return aborted_ || in_flight_ < capacity_; });
+    if (aborted_) return false;
+    ++in_flight_;
+    return true;
+  }
+  void push(DrawnFrame frame) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ready_.push_back(std::move(frame));
+    arrived_.notify_one();
+  }
+  // Waits for the next frame; nullopt when the drawer has finished (or stopped) and all is taken.
+  std::optional<DrawnFrame> take() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    arrived_.wait(lock, [&] { return closed_ || !ready_.empty(); });
+    if (ready_.empty()) return std::nullopt;
+    DrawnFrame frame = std::move(ready_.front());
+    ready_.pop_front();
+    return frame;
+  }
+  void written() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    --in_flight_;
+    room_.notify_one();
+  }
+  void close() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closed_ = true;
+    arrived_.notify_all();
+  }
+  void abort() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    aborted_ = true;
+    ready_.clear();
+    room_.notify_all();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable room_, arrived_;
+  std::deque<DrawnFrame> ready_;
+  int capacity_;
+  int in_flight_ = 0;
+  bool closed_ = false;
+  bool aborted_ = false;
+};
+
+void writeFrame(const DrawnFrame& frame, const AovFileOptions& aov_options) {
+  const FramePlan& plan = *frame.plan;
+  if (plan.write_beauty) {
+    writeImage(plan.beauty_path, frame.framebuffer, {{kSceneHashKey, beautyStamp(frame.scene)}});
+  }
+  if (plan.write_aovs) {
+    writeAovFile(plan.aov_path, frame.scene, frame.framebuffer, aov_options,
+                 {{kSceneHashKey, aovStamp(frame.scene, aov_options)}});
+  }
+}
+
+// Draws frame after frame with the current scene's mesh, built when its scene comes up.
+class FrameDrawer {
+ public:
+  FrameDrawer(const RenderPlan& plan, int threads) : plan_(plan) { options_.threads = threads; }
+
+  Framebuffer draw(const FramePlan& frame, const Scene& scene) {
+    options_.aovs = frame.write_aovs;
+    if (scene.object.evaluate == Evaluation::kVertexShader) return renderScene(scene, options_);
+    if (frame.scene != mesh_scene_) prepareMesh(frame.scene);
+    return renderSceneMesh(scene, mesh_, options_);
+  }
+
+ private:
+  void prepareMesh(int scene_index) {
+    const ScenePlan& scene = plan_.scenes[scene_index];
+    mesh_ = Mesh{};  // the previous scene's mesh goes before the next one is built
+    mesh_ = buildMesh(scene.scene.object);
+    mesh_scene_ = scene_index;
+    if (!scene.mesh_path.empty()) writePly(scene.mesh_path, mesh_);
+  }
+
+  const RenderPlan& plan_;
+  RenderOptions options_;
+  Mesh mesh_;
+  int mesh_scene_ = -1;
+};
+
+// Meshes asked for by scenes none of whose frames are drawn (all skipped, or an empty shard
+// of a single frame) are still written, so the PLY does not depend on what was left to do.
+void writeMeshesOfUndrawnScenes(const RenderPlan& plan) {
+  std::vector<bool> drawn(plan.scenes.size(), false);
+  for (const FramePlan& frame : plan.frames) drawn[frame.scene] = true;
+  for (std::size_t i = 0; i < plan.scenes.size(); ++i) {
+    if (!drawn[i] && !plan.scenes[i].mesh_path.empty()) {
+      writePly(plan.scenes[i].mesh_path, buildMesh(plan.scenes[i].scene.object));
+    }
+  }
+}
+
+}  // namespace
+
+void renderPlannedFrames(const RenderPlan& plan, const FramePipelineOptions& options, ProgressBar& progress) {
+  writeMeshesOfUndrawnScenes(plan);
+  FrameHandOver hand_over(std::max(1, options.frames_in_flight));
+  std::exception_ptr write_error;
+  std::thread writer([&] {
+    try {
+      while (std::optional<DrawnFrame> frame = hand_over.take()) {
+        writeFrame(*frame, options.aov_options);
+        frame.reset();  // free the framebuffer before the drawer may start another
+        hand_over.written();
+        progress.frameDone();
+      }
+    } catch (...) {
+      write_error = std::current_exception();
+      hand_over.abort();
+    }
+  });
+  std::exception_ptr draw_error;
+  try {
+    FrameDrawer drawer(plan, options.threads);
+    for (const FramePlan& frame : plan.frames) {
+      if (!hand_over.reserve()) break;
+      Scene scene = frameScene(plan, frame);
+      Framebuffer framebuffer = drawer.draw(frame, scene);
+      hand_over.push(DrawnFrame{&frame, std::move(scene), std::move(framebuffer)});
+    }
+  } catch (...) {
+    draw_error = std::current_exception();
+  }
+  hand_over.close();
+  writer.join();
+  if (write_error) std::rethrow_exception(write_error);
+  if (draw_error) std::rethrow_exception(draw_error);
+}
+
+}  // namespace ffraster

@@ -1,0 +1,167 @@
+// Render plan: see render_plan.h for the contract.
+#include <apps/render_plan.h>
+
+#include <apps/frame_stamp.h>
+#include <apps/render_budget.h>
+#include <io/image_file.h>
+#include <scene/default_scene.h>
+#include <scene/scene_file.h>
+
+#include <filesystem>
+#include <set>
+#include <unistd.h>
+
+namespace ffraster {
+
+namespace {
+
+constexpr const char* kNameField = "{name}";
+constexpr const char* kDefaultSceneName = "default_scene";
+
+bool hasNameField(const std::string& path) { return path.find(kNameField) != std::string::npos; }
+
+std::string expandName(std::string path, const std::string& name) {
+  for (std::size_t at = path.find(kNameField); at != std::string::npos; at = path.find(kNameField, at + name.size())) {
+    path.replace(at, std::string(kNameField).size(), name);
+  }
+  return path;
+}
+
+Scene loadScene(const std::string& path) {
+  try {
+    return path.empty() ? defaultScene() : loadSceneFile(path);
+  } catch (const SceneError& e) {
+    // File-level errors already name the file; format errors start with the JSON path.
+    const std::string source = path.empty() ? "default scene" : path;
+    const std::string message = e.what();
+    throw RenderInputError(message.rfind(source, 0) == 0 ? message : source + ": " + message);
+  }
+}
+
+void checkMeshOutputPath(const std::string& path) {
+  const std::filesystem::path target(path);
+  if (target.extension() != ".ply") throw RenderInputError(path + ": the mesh is written as PLY; the name must end in .ply");
+  const std::string directory = target.parent_path().empty() ? "." : target.parent_path().string();
+  std::error_code error;
+  if (!std::filesystem::is_directory(directory, error)) {
+    throw RenderInputError(path + ": directory " + directory + " does not exist");
+  }
+  if (::access(directory.c_str(), W_OK) != 0) throw RenderInputError(path + ": directory " + directory + " is not writable");
+  if (std::filesystem::is_directory(target, error)) throw RenderInputError(path + ": is a directory");
+}
+
+void checkPatterns(const RenderArguments& args, const FrameRange& range) {
+  const bool several_scenes = args.scene_paths.size() > 1;
+  for (const std::string* path : {&args.output_path, &args.aov_path, &args.mesh_path}) {
+    if (path->empty()) continue;
+    if (several_scenes && !hasNameField(*path)) {
+      throw RenderInputError(*path + ": " + std::to_string(args.scene_paths.size()) +
+                             " scenes need {name} in the name (out/{name}.png)");
+    }
+    if (path != &args.mesh_path && range.count() > 1 && !hasFramePattern(*path)) {
+      throw RenderInputError(*path + ": " + std::to_string(range.count()) +
+                             " frames need a frame pattern in the name (out.####.png or out.%04d.png)");
+    }
+  }
+  if (!args.aov_path.empty() && args.aov_path == args.output_path) {
+    throw RenderInputError(args.aov_path + ": the AOV file and the beauty image need different names");
+  }
+}
+
+bool recordsStamps(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return extension == ".png" || extension == ".exr";
+}
+
+void checkSkipExisting(const RenderArguments& args) {
+  if (args.skip_existing && !recordsStamps(args.output_path)) {
+    throw RenderInputError(args.output_path + ": --skip-existing needs PNG or EXR output, the formats that record the scene hash");
+  }
+}
+
+// Each output path once in the whole plan: two frames or scenes writing one file is a mistake.
+class OutputPaths {
+ public:
+  void add(const std::string& path) {
+    const std::string normal = std::filesystem::absolute(path).lexically_normal().string();
+    if (!seen_.insert(normal).second) throw RenderInputError(path + ": two outputs of this render would write this file");
+  }
+
+ private:
+  std::set<std::string> seen_;
+};
+
+std::string framePath(const std::string& pattern, bool sequence, int frame, const std::string& name) {
+  return expandName(sequence ? expandFramePattern(pattern, frame) : pattern, name);
+}
+
+std::string sceneName(const std::string& scene_path) {
+  return scene_path.empty() ? kDefaultSceneName : std::filesystem::path(scene_path).stem().string();
+}
+
+void addScene(RenderPlan& plan, const RenderArguments& args, const std::string& scene_path,
+              const FrameRange& range, const std::vector<int>& frames, OutputPaths& outputs) {
+  ScenePlan scene{sceneName(scene_path), loadScene(scene_path), ""};
+  const bool sequence = !args.frames.empty();
+  for (const int frame : frames) {
+    FramePlan job;
+    job.scene = int(plan.scenes.size());
+    job.frame = frame;
+    job.camera = orbitCamera(scene.scene.camera, orbitAngleDegrees(range, args.orbit_degrees, frame));
+    job.beauty_path = framePath(args.output_path, sequence, frame, scene.name);
+    checkImageOutputPath(job.beauty_path);
+    outputs.add(job.beauty_path);
+    if (!args.aov_path.empty()) {
+      job.aov_path = framePath(args.aov_path, sequence, frame, scene.name);
+      checkAovOutputPath(job.aov_path);
+      outputs.add(job.aov_path);
+      job.write_aovs = true;
+    }
+    plan.frames.push_back(std::move(job));
+  }
+  if (!args.mesh_path.empty()) {
+    scene.mesh_path = expandName(args.mesh_path, scene.name);
+    checkMeshOutputPath(scene.mesh_path);
+    outputs.add(scene.mesh_path);
+  }
+  checkRenderBudget(scene.scene, !args.aov_path.empty(), args.max_memory);
+  plan.scenes.push_back(std::move(scene));
+}
+
+}  // namespace
+
+RenderPlan planRender(const RenderArguments& args) {
+  const FrameRange range = args.frames.empty() ? FrameRange{} : parseFrameRange(args.frames);
+  const std::vector<int> frames = shardFrames(range, parseShard(args.shard));
+  checkPatterns(args, range);
+  checkSkipExisting(args);
+  RenderPlan plan;
+  OutputPaths outputs;
+  const std::vector<std::string> scene_paths = args.scene_paths.empty() ? std::vector<std::string>{""} : args.scene_paths;
+  for (const std::string& scene_path : scene_paths) addScene(plan, args, scene_path, range, frames, outputs);
+  return plan;
+}
+
+Scene frameScene(const RenderPlan& plan, const FramePlan& frame) {
+  Scene scene = plan.scenes[frame.scene].scene;
+  scene.camera = frame.camera;
+  return scene;
+}
+
+void skipUpToDateOutputs(RenderPlan& plan, const AovFileOptions& aov_options) {
+  std::vector<FramePlan> pending;
+  for (FramePlan& frame : plan.frames) {
+    const Scene scene = frameScene(plan, frame);
+    frame.write_beauty = !fileHasStamp(frame.beauty_path, beautyStamp(scene));
+    frame.write_aovs = !frame.aov_path.empty() && !fileHasStamp(frame.aov_path, aovStamp(scene, aov_options));
+    if (frame.write_beauty || frame.write_aovs) {
+      pending.push_back(std::move(frame));
+    } else {
+      ++plan.skipped_frames;
+    }
+  }
+  plan.frames = std::move(pending);
+}
+
+}  // namespace ffraster
