@@ -87,6 +87,8 @@ void addSequenceOptions(CLI::App& command, RenderArguments& args) {
   command.add_option("--orbit", args.orbit_degrees,
                      "turn the camera about world z through camera.center by DEGREES over the range "
                      "(frame f: DEGREES * (f - A) / (B - A + 1))");
+  command.add_option("--orbit-range", args.orbit_range,
+                     "the frames A-B the orbit spans, when --frames is one chunk of them (default: --frames)");
   command.add_option("--shard", args.shard, "render only the frames whose index in the range is I modulo N (0-based I)");
   command.add_flag("--skip-existing", args.skip_existing,
                    "render only frames whose files are missing, damaged or made from another scene or camera");

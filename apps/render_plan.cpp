@@ -100,15 +100,24 @@ std::string sceneName(const std::string& scene_path) {
   return scene_path.empty() ? kDefaultSceneName : std::filesystem::path(scene_path).stem().string();
 }
 
+FrameRange orbitRange(const RenderArguments& args, const FrameRange& range) {
+  if (args.orbit_range.empty()) return range;
+  const FrameRange orbit = parseFrameRange(args.orbit_range);
+  if (range.first < orbit.first || range.last > orbit.last) {
+    throw RenderInputError("--frames " + args.frames + " is not inside --orbit-range " + args.orbit_range);
+  }
+  return orbit;
+}
+
 void addScene(RenderPlan& plan, const RenderArguments& args, const std::string& scene_path,
-              const FrameRange& range, const std::vector<int>& frames, OutputPaths& outputs) {
+              const FrameRange& orbit, const std::vector<int>& frames, OutputPaths& outputs) {
   ScenePlan scene{sceneName(scene_path), loadScene(scene_path), ""};
   const bool sequence = !args.frames.empty();
   for (const int frame : frames) {
     FramePlan job;
     job.scene = int(plan.scenes.size());
     job.frame = frame;
-    job.camera = orbitCamera(scene.scene.camera, orbitAngleDegrees(range, args.orbit_degrees, frame));
+    job.camera = orbitCamera(scene.scene.camera, orbitAngleDegrees(orbit, args.orbit_degrees, frame));
     job.beauty_path = framePath(args.output_path, sequence, frame, scene.name);
     checkImageOutputPath(job.beauty_path);
     outputs.add(job.beauty_path);
@@ -136,10 +145,11 @@ RenderPlan planRender(const RenderArguments& args) {
   const std::vector<int> frames = shardFrames(range, parseShard(args.shard));
   checkPatterns(args, range);
   checkSkipExisting(args);
+  const FrameRange orbit = orbitRange(args, range);
   RenderPlan plan;
   OutputPaths outputs;
   const std::vector<std::string> scene_paths = args.scene_paths.empty() ? std::vector<std::string>{""} : args.scene_paths;
-  for (const std::string& scene_path : scene_paths) addScene(plan, args, scene_path, range, frames, outputs);
+  for (const std::string& scene_path : scene_paths) addScene(plan, args, scene_path, orbit, frames, outputs);
   return plan;
 }
 

@@ -8,7 +8,9 @@
 // file's stem ("default_scene" for the built-in scene); with several scenes every given path
 // must contain it, and no two outputs of the plan may share a path. Frame patterns
 // (frame_sequence.h) are expanded before "{name}", so a scene name cannot act as one.
-// The frames are listed scene by scene, in frame order. skipUpToDateOutputs (--skip-existing)
+// The orbit's turn spans --orbit-range when given (a scheduler's chunk --frames 9-16 of a
+// 1-24 turntable: --orbit-range 1-24), else the --frames range; every frame rendered must lie
+// in it. The frames are listed scene by scene, in frame order. skipUpToDateOutputs (--skip-existing)
 // then marks the outputs whose file already decodes completely and carries the stamp this
 // run would write (frame_stamp.h); a frame with nothing left to write is dropped.
 #ifndef FFRASTER_APPS_RENDER_PLAN_H
@@ -31,6 +33,7 @@ struct RenderArguments {
   std::string aov_path;    // empty: no AOV file
   std::string mesh_path;   // empty: no PLY export
   std::string frames;      // empty: one frame, paths taken literally
+  std::string orbit_range;  // empty: the --frames range; else the frames the turn spans
   std::string shard = "0/1";
   double orbit_degrees = 0.0;
   AovFileOptions aov_options;

@@ -193,6 +193,18 @@ TEST(RenderSequence, OverlappedSequenceEqualsOneFramePerProcessForAnyThreadCount
   }
 }
 
+// A scheduler's contiguous chunks (--frames A-B of the whole turn, --orbit-range) give the
+// frames of the whole sequence rendered at once.
+TEST(RenderSequence, ChunksOfTheOrbitRangeEqualTheWholeSequence) {
+  const fs::path whole = freshDirectory("chunks_whole"), chunked = freshDirectory("chunks");
+  ASSERT_EQ(render(whole, "-o 'out.####.png' --frames 1-7 --orbit 360").status, 0);
+  for (const char* chunk : {"1-3", "4-6", "7-7"}) {
+    const ToolRun run = render(chunked, std::string("-o 'out.####.png' --orbit 360 --orbit-range 1-7 --frames ") + chunk);
+    ASSERT_EQ(run.status, 0) << chunk << ": " << run.error_output;
+  }
+  expectSameFiles(whole, chunked, "chunks 1-3, 4-6, 7-7 of 1-7");
+}
+
 TEST(RenderSequence, EveryFileRecordsTheStampOfItsFrame) {
   const fs::path directory = freshDirectory("stamps");
   ASSERT_EQ(render(directory, "-o 'out.#.png' --aovs 'aov.#.exr' --frames 0-1 --orbit 90").status, 0);
@@ -241,6 +253,8 @@ TEST(RenderSequence, ManyScenesBadInputExitsTwoAndWritesNothing) {
       "render scene.json other.json -o 'missing/{name}.png'",
       "render scene.json -o 'out/{name}.tif' --skip-existing",               // no stamp in TIFF
       "render scene.json -o 'out/{name}.png' --aovs 'out/{name}.png'",
+      "render scene.json -o 'out/{name}.#.png' --frames 3-9 --orbit-range 4-24",  // chunk outside the turn
+      "render scene.json -o 'out/{name}.#.png' --frames 3-9 --orbit-range 4",
   };
   for (const char* args : cases) {
     const fs::path directory = freshDirectory("many_bad");

@@ -1,0 +1,197 @@
+#!/usr/bin/env bash
+# CI step: a real one-node Slurm cluster on this machine, and every script of docs/farm.md.
+#  1. munged, slurmctld and slurmd start from a configuration written now into a temporary
+#     folder (localhost only, the machine's CPU count, non-default ports); every daemon is
+#     stopped by the pid it recorded, by a trap, whatever happens.
+#  2. tools/farm/slurm-array.sh renders a 24-frame turntable with AOVs as a 4-task array;
+#     every file must be byte-identical to a local run of the whole sequence.
+#  3. The same array again into a fresh folder; one task is cancelled (scancel) once it has
+#     written its first frame; resubmitted alone with the shard count pinned, it completes the
+#     sequence (byte-identical again) and no file finished before the resubmission is
+#     rewritten (mtimes).
+#  4. tools/farm/render-chunk.sh (OpenCue / Deadline / OpenJD chunks), parallel-shards.sh
+#     and parallel-scenes.sh (GNU parallel) each give the local run's files.
+# Needs build/ffraster (tools/setup.sh). Bounded to 6 minutes; measured about 1.5-2 minutes
+# on a loaded 2-core machine.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+if [ -z "${FFRASTER_SLURM_STEP_TIMED:-}" ]; then
+  FFRASTER_SLURM_STEP_TIMED=1 exec timeout --kill-after=20 360 bash "$0" "$@"
+fi
+
+install_missing() {
+  local missing=()
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return
+  local sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+install_missing slurm-wlm munge parallel
+
+export FFRASTER="$PWD/build/ffraster"
+[ -x "$FFRASTER" ] || { echo "50-slurm: $FFRASTER missing; run tools/setup.sh first" >&2; exit 1; }
+scene="$PWD/tools/farm/turntable.json"
+work=$(mktemp -d /tmp/ffraster-slurm.XXXXXX)
+chmod 0755 "$work"
+
+stop_daemons() {
+  local status=$?
+  for name in slurmd slurmctld munged; do
+    local pidfile="$work/$name.pid"
+    [ -s "$pidfile" ] || continue
+    local pid
+    pid=$(cat "$pidfile")
+    kill "$pid" 2>/dev/null || true
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -9 "$pid" 2>/dev/null || true
+  done
+  if [ "$status" -ne 0 ]; then
+    for log in "$work"/*.log "$work"/logs/*; do [ -f "$log" ] && { echo "--- $log"; tail -n 20 "$log"; }; done
+  fi
+  rm -rf "$work"
+  exit "$status"
+}
+trap stop_daemons EXIT
+trap 'exit 143' TERM
+trap 'exit 130' INT
+
+# --- 1. the cluster ---------------------------------------------------------------------
+host=$(hostname -s)
+cpus=$(nproc)
+mkdir -p "$work/spool" "$work/state" "$work/logs"
+dd if=/dev/urandom of="$work/munge.key" bs=1024 count=1 status=none
+chmod 0400 "$work/munge.key"
+munged --key-file="$work/munge.key" --socket="$work/munge.socket" --pid-file="$work/munged.pid" \
+  --log-file="$work/munged.log" --seed-file="$work/munge.seed"
+cat > "$work/slurm.conf" <<CONF
+ClusterName=ffraster-ci
+SlurmctldHost=$host(127.0.0.1)
+SlurmctldPort=26817
+SlurmdPort=26818
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket=$work/munge.socket
+SlurmUser=root
+SlurmdUser=root
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_CPU
+SchedulerType=sched/backfill
+SchedulerParameters=sched_interval=1
+MpiDefault=none
+ReturnToService=2
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+JobCompType=jobcomp/none
+MinJobAge=600
+KillWait=5
+StateSaveLocation=$work/state
+SlurmdSpoolDir=$work/spool
+SlurmctldPidFile=$work/slurmctld.pid
+SlurmdPidFile=$work/slurmd.pid
+SlurmctldLogFile=$work/slurmctld.log
+SlurmdLogFile=$work/slurmd.log
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
+PartitionName=ci Nodes=$host Default=YES MaxTime=INFINITE State=UP
+CONF
+export SLURM_CONF="$work/slurm.conf"
+slurmctld -i
+slurmd
+for _ in $(seq 100); do
+  sinfo -h -N -o '%T' 2>/dev/null | grep -Eq '^(idle|mixed|allocated)' && break
+  sleep 0.2
+done
+sinfo -h -N -o '%N %T %c' | grep -Eq 'idle|mixed|allocated' || { echo "50-slurm: the node never came up" >&2; exit 1; }
+echo "50-slurm: cluster up: $(sinfo -h -N -o '%N %T, %c CPUs')"
+
+# --- helpers ----------------------------------------------------------------------------
+submit() {  # submit OUT_DIR SBATCH_ARGS...: prints the job id
+  local out=$1; shift
+  sbatch --parsable --chdir="$out" --output="$work/logs/%A_%a.out" "$@" \
+    "$PWD/tools/farm/slurm-array.sh" "$scene" "$out" 1-24
+}
+wait_for_job() {  # wait_for_job JOB_ID
+  while [ -n "$(squeue -h -j "$1" -o '%i' 2>/dev/null)" ]; do sleep 0.3; done
+}
+task_exit_codes() {  # one "TaskId ExitCode State" line per array task
+  scontrol show job "$1" -o | sed -E 's/.*ArrayTaskId=([0-9]+).* JobState=([A-Z_]+).* ExitCode=([0-9:]+).*/\1 \3 \2/' | sort -n
+}
+frames_of() { (cd "$1" && ls -1 beauty.*.png aovs.*.exr 2>/dev/null | sort); }
+same_files() {  # same_files EXPECTED ACTUAL WHAT
+  diff <(frames_of "$1") <(frames_of "$2") >/dev/null || { echo "50-slurm: $3: different file lists" >&2; diff <(frames_of "$1") <(frames_of "$2") >&2 || true; exit 1; }
+  local n=0
+  for f in $(frames_of "$1"); do cmp -s "$1/$f" "$2/$f" || { echo "50-slurm: $3: $f differs" >&2; exit 1; }; n=$((n + 1)); done
+  [ "$n" -eq 48 ] || { echo "50-slurm: $3: $n files, expected 48" >&2; exit 1; }
+  echo "50-slurm: $3: 48 files byte-identical to the local run"
+}
+no_temporaries() {
+  local left
+  left=$(find "$1" -name '.*.tmp*' | wc -l)
+  [ "$left" -eq 0 ] || { echo "50-slurm: $2: $left temporary file(s) left behind" >&2; find "$1" -name '.*.tmp*' >&2; exit 1; }
+}
+
+# --- 2. the array, against a local run -----------------------------------------------------
+mkdir -p "$work/local" "$work/array" "$work/resume"
+start=$(date +%s)
+"$FFRASTER" render "$scene" -o "$work/local/beauty.####.png" --aovs "$work/local/aovs.####.exr" \
+  --frames 1-24 --orbit 360 -q
+echo "50-slurm: local run: $(( $(date +%s) - start )) s"
+start=$(date +%s)
+job=$(submit "$work/array" --array=0-3)
+wait_for_job "$job"
+echo "50-slurm: array job $job: $(( $(date +%s) - start )) s"
+task_exit_codes "$job"
+[ "$(task_exit_codes "$job" | awk '$2 != "0:0"' | wc -l)" -eq 0 ] || { echo "50-slurm: a task failed" >&2; exit 1; }
+same_files "$work/local" "$work/array" "4-task array"
+
+# --- 3. cancel one task mid-way, resubmit it ----------------------------------------------------
+# Task 1 renders frames 2, 6, 10, 14, 18, 22. Only $cpus tasks run at once, so it starts at once.
+job=$(submit "$work/resume" --array=0-3)
+for _ in $(seq 1200); do
+  [ -e "$work/resume/aovs.0002.exr" ] && break
+  sleep 0.05
+done
+[ -e "$work/resume/aovs.0002.exr" ] || { echo "50-slurm: task 1 wrote no frame in 60 s" >&2; exit 1; }
+scancel "${job}_1"
+wait_for_job "$job"
+task_exit_codes "$job"
+task_exit_codes "$job" | grep -q '^1 .* CANCELLED' || { echo "50-slurm: task 1 was not cancelled" >&2; exit 1; }
+missing=$(( 48 - $(frames_of "$work/resume" | wc -l) ))
+[ "$missing" -gt 0 ] || { echo "50-slurm: task 1 finished before scancel reached it" >&2; exit 1; }
+echo "50-slurm: task 1 cancelled with $missing of 48 files missing"
+no_temporaries "$work/resume" "after scancel"
+(cd "$work/resume" && find . -name '*.png' -o -name '*.exr' | sort | xargs stat -c '%n %.9Y') > "$work/before.txt"
+job=$(submit "$work/resume" --array=1 --export=ALL,FFRASTER_SHARDS=4)
+wait_for_job "$job"
+task_exit_codes "$job"
+[ "$(task_exit_codes "$job" | awk '$2 != "0:0"' | wc -l)" -eq 0 ] || { echo "50-slurm: the resubmitted task failed" >&2; exit 1; }
+(cd "$work/resume" && xargs stat -c '%n %.9Y' < <(cut -d' ' -f1 "$work/before.txt")) > "$work/after.txt"
+diff "$work/before.txt" "$work/after.txt" >&2 || { echo "50-slurm: finished frames were rewritten" >&2; exit 1; }
+echo "50-slurm: resubmitted task 1 rewrote none of the $(wc -l < "$work/before.txt") finished files"
+same_files "$work/local" "$work/resume" "cancelled and resumed array"
+no_temporaries "$work/resume" "after the resume"
+
+# --- 4. the other scripts of docs/farm.md -------------------------------------------------------
+mkdir -p "$work/chunks" "$work/parallel" "$work/scenes"
+for chunk in "1 8" "9 16" "17 24"; do
+  # shellcheck disable=SC2086
+  tools/farm/render-chunk.sh "$scene" "$work/chunks" 1-24 $chunk
+done
+same_files "$work/local" "$work/chunks" "render-chunk.sh, chunks 1-8, 9-16, 17-24"
+tools/farm/parallel-shards.sh "$scene" "$work/parallel" 1-24 "$cpus"
+same_files "$work/local" "$work/parallel" "parallel-shards.sh"
+printf '%s\n' reference/0[1-6]_*.json > "$work/scenes.txt"
+tools/farm/parallel-scenes.sh "$work/scenes.txt" "$work/scenes" "$cpus" 4
+for json in $(cat "$work/scenes.txt"); do
+  name=$(basename "$json" .json)
+  "$FFRASTER" diff "$work/scenes/$name.png" "reference/$name.png" >/dev/null \
+    || { echo "50-slurm: parallel-scenes.sh: $name.png differs from its golden" >&2; exit 1; }
+done
+echo "50-slurm: parallel-scenes.sh: $(wc -l < "$work/scenes.txt") scenes equal their goldens"
+echo "50-slurm: passed"
