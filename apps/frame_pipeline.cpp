@@ -82,7 +82,7 @@ class FrameHandOver {
 void writeFrame(const DrawnFrame& frame, const AovFileOptions& aov_options) {
   const FramePlan& plan = *frame.plan;
   if (plan.write_beauty) {
-    writeImage(plan.beauty_path, frame.framebuffer, {{kSceneHashKey, beautyStamp(frame.scene)}});
+    writeImage(plan.beauty_path, frame.framebuffer, ImageWriteOptions{}, {{kSceneHashKey, beautyStamp(frame.scene)}});
   }
   if (plan.write_aovs) {
     writeAovFile(plan.aov_path, frame.scene, frame.framebuffer, aov_options,

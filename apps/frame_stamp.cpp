@@ -1,7 +1,7 @@
 // Frame stamps: see frame_stamp.h for the contract.
 #include <apps/frame_stamp.h>
 
-#include <io/image_metadata.h>
+#include <io/file_metadata.h>
 #include <scene/scene_file.h>
 
 #include <openssl/evp.h>
@@ -56,10 +56,12 @@ std::string aovStamp(const Scene& frame_scene, const AovFileOptions& options) {
 }
 
 bool fileHasStamp(const std::string& path, const std::string& stamp) {
-  const std::optional<ImageMetadata> metadata = readCompleteImageMetadata(path);
+  const std::optional<FileMetadata> metadata = readFileMetadata(path);
   if (!metadata) return false;
-  const auto found = metadata->find(kSceneHashKey);
-  return found != metadata->end() && found->second == stamp;
+  for (const auto& [key, value] : *metadata) {
+    if (key == kSceneHashKey) return value == stamp;
+  }
+  return false;
 }
 
 }  // namespace ffraster

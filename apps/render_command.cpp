@@ -11,6 +11,7 @@
 #include <apps/progress.h>
 #include <apps/render_budget.h>
 #include <apps/render_plan.h>
+#include <io/file_writer.h>
 #include <io/image_file.h>
 #include <scene/scene_file.h>
 
@@ -63,7 +64,7 @@ int runRender(const RenderArguments& args) {
   ProgressBar progress(int(plan.frames.size()), show_progress);
   try {
     renderPlannedFrames(plan, options, progress);
-  } catch (const ImageFileError& e) {
+  } catch (const IoError& e) {
     progress.finish();
     return fail(kExitIoFailure, e.what());
   }
