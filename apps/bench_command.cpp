@@ -1,19 +1,19 @@
 // `ffraster bench [SCENE] [--frames N] [--threads N]`: how fast ffraster draws a scene.
 //
-// Contract: builds the scene's mesh once (timed), then renders `frames` frames after one
-// warm-up frame, each being what a frame costs: clear the framebuffer and draw the
-// prepared mesh (the 8-bit image is then in memory). Prints one JSON line: the median
-// frame in ms, triangles, pixels, the mesh build in ms and, for the median frame, the
-// seconds per pipeline stage from DrawStatistics. No comparison with OpenGL here (the
+// Contract: prepares the scene once (PreparedScene: every object's mesh built or read from
+// its file; timed), then renders `frames` frames after one warm-up frame, each being what
+// a frame costs: clear the framebuffer and draw every object (the 8-bit image is then in
+// memory). Prints one JSON line: the median frame in ms, triangles, pixels, the
+// preparation in ms (mesh_build_ms) and, for the median frame, the seconds per pipeline
+// stage from DrawStatistics, summed over the objects. No comparison with OpenGL here (the
 // product never links Mesa); bench/ffraster_bench does that.
 #include "command_line.h"
 
+#include <io/mesh_file.h>
 #include <raster/pipeline.h>
-#include <raster/vertex_stage.h>
 #include <scene/default_scene.h>
+#include <scene/render.h>
 #include <scene/scene_file.h>
-#include <scene/scene_setup.h>
-#include <scene/surface.h>
 
 #include <tbb/task_arena.h>
 
@@ -50,22 +50,25 @@ int runBench(const BenchArguments& args) {
     return fail(kExitBadInput, e.what());
   }
   const int threads = args.threads > 0 ? args.threads : tbb::this_task_arena::max_concurrency();
-  Mesh mesh;
+  std::unique_ptr<PreparedScene> prepared;
   auto start = std::chrono::steady_clock::now();
-  tbb::task_arena(threads).execute([&] { mesh = buildMesh(scene.object); });
+  try {
+    tbb::task_arena(threads).execute([&] {
+      prepared = std::make_unique<PreparedScene>(scene, [](const SurfaceObject& o) { return readMeshObject(o); });
+    });
+  } catch (const MeshFileError& e) {
+    return fail(kExitBadInput, e.what());
+  } catch (const SceneError& e) {
+    return fail(kExitBadInput, e.what());
+  }
   const double mesh_ms = msSince(start);
 
-  const PipelineState state = pipelineStateFor(scene);
-  const FixedFunctionVertexShader shader(
-      state, VertexArrays{mesh.positions.data(), mesh.normals.data(),
-                          mesh.uvs.empty() ? nullptr : mesh.uvs.data(), mesh.vertexCount()});
   Framebuffer framebuffer(scene.image.width, scene.image.height);
   std::vector<TimedFrame> frames;
   for (int f = 0; f <= args.frames; ++f) {  // frame 0 is the warm-up
     start = std::chrono::steady_clock::now();
     framebuffer.clear(scene.image.clear_color);
-    const DrawStatistics stats = drawTriangles(state, shader, mesh.indices.data(), mesh.indices.size(),
-                                               framebuffer, DrawOptions{threads});
+    const DrawStatistics stats = prepared->draw(framebuffer, threads);
     if (f > 0) frames.push_back({msSince(start), stats});
   }
   std::sort(frames.begin(), frames.end(), [](const TimedFrame& a, const TimedFrame& b) { return a.ms < b.ms; });

@@ -15,6 +15,7 @@ namespace {
 constexpr std::uint64_t kPipelineWorkingSet = 64ull << 20;
 
 std::uint64_t meshBytes(const SurfaceObject& object) {
+  if (object.shape == Shape::kMesh) return 0;  // known once read: the loaded_mesh_bytes
   const std::uint64_t su = std::uint64_t(object.segments.x), sv = std::uint64_t(object.segments.y);
   const std::uint64_t vertices = (su + 1) * (sv + 1);
   const std::uint64_t triangles = 2 * su * sv;
@@ -32,9 +33,11 @@ std::string mebibytes(std::uint64_t bytes) {
 
 }  // namespace
 
-std::uint64_t estimateRenderBytes(const Scene& scene, bool aovs) {
-  return Framebuffer::bytesNeeded(scene.image.width, scene.image.height, aovs) +
-         meshBytes(scene.object) + kPipelineWorkingSet;
+std::uint64_t estimateRenderBytes(const Scene& scene, bool aovs, std::uint64_t loaded_mesh_bytes) {
+  std::uint64_t generated = 0;
+  for (const SurfaceObject& object : scene.objects) generated += meshBytes(object);
+  return Framebuffer::bytesNeeded(scene.image.width, scene.image.height, aovs) + generated +
+         loaded_mesh_bytes + kPipelineWorkingSet;
 }
 
 std::uint64_t defaultMemoryLimit() {
@@ -43,13 +46,14 @@ std::uint64_t defaultMemoryLimit() {
   return std::uint64_t(pages) * std::uint64_t(page_size) / 2;
 }
 
-void checkRenderBudget(const Scene& scene, bool aovs, std::uint64_t limit_bytes) {
-  const std::uint64_t needed = estimateRenderBytes(scene, aovs);
+void checkRenderBudget(const Scene& scene, bool aovs, std::uint64_t limit_bytes,
+                       std::uint64_t loaded_mesh_bytes) {
+  const std::uint64_t needed = estimateRenderBytes(scene, aovs, loaded_mesh_bytes);
   if (needed > limit_bytes) {
     throw RenderBudgetError("the render would need about " + std::to_string(needed) + " bytes (" +
                             mebibytes(needed) + "), more than the memory limit of " +
                             std::to_string(limit_bytes) + " bytes (" + mebibytes(limit_bytes) +
-                            "); raise it with --max-memory or shrink image or segments");
+                            "); raise it with --max-memory or shrink image, segments or meshes");
   }
 }
 

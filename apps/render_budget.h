@@ -2,8 +2,11 @@
 // that cannot fit is refused up front instead of being killed halfway.
 //
 // Contract: estimateRenderBytes is an upper bound of the render's large allocations: the
-// framebuffer (colour, depth, optional AOV planes), the generated mesh (or the
-// vertex-shader path's parameter grid) and the pipeline's per-batch working set.
+// framebuffer (colour, depth, optional AOV planes), every generated surface (or the
+// vertex-shader path's parameter grid), the arrays of the mesh files read so far
+// (`loaded_mesh_bytes`: a mesh object's size is known only once its file is read;
+// io/mesh_file.h refuses a file that would not fit before allocating its arrays) and the
+// pipeline's per-batch working set.
 // checkRenderBudget throws RenderBudgetError, whose message gives both numbers, when the
 // estimate exceeds `limit_bytes`. defaultMemoryLimit is half the machine's physical memory.
 #ifndef FFRASTER_APPS_RENDER_BUDGET_H
@@ -20,9 +23,10 @@ struct RenderBudgetError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-std::uint64_t estimateRenderBytes(const Scene& scene, bool aovs);
+std::uint64_t estimateRenderBytes(const Scene& scene, bool aovs, std::uint64_t loaded_mesh_bytes = 0);
 std::uint64_t defaultMemoryLimit();
-void checkRenderBudget(const Scene& scene, bool aovs, std::uint64_t limit_bytes);
+void checkRenderBudget(const Scene& scene, bool aovs, std::uint64_t limit_bytes,
+                       std::uint64_t loaded_mesh_bytes = 0);
 
 }  // namespace ffraster
 

@@ -10,12 +10,12 @@
 #include <scene/default_scene.h>
 #include <apps/frame_sequence.h>
 #include <io/image_file.h>
+#include <io/mesh_file.h>
 #include <io/ply_file.h>
 #include <apps/progress.h>
 #include <scene/render.h>
 #include <apps/render_budget.h>
 #include <scene/scene_file.h>
-#include <scene/surface.h>
 
 #include <filesystem>
 #include <memory>
@@ -39,9 +39,11 @@ struct RenderArguments {
   bool quiet = false;
 };
 
-// What the checks produced: the scene and the frames this shard renders.
+// What the checks produced: the scene with its objects' arrays, and the frames this shard
+// renders.
 struct RenderPlan {
   Scene scene;
+  std::shared_ptr<const PreparedScene> prepared;
   FrameRange range;
   std::vector<int> frames;
   bool sequence = false;  // --frames given: paths are frame patterns
@@ -97,7 +99,18 @@ RenderPlan planRender(const RenderArguments& args, Scene scene) {
   plan.range = plan.sequence ? parseFrameRange(args.frames) : FrameRange{};
   plan.frames = shardFrames(plan.range, parseShard(args.shard));
   checkOutputPaths(args, plan);
-  checkRenderBudget(plan.scene, !args.aov_path.empty(), args.max_memory);
+  const bool aovs = !args.aov_path.empty();
+  checkRenderBudget(plan.scene, aovs, args.max_memory);
+  // Mesh files are read now, so a bad one writes nothing; each may use what is left.
+  std::uint64_t loaded = 0;
+  const MeshReader read_within_budget = [&](const SurfaceObject& object) {
+    const std::uint64_t used = estimateRenderBytes(plan.scene, aovs, loaded);
+    Mesh mesh = readMeshObject(object, args.max_memory > used ? args.max_memory - used : 0);
+    loaded += meshArrayBytes(mesh.vertexCount(), true, mesh.triangleCount());  // normals: file's or computed
+    return mesh;
+  };
+  plan.prepared = std::make_shared<const PreparedScene>(plan.scene, read_within_budget);
+  checkRenderBudget(plan.scene, aovs, args.max_memory, loaded);
   return plan;
 }
 
@@ -112,14 +125,14 @@ void renderFrame(const RenderArguments& args, const RenderPlan& plan, int frame)
   RenderOptions options;
   options.threads = args.threads;
   options.aovs = !args.aov_path.empty();
-  const Framebuffer framebuffer = renderScene(scene, options);
+  const Framebuffer framebuffer = plan.prepared->render(scene.camera, options);
   writeImage(framePath(plan, args.output_path, frame), framebuffer);
   if (options.aovs) writeAovFile(framePath(plan, args.aov_path, frame), scene, framebuffer, args.aov_options);
 }
 
 void renderPlan(const RenderArguments& args, const RenderPlan& plan) {
-  // The camera moves, the object does not: one mesh serves every frame.
-  if (!args.mesh_path.empty()) writePly(args.mesh_path, buildMesh(plan.scene.object));
+  // The camera moves, the objects do not: one mesh serves every frame.
+  if (!args.mesh_path.empty()) writePly(args.mesh_path, plan.prepared->worldGeometry());
   ProgressBar progress(int(plan.frames.size()), progressWanted(args.quiet));
   for (const int frame : plan.frames) {
     renderFrame(args, plan, frame);
@@ -150,6 +163,10 @@ int runRender(const RenderArguments& args) {
   } catch (const FrameSequenceError& e) {
     return fail(kExitBadInput, e.what());
   } catch (const RenderBudgetError& e) {
+    return fail(kExitBadInput, e.what());
+  } catch (const MeshFileError& e) {
+    return fail(kExitBadInput, e.what());
+  } catch (const SceneError& e) {  // a mesh object's normals the file does not have
     return fail(kExitBadInput, e.what());
   }
   renderPlan(args, plan);
@@ -186,7 +203,7 @@ void addRenderCommand(CLI::App& app, CommandResult& result) {
   command->add_option("--threads", args->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 1024));
   addAovOptions(*command, *args);
   addSequenceOptions(*command, *args);
-  command->add_option("--export-mesh", args->mesh_path, "also write the mesh as drawn to this PLY file");
+  command->add_option("--export-mesh", args->mesh_path, "also write every object as drawn, in world coordinates, to this PLY file");
   command->add_option("--max-memory", args->max_memory, "refuse renders needing more (K, M, G, KiB, ...; default half the RAM)")
       ->transform(CLI::AsSizeValue(false));
   command->callback([args, &result] { result.exit_status = runRender(*args); });

@@ -11,8 +11,10 @@
 // and date included, so the documented figures always come from one command.
 #include <bench/gl_bench.h>
 
+#include <io/mesh_file.h>
 #include <raster/pipeline.h>
 #include <raster/vertex_stage.h>
+#include <scene/render.h>
 #include <scene/scene_file.h>
 #include <scene/scene_setup.h>
 #include <scene/surface.h>
@@ -31,6 +33,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -71,26 +74,20 @@ struct SceneResult {
   double identical_fraction = 0;  // share of identical RGBA bytes, a sanity check
 };
 
-// ffraster's frame: the same work renderSceneMesh does, minus allocating the framebuffer.
+// ffraster's frame: the same work PreparedScene::render does, minus allocating the
+// framebuffer.
 class FfrasterFrame {
  public:
-  FfrasterFrame(const Scene& scene, const Mesh& mesh)
-      : scene_(scene), mesh_(mesh), state_(pipelineStateFor(scene)),
-        shader_(state_, VertexArrays{mesh.positions.data(), mesh.normals.data(),
-                                     mesh.uvs.empty() ? nullptr : mesh.uvs.data(), mesh.vertexCount()}),
-        framebuffer_(scene.image.width, scene.image.height) {}
+  explicit FfrasterFrame(const PreparedScene& prepared)
+      : prepared_(prepared), framebuffer_(prepared.scene().image.width, prepared.scene().image.height) {}
   void frame(int threads) {
-    framebuffer_.clear(scene_.image.clear_color);
-    drawTriangles(state_, shader_, mesh_.indices.data(), mesh_.indices.size(), framebuffer_,
-                  DrawOptions{threads});
+    framebuffer_.clear(prepared_.scene().image.clear_color);
+    prepared_.draw(framebuffer_, threads);
   }
   const std::vector<std::uint8_t>& color() const { return framebuffer_.color(); }
 
  private:
-  const Scene& scene_;
-  const Mesh& mesh_;
-  PipelineState state_;
-  FixedFunctionVertexShader shader_;
+  const PreparedScene& prepared_;
   Framebuffer framebuffer_;
 };
 
@@ -99,9 +96,10 @@ double vertexShaderPathMs(const Scene& scene, int threads) {
   return millisecondsOf([&] {
     tbb::task_arena arena(threads);
     arena.execute([&] {
-      const Mesh grid = buildParameterGrid(scene.object);
-      const PipelineState state = pipelineStateFor(scene);
-      const SurfaceVertexShader shader(state, scene.object, grid.uvs.data(), grid.uvs.size());
+      const SurfaceObject& object = scene.objects.front();
+      const Mesh grid = buildParameterGrid(object);
+      const PipelineState state = pipelineStateFor(scene, object);
+      const SurfaceVertexShader shader(state, object, grid.uvs.data(), grid.uvs.size());
       // Each task shades its range through a small buffer, as the pipeline consumes shaded
       // vertices block by block (a mesh-sized ShadedVertex array would mostly time page
       // faults); the checksum keeps the results alive.
@@ -139,17 +137,27 @@ SceneResult benchScene(const std::string& path, const Arguments& args) {
   SceneResult result;
   result.name = path.substr(path.find_last_of('/') + 1);
   const Scene scene = loadSceneFile(path);
-  Mesh mesh;
+  if (scene.objects.size() != 1 || scene.objects.front().evaluate != Evaluation::kMesh) {
+    throw std::invalid_argument(path + ": the bench compares one-object scenes drawn from arrays");
+  }
+  // Building the surface, or reading the model file (then "vertex-shader path" is not timed).
+  std::unique_ptr<PreparedScene> prepared;
   {
     tbb::task_arena arena(args.threads);
-    result.mesh_ms = millisecondsOf([&] { arena.execute([&] { mesh = buildMesh(scene.object); }); });
+    result.mesh_ms = millisecondsOf([&] {
+      arena.execute([&] {
+        prepared = std::make_unique<PreparedScene>(scene, [](const SurfaceObject& o) { return readMeshObject(o); });
+      });
+    });
   }
-  result.vertex_shader_path_ms = vertexShaderPathMs(scene, args.threads);
+  const bool mesh_file = scene.objects.front().shape == Shape::kMesh;
+  result.vertex_shader_path_ms = mesh_file ? 0.0 : vertexShaderPathMs(scene, args.threads);
+  const Mesh& mesh = prepared->geometry(0);
   result.triangles = mesh.triangleCount();
   result.pixels = std::uint64_t(scene.image.width) * scene.image.height;
 
   GlBenchRenderer gl(scene, mesh);
-  FfrasterFrame ff(scene, mesh);
+  FfrasterFrame ff(*prepared);
   std::vector<double> gl_ms, ff_ms, ff1_ms;
   for (int f = 0; f < args.warmup + args.frames; ++f) {
     const double g = millisecondsOf([&] { gl.frame(); });
@@ -205,14 +213,15 @@ std::string markdownTable(const std::vector<SceneResult>& results, const Argumen
       << " frames after " << args.warmup << " warm-up frames, alternating.\n\n"
       << "| scene | triangles | pixels | llvmpipe ms | ffraster ms | ratio (x llvmpipe) | "
          "ffraster 1 thread ms | speed-up 1 -> "
-      << args.threads << " | buildMesh ms | vertex-shader path ms | identical bytes |\n"
+      << args.threads << " | buildMesh / file read ms | vertex-shader path ms | identical bytes |\n"
       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const SceneResult& r : results) {
     out << "| " << r.name << " | " << r.triangles << " | " << r.pixels << " | "
         << format("%.1f", r.llvmpipe_ms) << " | " << format("%.1f", r.ffraster_ms) << " | "
         << format("%.2f", r.llvmpipe_ms / r.ffraster_ms) << " | " << format("%.1f", r.ffraster_1t_ms)
         << " | " << format("%.2f", r.ffraster_1t_ms / r.ffraster_ms) << " | "
-        << format("%.1f", r.mesh_ms) << " | " << format("%.1f", r.vertex_shader_path_ms) << " | "
+        << format("%.1f", r.mesh_ms) << " | "
+        << (r.vertex_shader_path_ms > 0.0 ? format("%.1f", r.vertex_shader_path_ms) : std::string("-")) << " | "
         << format("%.2f%%", 100.0 * r.identical_fraction) << " |\n";
   }
   return out.str();

@@ -25,8 +25,13 @@ constexpr int kMaxSegments = 64;
 void clampToSmallSize(ffraster::Scene& scene) {
   scene.image.width = std::min(scene.image.width, kMaxImageSide);
   scene.image.height = std::min(scene.image.height, kMaxImageSide);
-  scene.object.segments.x = std::min(scene.object.segments.x, kMaxSegments);
-  scene.object.segments.y = std::min(scene.object.segments.y, kMaxSegments);
+  // A few small objects: mesh files are not the fuzzer's input (they have their own tests).
+  if (scene.objects.size() > 4) scene.objects.resize(4);
+  for (ffraster::SurfaceObject& object : scene.objects) {
+    if (object.shape == ffraster::Shape::kMesh) object.shape = ffraster::Shape::kPlane;
+    object.segments.x = std::min(object.segments.x, kMaxSegments);
+    object.segments.y = std::min(object.segments.y, kMaxSegments);
+  }
 }
 
 template <typename Vec>

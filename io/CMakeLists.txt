@@ -1,7 +1,10 @@
-# File formats: the beauty image, the AOV OpenEXR file and the PLY mesh. Everything that
+# File formats: the beauty image, the AOV OpenEXR file, the PLY mesh and model files (Assimp). Everything that
 # knows a file format lives here; scene/ is the scene model and its geometry.
 file(GLOB FFRASTER_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER FFRASTER_IO_SOURCES EXCLUDE REGEX "_test\\.cpp$")
 add_library(ffraster_io STATIC ${FFRASTER_IO_SOURCES})
 target_link_libraries(ffraster_io PUBLIC ffraster_scene
   PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR TBB::tbb)
+# Model files (io/mesh_file.cpp) through Debian's libassimp-dev.
+find_package(assimp REQUIRED)
+target_link_libraries(ffraster_io PRIVATE assimp::assimp)

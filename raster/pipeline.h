@@ -28,6 +28,8 @@ namespace ffraster {
 
 struct DrawOptions {
   int threads = 0;  // 0: all hardware threads
+  // Written to the id.object AOV plane of the pixels this draw covers (AOVs only).
+  std::uint32_t object_id = 0;
 };
 
 // Wall-clock seconds spent per stage, summed over the batches of a draw.

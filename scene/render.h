@@ -1,15 +1,25 @@
 // Render: a Scene in, a finished framebuffer out; the few lines a library user calls.
 //
-// Contract: renderScene builds the surface (scene/surface.h), the pipeline state
-// (scene/scene_setup.h) and draws it with the raster pipeline (raster/pipeline.h) into a
-// framebuffer of the scene's image size, cleared to its clear colour. Deterministic: the
-// same scene gives the same bytes for any thread count.
+// Contract: a scene is drawn as an OpenGL program would draw it: glClear, then for every
+// object, in array order, one glDrawElements with that object's modelview, material and
+// current colour (scene/scene_setup.h), into the same framebuffer (so depth ties between
+// objects go to the earlier one, as GL_LESS does). PreparedScene builds each object's
+// arrays once (the generated surface, its parameter grid for "evaluate": "vertex_shader",
+// or a model file through a MeshReader) and can then draw any number of frames, each with
+// its own camera. With AOVs, object i's pixels get id.object i + 1 and id.primitive the
+// triangle's index in its object's index list. Deterministic: the same scene gives the same
+// bytes for any thread count.
 #ifndef FFRASTER_SCENE_RENDER_H
 #define FFRASTER_SCENE_RENDER_H
 
 #include <raster/framebuffer.h>
+#include <raster/pipeline.h>
 #include <scene/mesh.h>
 #include <scene/scene.h>
+
+#include <cstdint>
+#include <functional>
+#include <vector>
 
 namespace ffraster {
 
@@ -18,8 +28,59 @@ struct RenderOptions {
   bool aovs = false;       // also fill the framebuffer's AOV planes
 };
 
-Framebuffer renderScene(const Scene& scene, const RenderOptions& options = {});
-// Same, drawing an already built mesh (what the oracle and the benchmark use).
+// Reads a mesh object's model file (object.file): positions, normals exactly as the file
+// has them (empty when it has none; uvs stay empty) and three indices a triangle. Throws
+// on a bad file. io/mesh_file.h's readMeshObject is the one the tool uses.
+using MeshReader = std::function<Mesh(const SurfaceObject& object)>;
+
+class PreparedScene {
+ public:
+  // Builds or reads every object's arrays. A mesh object takes its normals as the scene
+  // says (the file's, or area-weighted ones: scene/mesh_normals.h); SceneError when the
+  // scene has a mesh object and no reader was given, or asks for the file's normals of a
+  // file that has none. Whatever read_mesh throws passes through.
+  explicit PreparedScene(Scene scene, const MeshReader& read_mesh = {});
+
+  const Scene& scene() const { return scene_; }
+  std::size_t objectCount() const { return objects_.size(); }
+  // The arrays drawn for object i (positions and normals empty on the vertex-shader path,
+  // which draws a grid of (u, v) only).
+  const Mesh& geometry(std::size_t i) const { return objects_[i].geometry; }
+  bool evaluatedInVertexShader(std::size_t i) const { return objects_[i].vertex_shader; }
+  std::uint64_t triangleCount() const;
+  std::uint64_t geometryBytes() const;  // what the prepared arrays take
+  // Every object as one mesh in world coordinates (after its transform, before the view),
+  // objects in order, indices offset by the vertices before: what --export-mesh writes.
+  // An object whose transform is the identity keeps its floats bit for bit; otherwise
+  // positions are M * p and normals normalise(inverse-transpose(M) * n), in double, rounded
+  // once. Vertex-shader objects are exported as buildMesh gives them (the same bits).
+  Mesh worldGeometry() const;
+
+  // Draws every object into `framebuffer` (neither cleared nor resized), seen by `camera`
+  // instead of the scene's; returns the draws' statistics summed.
+  DrawStatistics draw(const Camera& camera, Framebuffer& framebuffer, int threads = 0) const;
+  DrawStatistics draw(Framebuffer& framebuffer, int threads = 0) const {
+    return draw(scene_.camera, framebuffer, threads);
+  }
+  // A framebuffer of the scene's image size (with AOV planes if asked), cleared to the
+  // clear colour, then draw(camera, ...).
+  Framebuffer render(const Camera& camera, const RenderOptions& options = {}) const;
+  Framebuffer render(const RenderOptions& options = {}) const { return render(scene_.camera, options); }
+
+ private:
+  struct Object {
+    Mesh geometry;
+    bool vertex_shader = false;
+  };
+  Scene scene_;
+  std::vector<Object> objects_;
+};
+
+// PreparedScene(scene, read_mesh).render(options): one frame.
+Framebuffer renderScene(const Scene& scene, const RenderOptions& options = {},
+                        const MeshReader& read_mesh = {});
+// A one-object scene drawn from an already built mesh (what the oracle's single-object
+// scenes use): the first object's state, `mesh` as its arrays.
 Framebuffer renderSceneMesh(const Scene& scene, const Mesh& mesh, const RenderOptions& options = {});
 
 }  // namespace ffraster

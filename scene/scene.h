@@ -2,7 +2,11 @@
 //
 // Contract: every field holds the value the file gave or, where the file is silent, the
 // OpenGL default the format lists. Nothing here is derived: matrices, meshes and pipeline
-// state are built from a Scene by scene/scene_setup.h and scene/surface.h.
+// state are built from a Scene by scene/scene_setup.h and scene/surface.h. A scene is a
+// list of objects, each a shape, a transform and a material: a file's single `object`
+// is read as a one-object list. Every object holds its resolved name and materials (the
+// top-level ones where it gives none); a mesh's `file` is as written in the scene text,
+// or, read with loadSceneFile, joined to the scene file's directory.
 #ifndef FFRASTER_SCENE_SCENE_H
 #define FFRASTER_SCENE_SCENE_H
 
@@ -34,9 +38,12 @@ struct Camera {
   float far_plane = 20.0f;
 };
 
-enum class Shape { kTorus, kPlane };
+enum class Shape { kTorus, kPlane, kMesh };
 enum class BumpNormals { kBase, kTbn, kAnalytic, kMesh };
 enum class Evaluation { kMesh, kVertexShader };
+// A mesh object's vertex normals: kAuto is the format's default ("file" when the file
+// has normals, else "mesh") and is never written back.
+enum class MeshNormals { kAuto, kFile, kMesh };
 
 struct Bumps {
   bool present = false;  // false: the object has no bump grid
@@ -56,6 +63,9 @@ struct TransformOp {
 
 struct SurfaceObject {
   Shape shape = Shape::kTorus;
+  std::string name = "object0";           // "object<i>" (i: index in objects) unless named
+  std::string file;                       // mesh only: the model file
+  MeshNormals normals = MeshNormals::kAuto;  // mesh only
   float major_radius = 1.0f;
   float minor_radius = 0.4f;
   glm::ivec2 segments{64, 128};  // quads along u and v; the plane's default is {64, 64}
@@ -63,7 +73,12 @@ struct SurfaceObject {
   Evaluation evaluate = Evaluation::kMesh;
   std::vector<TransformOp> transform;
   glm::vec4 color{1.0f, 1.0f, 1.0f, 1.0f};
+  Material material{};       // the scene's `material` unless the object gives its own
+  Material back_material{};  // the scene's `back_material` unless the object gives its own
 };
+
+// The most objects a scene may hold (ids and the budget stay small numbers).
+inline constexpr int kMaxSceneObjects = 4096;
 
 enum class LightSpace { kWorld, kEye };
 
@@ -96,7 +111,7 @@ struct Scene {
   int version = 1;
   ImageSettings image{};
   Camera camera{};
-  SurfaceObject object{};
+  std::vector<SurfaceObject> objects = std::vector<SurfaceObject>(1);  // drawn in order
   Material material{};
   Material back_material{};  // equals `material` unless the file gives back_material
   std::vector<SceneLight> lights;

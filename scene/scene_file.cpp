@@ -318,7 +318,11 @@ using NameTable = std::pair<const char*, E>;
 
 constexpr NameTable<Projection> kProjectionNames[] = {{"perspective", Projection::kPerspective},
                                                       {"ortho", Projection::kOrtho}};
-constexpr NameTable<Shape> kShapeNames[] = {{"torus", Shape::kTorus}, {"plane", Shape::kPlane}};
+constexpr NameTable<Shape> kShapeNames[] = {
+    {"torus", Shape::kTorus}, {"plane", Shape::kPlane}, {"mesh", Shape::kMesh}};
+// kAuto has no name: it is the default and is never written.
+constexpr NameTable<MeshNormals> kMeshNormalsNames[] = {{"file", MeshNormals::kFile},
+                                                        {"mesh", MeshNormals::kMesh}};
 constexpr NameTable<BumpNormals> kBumpNormalsNames[] = {{"base", BumpNormals::kBase},
                                                         {"tbn", BumpNormals::kTbn},
                                                         {"analytic", BumpNormals::kAnalytic},
@@ -570,12 +574,36 @@ void checkMinorRadius(const SurfaceObject& object, const ObjectFields& fields) {
   }
 }
 
-SurfaceObject parseObject(const Json& value, const std::string& path) {
-  SurfaceObject object;
-  const ObjectFields fields(value, path,
-                            {"shape", "major_radius", "minor_radius", "segments", "bumps",
-                             "evaluate", "transform", "color"});
-  fields.read("shape", object.shape, enumOf(kShapeNames));
+// Fields of a torus or plane that a mesh does not have, and those only a mesh has.
+constexpr const char* kSurfaceOnlyKeys[] = {"major_radius", "minor_radius", "segments", "bumps",
+                                            "evaluate"};
+constexpr const char* kMeshOnlyKeys[] = {"file", "normals"};
+
+void checkShapeKeys(const SurfaceObject& object, const ObjectFields& fields) {
+  const bool mesh = object.shape == Shape::kMesh;
+  if (mesh) {
+    for (const char* key : kSurfaceOnlyKeys) {
+      if (fields.find(key)) fail(fields.pathOf(key), "only a torus or a plane has this field, not a mesh");
+    }
+  } else {
+    for (const char* key : kMeshOnlyKeys) {
+      if (fields.find(key)) {
+        fail(fields.pathOf(key), std::string("only a mesh has this field, not a ") +
+                                     nameOf(object.shape, kShapeNames));
+      }
+    }
+  }
+}
+
+std::string readNonEmptyString(const Json& value, const std::string& path) {
+  if (!value.is_string()) fail(path, "expected a string, got " + describe(value));
+  const std::string& text = value.get_ref<const std::string&>();
+  if (text.empty()) fail(path, "the string is empty");
+  if (text.find('\0') != std::string::npos) fail(path, "the string contains a NUL character");
+  return text;
+}
+
+void readTorusOrPlaneFields(SurfaceObject& object, const ObjectFields& fields) {
   const bool torus = object.shape == Shape::kTorus;
   object.segments = torus ? glm::ivec2(64, 128) : glm::ivec2(64, 64);
   fields.read("major_radius", object.major_radius, floatIn(greaterThan(0.0f)));
@@ -587,9 +615,62 @@ SurfaceObject parseObject(const Json& value, const std::string& path) {
   });
   fields.read("bumps", object.bumps, parseBumps);
   fields.read("evaluate", object.evaluate, enumOf(kEvaluationNames));
+}
+
+void readMeshFields(SurfaceObject& object, const ObjectFields& fields, const std::string& path) {
+  object.segments = glm::ivec2(64, 64);  // unused; fixed so that a round trip compares equal
+  if (!fields.find("file")) fail(path, "a mesh needs \"file\", the path of its model file");
+  fields.read("file", object.file, readNonEmptyString);
+  fields.read("normals", object.normals, enumOf(kMeshNormalsNames));
+}
+
+Material parseMaterial(const Json& value, const std::string& path, Material material);
+
+// `index` names the default; `defaults` gives the materials an object without its own takes;
+// `with_materials`: objects in `objects` may have their own, the single `object` may not.
+SurfaceObject parseObject(const Json& value, const std::string& path, std::size_t index,
+                          const Scene& defaults, bool with_materials) {
+  SurfaceObject object;
+  object.name = "object" + std::to_string(index);
+  object.material = defaults.material;
+  object.back_material = defaults.back_material;
+  const ObjectFields fields(value, path,
+                            {"shape", "name", "file", "normals", "major_radius", "minor_radius",
+                             "segments", "bumps", "evaluate", "transform", "color", "material",
+                             "back_material"});
+  fields.read("shape", object.shape, enumOf(kShapeNames));
+  checkShapeKeys(object, fields);
+  if (!with_materials) {
+    for (const char* key : {"material", "back_material"}) {
+      if (fields.find(key)) fail(fields.pathOf(key), "per-object materials belong to objects in \"objects\"; use the top-level one");
+    }
+  }
+  fields.read("name", object.name, readNonEmptyString);
+  if (object.shape == Shape::kMesh) {
+    readMeshFields(object, fields, path);
+  } else {
+    readTorusOrPlaneFields(object, fields);
+  }
   fields.read("transform", object.transform, parseTransform);
   fields.read("color", object.color, readVec4);
+  // As at the top level: a given back_material starts from the GL defaults, an omitted one
+  // is the object's front material when the object gives one, else the scene's back material.
+  const auto readOwnMaterial = [](const Json& v, const std::string& p) { return parseMaterial(v, p, Material{}); };
+  fields.read("material", object.material, readOwnMaterial);
+  if (fields.find("material")) object.back_material = object.material;
+  fields.read("back_material", object.back_material, readOwnMaterial);
   return object;
+}
+
+std::vector<SurfaceObject> parseObjects(const Json& value, const std::string& path, const Scene& defaults) {
+  const std::string expected = "expected an array of 1 to " + std::to_string(kMaxSceneObjects) + " objects, got ";
+  if (!value.is_array()) fail(path, expected + describe(value));
+  if (value.empty() || value.size() > std::size_t(kMaxSceneObjects)) fail(path, expected + std::to_string(value.size()));
+  std::vector<SurfaceObject> objects;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    objects.push_back(parseObject(value[i], indexPath(path, i), i, defaults, true));
+  }
+  return objects;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -702,17 +783,26 @@ Scene parseSceneObject(const Json& root) {
   // The version comes first: a file of another version may well have keys this one lacks.
   if (root.contains("version")) scene.version = readVersion(root.at("version"), "version");
   const ObjectFields fields(root, "",
-                            {"version", "image", "camera", "object", "material", "back_material",
-                             "lights", "light_model", "state"});
+                            {"version", "image", "camera", "object", "objects", "material",
+                             "back_material", "lights", "light_model", "state"});
   fields.read("image", scene.image, parseImage);
   fields.read("camera", scene.camera, parseCamera);
-  fields.read("object", scene.object, parseObject);
+  if (fields.find("object") && fields.find("objects")) {
+    fail("objects", "a scene has either \"object\" or \"objects\", never both");
+  }
   fields.read("material", scene.material, readMaterialFromGlDefaults);
   // Decision: back_material defaults to the whole front material when omitted; when given, its
   // own omitted keys take the GL defaults, NOT the front material's values (each glMaterial
   // face starts from the GL defaults). So {"back_material": {}} means a GL-default back face.
   scene.back_material = scene.material;
   fields.read("back_material", scene.back_material, readMaterialFromGlDefaults);
+  // The objects come after the materials, which they default to.
+  scene.objects.front().material = scene.material;
+  scene.objects.front().back_material = scene.back_material;
+  if (const Json* object = fields.find("object")) {
+    scene.objects = {parseObject(*object, "object", 0, scene, false)};
+  }
+  if (const Json* objects = fields.find("objects")) scene.objects = parseObjects(*objects, "objects", scene);
   fields.read("lights", scene.lights, parseLights);
   fields.read("light_model", scene.light_model, parseLightModel);
   fields.read("state", scene.state, parseState);
@@ -788,17 +878,28 @@ Json transformOpJson(const TransformOp& op) {
   return json;
 }
 
+Json materialJson(const Material& material);
+
+// Every field the object's shape has, and its resolved name and materials.
 Json objectJson(const SurfaceObject& object) {
   Json json = Json::object();
   json["shape"] = nameOf(object.shape, kShapeNames);
-  json["major_radius"] = floatJson(object.major_radius);
-  json["minor_radius"] = floatJson(object.minor_radius);
-  json["segments"] = Json::array({object.segments.x, object.segments.y});
-  if (object.bumps.present) json["bumps"] = bumpsJson(object.bumps);
-  json["evaluate"] = nameOf(object.evaluate, kEvaluationNames);
+  json["name"] = object.name;
+  if (object.shape == Shape::kMesh) {
+    json["file"] = object.file;
+    if (object.normals != MeshNormals::kAuto) json["normals"] = nameOf(object.normals, kMeshNormalsNames);
+  } else {
+    json["major_radius"] = floatJson(object.major_radius);
+    json["minor_radius"] = floatJson(object.minor_radius);
+    json["segments"] = Json::array({object.segments.x, object.segments.y});
+    if (object.bumps.present) json["bumps"] = bumpsJson(object.bumps);
+    json["evaluate"] = nameOf(object.evaluate, kEvaluationNames);
+  }
   json["transform"] = Json::array();
   for (const TransformOp& op : object.transform) json["transform"].push_back(transformOpJson(op));
   json["color"] = floatsJson(object.color);
+  json["material"] = materialJson(object.material);
+  json["back_material"] = materialJson(object.back_material);
   return json;
 }
 
@@ -898,7 +999,15 @@ Scene parseScene(const std::string& json_text) {
 Scene loadSceneFile(const std::string& path) {
   const std::string text = readFileText(path);
   if (isBlank(text)) throw SceneError(path + ": the file is empty");
-  return parseScene(text);
+  Scene scene = parseScene(text);
+  // Model files are named relative to the scene file.
+  const std::filesystem::path directory = std::filesystem::path(path).parent_path();
+  for (SurfaceObject& object : scene.objects) {
+    if (object.shape == Shape::kMesh && std::filesystem::path(object.file).is_relative()) {
+      object.file = (directory / object.file).lexically_normal().string();
+    }
+  }
+  return scene;
 }
 
 std::string sceneToJson(const Scene& scene) {
@@ -906,9 +1015,10 @@ std::string sceneToJson(const Scene& scene) {
   json["version"] = scene.version;
   json["image"] = imageJson(scene.image);
   json["camera"] = cameraJson(scene.camera);
-  json["object"] = objectJson(scene.object);
   json["material"] = materialJson(scene.material);
   json["back_material"] = materialJson(scene.back_material);
+  json["objects"] = Json::array();
+  for (const SurfaceObject& object : scene.objects) json["objects"].push_back(objectJson(object));
   json["lights"] = Json::array();
   for (const SceneLight& light : scene.lights) json["lights"].push_back(lightJson(light));
   json["light_model"] = lightModelJson(scene.light_model);

@@ -126,18 +126,18 @@ glm::dmat4 viewMatrix(const Camera& camera) {
   return lookAtMatrix(glm::dvec3(camera.eye), glm::dvec3(camera.center), glm::dvec3(camera.up));
 }
 
-PipelineState pipelineStateFor(const Scene& scene) {
+PipelineState pipelineStateFor(const Scene& scene, const SurfaceObject& object) {
   PipelineState state;
   const glm::dmat4 view = viewMatrix(scene.camera);
   state.transform.projection = glm::mat4(projectionMatrix(scene));
-  state.transform.modelview = glm::mat4(view * modelMatrix(scene.object.transform));
+  state.transform.modelview = glm::mat4(view * modelMatrix(object.transform));
   state.transform.normalize = scene.state.normalize;
   state.transform.rescale_normal = scene.state.rescale_normal;
 
   LightingState& lighting = state.lighting;
   lighting.enabled = scene.state.lighting;
-  lighting.front_material = scene.material;
-  lighting.back_material = scene.back_material;
+  lighting.front_material = object.material;
+  lighting.back_material = object.back_material;
   lighting.model = scene.light_model;
   for (std::size_t i = 0; i < scene.lights.size() && i < std::size_t(kMaxLights); ++i) {
     lighting.lights[i] = lightFor(scene.lights[i], glm::mat4(view));
@@ -147,8 +147,10 @@ PipelineState pipelineStateFor(const Scene& scene) {
   state.raster.cull_mode = scene.state.cull_face;
   state.raster.front_face = scene.state.front_face;
   state.raster.depth_test = scene.state.depth_test;
-  state.current_color = scene.object.color;
+  state.current_color = object.color;
   return state;
 }
+
+PipelineState pipelineStateFor(const Scene& scene) { return pipelineStateFor(scene, scene.objects.front()); }
 
 }  // namespace ffraster

@@ -24,6 +24,9 @@ glm::dmat4 modelMatrix(const std::vector<TransformOp>& ops);
 glm::dmat4 projectionMatrix(const Scene& scene);
 glm::dmat4 viewMatrix(const Camera& camera);
 
+// The state of one object's glDrawElements: its modelview and materials, the scene's rest.
+PipelineState pipelineStateFor(const Scene& scene, const SurfaceObject& object);
+// The first object's (a one-object scene's) state.
 PipelineState pipelineStateFor(const Scene& scene);
 
 }  // namespace ffraster

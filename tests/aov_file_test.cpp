@@ -53,7 +53,7 @@ Scene smoothTorusScene() {
   scene.image.width = 160;
   scene.image.height = 120;
   scene.camera.eye = {0.3f, -3.0f, 1.6f};
-  scene.object.segments = {512, 1024};
+  scene.objects.front().segments = {512, 1024};
   scene.lights.push_back(SceneLight{});
   scene.lights[0].diffuse = scene.lights[0].specular = {1, 1, 1, 1};
   return scene;
@@ -166,8 +166,8 @@ TEST(AovFile, ZMatchesTheAnalyticRayTorusIntersection) {
 
 TEST(AovFile, ZMatchesTheAnalyticRayPlaneIntersection) {
   Scene scene = smoothTorusScene();
-  scene.object.shape = Shape::kPlane;
-  scene.object.segments = {8, 8};
+  scene.objects.front().shape = Shape::kPlane;
+  scene.objects.front().segments = {8, 8};
   scene.camera.center = {0.5f, 0.5f, 0.0f};
   scene.camera.eye = {0.6f, -0.3f, 1.2f};
   const ExrImage image = readExr(writeAovsOf(scene, "ffraster_aov_plane_z.exr"));

@@ -70,7 +70,7 @@ TEST(Determinism, MeshPathAndRepeatedRenderAgree) {
   const Scene scene = referenceScene("default_scene");
   const Framebuffer first = renderScene(scene);
   expectSameFramebuffer(first, renderScene(scene));
-  expectSameFramebuffer(first, renderSceneMesh(scene, buildMesh(scene.object)));
+  expectSameFramebuffer(first, renderSceneMesh(scene, buildMesh(scene.objects.front())));
 }
 
 float nextUp(float value) { return std::nextafter(value, std::numeric_limits<float>::infinity()); }

@@ -111,7 +111,7 @@ TEST(RenderCommand, OrbitFrameEqualsTheTurnedCameraRenderedAlone) {
 TEST(RenderCommand, ExportsTheMeshAsDrawn) {
   const fs::path directory = freshDirectory("mesh");
   ASSERT_EQ(render(directory, "-o beauty.png --export-mesh mesh.ply --max-memory 1GiB").status, 0);
-  const Mesh expected = buildMesh(parseScene(kSceneJson).object);
+  const Mesh expected = buildMesh(parseScene(kSceneJson).objects.front());
   const Mesh back = readPly((directory / "mesh.ply").string());
   EXPECT_EQ(back.indices, expected.indices);
   EXPECT_EQ(back.vertexCount(), expected.vertexCount());

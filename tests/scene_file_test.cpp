@@ -88,6 +88,11 @@ void expectLightsEqual(const SceneLight& a, const SceneLight& b) {
 
 void expectObjectsEqual(const SurfaceObject& a, const SurfaceObject& b) {
   EXPECT_EQ(a.shape, b.shape);
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.file, b.file);
+  EXPECT_EQ(a.normals, b.normals);
+  expectMaterialsEqual(a.material, b.material);
+  expectMaterialsEqual(a.back_material, b.back_material);
   EXPECT_EQ(a.major_radius, b.major_radius);
   EXPECT_EQ(a.minor_radius, b.minor_radius);
   EXPECT_EQ(a.segments, b.segments);
@@ -120,7 +125,8 @@ void expectScenesEqual(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.camera.ortho, b.camera.ortho);
   EXPECT_EQ(a.camera.near_plane, b.camera.near_plane);
   EXPECT_EQ(a.camera.far_plane, b.camera.far_plane);
-  expectObjectsEqual(a.object, b.object);
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  for (std::size_t i = 0; i < a.objects.size(); ++i) expectObjectsEqual(a.objects[i], b.objects[i]);
   expectMaterialsEqual(a.material, b.material);
   expectMaterialsEqual(a.back_material, b.back_material);
   ASSERT_EQ(a.lights.size(), b.lights.size());
@@ -155,14 +161,14 @@ TEST(SceneFileDefaults, EmptyObjectTakesEveryDocumentedDefault) {
   EXPECT_EQ(scene.camera.ortho, glm::vec4(-2, 2, -1.5f, 1.5f));
   EXPECT_EQ(scene.camera.near_plane, 0.5f);
   EXPECT_EQ(scene.camera.far_plane, 20.0f);
-  EXPECT_EQ(scene.object.shape, Shape::kTorus);
-  EXPECT_EQ(scene.object.major_radius, 1.0f);
-  EXPECT_EQ(scene.object.minor_radius, 0.4f);
-  EXPECT_EQ(scene.object.segments, glm::ivec2(64, 128));
-  EXPECT_FALSE(scene.object.bumps.present);
-  EXPECT_EQ(scene.object.evaluate, Evaluation::kMesh);
-  EXPECT_TRUE(scene.object.transform.empty());
-  EXPECT_EQ(scene.object.color, glm::vec4(1, 1, 1, 1));
+  EXPECT_EQ(scene.objects.front().shape, Shape::kTorus);
+  EXPECT_EQ(scene.objects.front().major_radius, 1.0f);
+  EXPECT_EQ(scene.objects.front().minor_radius, 0.4f);
+  EXPECT_EQ(scene.objects.front().segments, glm::ivec2(64, 128));
+  EXPECT_FALSE(scene.objects.front().bumps.present);
+  EXPECT_EQ(scene.objects.front().evaluate, Evaluation::kMesh);
+  EXPECT_TRUE(scene.objects.front().transform.empty());
+  EXPECT_EQ(scene.objects.front().color, glm::vec4(1, 1, 1, 1));
   EXPECT_TRUE(scene.lights.empty());
 }
 
@@ -218,19 +224,19 @@ TEST(SceneFileDefaults, LightZeroIsWhiteAndTheOthersBlack) {
 }
 
 TEST(SceneFileDefaults, PlaneSegmentsDefaultTo64By64) {
-  EXPECT_EQ(parseScene(R"({"object": {"shape": "plane"}})").object.segments, glm::ivec2(64, 64));
-  EXPECT_EQ(parseScene(R"({"object": {"shape": "torus"}})").object.segments, glm::ivec2(64, 128));
+  EXPECT_EQ(parseScene(R"({"object": {"shape": "plane"}})").objects.front().segments, glm::ivec2(64, 64));
+  EXPECT_EQ(parseScene(R"({"object": {"shape": "torus"}})").objects.front().segments, glm::ivec2(64, 128));
 }
 
 TEST(SceneFileDefaults, BumpsDefaultsAndHeightLeftToTheGeometry) {
-  const Bumps bumps = parseScene(R"({"object": {"bumps": {}}})").object.bumps;
+  const Bumps bumps = parseScene(R"({"object": {"bumps": {}}})").objects.front().bumps;
   EXPECT_TRUE(bumps.present);
   EXPECT_EQ(bumps.u, 1);
   EXPECT_EQ(bumps.v, 1);
   EXPECT_FALSE(bumps.height_given);
   EXPECT_TRUE(bumps.displace);
   EXPECT_EQ(bumps.normals, BumpNormals::kTbn);
-  const Bumps given = parseScene(R"({"object": {"bumps": {"height": 0}}})").object.bumps;
+  const Bumps given = parseScene(R"({"object": {"bumps": {"height": 0}}})").objects.front().bumps;
   EXPECT_TRUE(given.height_given);
   EXPECT_EQ(given.height, 0.0f);
 }
@@ -269,12 +275,12 @@ TEST(SceneFileExample, DocExampleParses) {
   EXPECT_EQ(scene.image.height, 600);
   EXPECT_EQ(scene.image.clear_color, glm::vec4(0.05f, 0.05f, 0.08f, 1));
   EXPECT_EQ(scene.camera.eye, glm::vec3(0, -3.2f, 2.2f));
-  EXPECT_EQ(scene.object.segments, glm::ivec2(128, 256));
-  EXPECT_TRUE(scene.object.bumps.present);
-  EXPECT_EQ(scene.object.bumps.u, 8);
-  EXPECT_EQ(scene.object.bumps.v, 24);
-  EXPECT_TRUE(scene.object.bumps.height_given);
-  EXPECT_EQ(scene.object.bumps.height, 0.06f);
+  EXPECT_EQ(scene.objects.front().segments, glm::ivec2(128, 256));
+  EXPECT_TRUE(scene.objects.front().bumps.present);
+  EXPECT_EQ(scene.objects.front().bumps.u, 8);
+  EXPECT_EQ(scene.objects.front().bumps.v, 24);
+  EXPECT_TRUE(scene.objects.front().bumps.height_given);
+  EXPECT_EQ(scene.objects.front().bumps.height, 0.06f);
   EXPECT_EQ(scene.material.specular, glm::vec4(0.6f, 0.6f, 0.6f, 1));
   EXPECT_EQ(scene.material.shininess, 40.0f);
   expectMaterialsEqual(scene.back_material, scene.material);
@@ -331,7 +337,7 @@ TEST(SceneFileErrors, WrongTypes) {
       {R"({"camera": {"eye": [0, "a", 0]}})", R"(camera.eye[1]: expected a number, got "a")"},
       {R"({"camera": {"projection": "orthographic"}})",
        R"(camera.projection: "orthographic" is not "perspective" or "ortho")"},
-      {R"({"object": {"shape": 1}})", R"(object.shape: expected "torus" or "plane", got 1)"},
+      {R"({"object": {"shape": 1}})", R"(object.shape: expected "torus", "plane" or "mesh", got 1)"},
       {R"({"object": {"segments": [64, 64.5]}})",
        "object.segments[1]: expected an integer, got 64.5"},
       {R"({"object": {"bumps": {"displace": 1}}})",
@@ -467,13 +473,13 @@ TEST(SceneFileErrors, TransformOperations) {
   const Scene scene = parseScene(
       R"({"object": {"transform": [{"rotate": [90, 0, 0, 1]}, {"translate": [1, 2, 3]},
                                    {"scale": [2, 2, 2]}]}})");
-  ASSERT_EQ(scene.object.transform.size(), 3u);
-  EXPECT_EQ(scene.object.transform[0].kind, TransformOp::Kind::kRotate);
-  EXPECT_EQ(scene.object.transform[0].values, glm::vec4(90, 0, 0, 1));
-  EXPECT_EQ(scene.object.transform[1].kind, TransformOp::Kind::kTranslate);
-  EXPECT_EQ(scene.object.transform[1].values, glm::vec4(1, 2, 3, 0));
-  EXPECT_EQ(scene.object.transform[2].kind, TransformOp::Kind::kScale);
-  EXPECT_EQ(scene.object.transform[2].values, glm::vec4(2, 2, 2, 0));
+  ASSERT_EQ(scene.objects.front().transform.size(), 3u);
+  EXPECT_EQ(scene.objects.front().transform[0].kind, TransformOp::Kind::kRotate);
+  EXPECT_EQ(scene.objects.front().transform[0].values, glm::vec4(90, 0, 0, 1));
+  EXPECT_EQ(scene.objects.front().transform[1].kind, TransformOp::Kind::kTranslate);
+  EXPECT_EQ(scene.objects.front().transform[1].values, glm::vec4(1, 2, 3, 0));
+  EXPECT_EQ(scene.objects.front().transform[2].kind, TransformOp::Kind::kScale);
+  EXPECT_EQ(scene.objects.front().transform[2].values, glm::vec4(2, 2, 2, 0));
 }
 
 TEST(SceneFileErrors, VersionAndTopLevel) {
@@ -554,8 +560,8 @@ TEST(SceneFileNumbers, NegativeZeroAcceptedWhereTheRangeAllows) {
   EXPECT_EQ(scene.material.shininess, 0.0f);
   EXPECT_EQ(scene.lights[0].spot_cutoff, 0.0f);
   EXPECT_EQ(scene.lights[0].linear_attenuation, 0.0f);
-  EXPECT_EQ(scene.object.bumps.height, 0.0f);
-  EXPECT_TRUE(std::signbit(scene.object.bumps.height));
+  EXPECT_EQ(scene.objects.front().bumps.height, 0.0f);
+  EXPECT_TRUE(std::signbit(scene.objects.front().bumps.height));
   // ... but not where zero itself is outside the range.
   EXPECT_EQ(errorOf(R"({"camera": {"near": -0.0}})"),
             "camera.near: -0 is not > 0 (a perspective projection needs 0 < near < far)");
@@ -602,12 +608,12 @@ Scene unusualScene() {
   scene.camera.ortho = glm::vec4(-2.5f, 2.25f, -1e-30f, 1.7e38f);
   scene.camera.near_plane = -3.0f;
   scene.camera.far_plane = std::numeric_limits<float>::max();
-  scene.object.shape = Shape::kPlane;
-  scene.object.segments = glm::ivec2(1, 7);
-  scene.object.bumps.displace = false;
-  scene.object.bumps.normals = BumpNormals::kAnalytic;
-  scene.object.evaluate = Evaluation::kVertexShader;
-  scene.object.transform = {{TransformOp::Kind::kRotate, glm::vec4(33.3f, 0.1f, 0.7f, -0.2f)},
+  scene.objects.front().shape = Shape::kPlane;
+  scene.objects.front().segments = glm::ivec2(1, 7);
+  scene.objects.front().bumps.displace = false;
+  scene.objects.front().bumps.normals = BumpNormals::kAnalytic;
+  scene.objects.front().evaluate = Evaluation::kVertexShader;
+  scene.objects.front().transform = {{TransformOp::Kind::kRotate, glm::vec4(33.3f, 0.1f, 0.7f, -0.2f)},
                             {TransformOp::Kind::kTranslate, glm::vec4(1e-7f, 2, 3, 0)},
                             {TransformOp::Kind::kScale, glm::vec4(0.5f, 0.25f, 16777217.0f, 0)}};
   scene.back_material.emission = glm::vec4(0.3f, 0.2f, 0.1f, 0.9f);
@@ -636,7 +642,7 @@ TEST(SceneFileWriter, RoundTripsDefaultsAndKeepsHeightUngiven) {
   const Scene scene = parseScene(R"({"object": {"bumps": {"u": 3}}})");
   const Scene back = parseScene(sceneToJson(scene));
   expectScenesEqual(back, scene);
-  EXPECT_FALSE(back.object.bumps.height_given);
+  EXPECT_FALSE(back.objects.front().bumps.height_given);
   expectScenesEqual(parseScene(sceneToJson(Scene{})), Scene{});
 }
 

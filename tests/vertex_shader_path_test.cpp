@@ -18,9 +18,9 @@ Scene sceneWith(const std::string& object_json) {
 }
 
 void expectPathsIdentical(Scene scene) {
-  scene.object.evaluate = Evaluation::kMesh;
+  scene.objects.front().evaluate = Evaluation::kMesh;
   const Rgba8Image mesh = imageFromFramebuffer(renderScene(scene));
-  scene.object.evaluate = Evaluation::kVertexShader;
+  scene.objects.front().evaluate = Evaluation::kVertexShader;
   const Rgba8Image shader = imageFromFramebuffer(renderScene(scene));
   const ImageDifference difference = compareImages(mesh, shader);
   EXPECT_TRUE(difference.identical()) << difference.summary();

@@ -9,7 +9,9 @@ packages=(
   cmake g++ make pkg-config ca-certificates
   libglm-dev libtbb-dev nlohmann-json3-dev libcli11-dev
   libopenimageio-dev openimageio-tools libopenexr-dev openexr
+  libassimp-dev                     # model files: PLY, OBJ, glTF, STL (io/mesh_file.cpp)
   libgtest-dev libgmock-dev
+  assimp-testmodels                 # test-only: real and broken models (/usr/share/assimp/models)
   libosmesa6-dev libglu1-mesa-dev   # test-only: the OpenGL oracle (Mesa llvmpipe)
 )
 missing=()

@@ -3,6 +3,7 @@
 
 #include <tests/oracle/gl_oracle.h>
 
+#include <io/mesh_file.h>
 #include <raster/framebuffer.h>
 #include <scene/render.h>
 #include <scene/scene_file.h>
@@ -53,26 +54,46 @@ std::vector<std::string> sceneFilesOnDisk(const std::string& conformance_dir) {
   return files;
 }
 
-SceneRun runMesh(const Scene& scene, const Mesh& mesh, bool verbose) {
+namespace {
+
+// ffraster's image is in; the oracle draws `meshes` (one draw each) and the two are compared.
+SceneRun compareWithOracle(const Scene& scene, std::vector<std::uint8_t> ffraster,
+                           const std::vector<const Mesh*>& meshes, bool verbose) {
   SceneRun run;
   run.width = scene.image.width;
   run.height = scene.image.height;
-  run.triangles = mesh.triangleCount();
-  const Framebuffer fb = renderSceneMesh(scene, mesh);
-  run.ffraster = fb.color();
+  for (const Mesh* mesh : meshes) run.triangles += mesh->triangleCount();
+  run.ffraster = std::move(ffraster);
   OracleOptions options;
   options.verbose = verbose;
-  OracleImage gl = renderWithOpenGL(scene, mesh, options);
+  OracleImage gl = renderObjectsWithOpenGL(scene, meshes, options);
   run.opengl = std::move(gl.rgba);
   run.renderer = gl.renderer;
   run.comparison = compareImages(run.width, run.height, run.ffraster, run.opengl);
   return run;
 }
 
+}  // namespace
+
+SceneRun runMesh(const Scene& scene, const Mesh& mesh, bool verbose) {
+  return compareWithOracle(scene, renderSceneMesh(scene, mesh).color(), {&mesh}, verbose);
+}
+
+SceneRun runPrepared(const PreparedScene& prepared, bool verbose) {
+  const Scene& scene = prepared.scene();
+  // The same arrays for GL (a vertex-shader object as the mesh it evaluates to, bit for bit).
+  std::vector<Mesh> evaluated(prepared.objectCount());
+  std::vector<const Mesh*> meshes;
+  for (std::size_t i = 0; i < prepared.objectCount(); ++i) {
+    if (prepared.evaluatedInVertexShader(i)) evaluated[i] = buildMesh(scene.objects[i]);
+    meshes.push_back(prepared.evaluatedInVertexShader(i) ? &evaluated[i] : &prepared.geometry(i));
+  }
+  return compareWithOracle(scene, prepared.render().color(), meshes, verbose);
+}
+
 SceneRun runScene(const SceneEntry& entry, bool verbose) {
-  const Scene scene = loadSceneFile(entry.path);
-  const Mesh mesh = buildMesh(scene.object);
-  SceneRun run = runMesh(scene, mesh, verbose);
+  const PreparedScene prepared(loadSceneFile(entry.path), [](const SurfaceObject& o) { return readMeshObject(o); });
+  SceneRun run = runPrepared(prepared, verbose);
   run.entry = entry;
   return run;
 }
@@ -112,7 +133,7 @@ Scene windowAlignedScene(int width, int height) {
   s.camera.ortho = glm::vec4(0.0f, float(width), 0.0f, float(height));
   s.camera.near_plane = 0.5f;
   s.camera.far_plane = 1.5f;
-  s.object.color = glm::vec4(1.0f);
+  s.objects.front().color = glm::vec4(1.0f);
   s.state.lighting = false;
   s.state.cull_face = CullMode::kNone;
   s.state.depth_test = false;

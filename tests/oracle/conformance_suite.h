@@ -5,14 +5,16 @@
 // Contract: tests/conformance/index.json lists the scenes in report order as
 // {"scenes": [{"file": "<name>.json", "tests": "<what part of the pipeline>"}]}; a scene's
 // name is its file name without ".json". runScene loads the scene with loadSceneFile,
-// builds the mesh once with buildMesh and hands that same mesh to renderSceneMesh and
-// renderWithOpenGL. The thresholds are the and are not to be loosened.
+// prepares it once (PreparedScene: generated surfaces, mesh files read with
+// io/mesh_file.h) and hands the same arrays to PreparedScene::render (one draw per
+// object) and renderObjectsWithOpenGL (one glDrawElements per object). The thresholds are the and are not to be loosened.
 #ifndef FFRASTER_TESTS_ORACLE_CONFORMANCE_SUITE_H
 #define FFRASTER_TESTS_ORACLE_CONFORMANCE_SUITE_H
 
 #include <tests/oracle/compare.h>
 
 #include <scene/mesh.h>
+#include <scene/render.h>
 #include <scene/scene.h>
 
 #include <cstdint>
@@ -51,6 +53,8 @@ std::vector<SceneEntry> loadSceneIndex(const std::string& conformance_dir);
 std::vector<std::string> sceneFilesOnDisk(const std::string& conformance_dir);
 
 SceneRun runScene(const SceneEntry& entry, bool verbose = false);
+// The two renderers on a prepared scene, every object.
+SceneRun runPrepared(const PreparedScene& prepared, bool verbose = false);
 // The two renderers on a given scene and mesh (no file involved).
 SceneRun runMesh(const Scene& scene, const Mesh& mesh, bool verbose = false);
 

@@ -58,7 +58,7 @@ TEST(ConformanceOracle, ExportedPlyMeshReproducesTheResults) {
   const Scene scene = loadSceneFile(kConformanceDir + "/bumpy_torus.json");
   const std::string path = (std::filesystem::temp_directory_path() /
                                  ("ffraster_conformance_" + std::to_string(getpid()) + ".ply")).string();
-  writePly(path, buildMesh(scene.object));
+  writePly(path, buildMesh(scene.objects.front()));
   const SceneRun run = runMesh(scene, readPly(path));
   std::filesystem::remove(path);
   EXPECT_GE(run.comparison.percentIdentical(), kMinPercentIdentical);

@@ -117,12 +117,15 @@ void setLightModel(const LightModel& model) {
 
 void setLighting(const Scene& scene) {
   glDisable(GL_COLOR_MATERIAL);
-  setMaterial(GL_FRONT, scene.material);
-  setMaterial(GL_BACK, scene.back_material);
   setLightModel(scene.light_model);
   setEnabled(GL_LIGHTING, scene.state.lighting);
-  // With lighting off every vertex takes the current colour.
-  glColor4fv(&scene.object.color.x);
+}
+
+// An object's own state: materials and the current colour (used with lighting off).
+void setObjectMaterial(const SurfaceObject& object) {
+  setMaterial(GL_FRONT, object.material);
+  setMaterial(GL_BACK, object.back_material);
+  glColor4fv(&object.color.x);
 }
 
 void setRasterState(const SceneState& s) {
@@ -181,19 +184,38 @@ void setFixedFunctionState(const Scene& scene) {
   loadProjection(scene);
   loadView(scene.camera);
   setLights(scene.lights);
-  applyModelTransform(scene.object.transform);
+  applyModelTransform(scene.objects.front().transform);
   setLighting(scene);
+  setObjectMaterial(scene.objects.front());
   setRasterState(scene.state);
   throwOnGlError("state set-up");
 }
 
 OracleImage renderWithOpenGL(const Scene& scene, const Mesh& mesh,
                              const OracleOptions& options) {
+  return renderObjectsWithOpenGL(scene, std::vector<const Mesh*>{&mesh}, options);
+}
+
+OracleImage renderObjectsWithOpenGL(const Scene& scene, const std::vector<const Mesh*>& meshes,
+                                    const OracleOptions& options) {
+  if (meshes.size() > scene.objects.size()) throw std::runtime_error("renderWithOpenGL: more meshes than objects");
   GlContext context(scene.image.width, scene.image.height, options.verbose);
   clearBuffers(scene.image);
-  setFixedFunctionState(scene);
-  drawMesh(mesh);
-  throwOnGlError("glDrawElements");
+  setViewport(scene.image);
+  loadProjection(scene);
+  loadView(scene.camera);
+  setLights(scene.lights);
+  setLighting(scene);
+  setRasterState(scene.state);
+  throwOnGlError("state set-up");
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    glPushMatrix();  // the view
+    applyModelTransform(scene.objects[i].transform);
+    setObjectMaterial(scene.objects[i]);
+    drawMesh(*meshes[i]);
+    glPopMatrix();
+    throwOnGlError("glDrawElements");
+  }
   OracleImage image;
   image.width = scene.image.width;
   image.height = scene.image.height;

@@ -5,10 +5,12 @@
 // scene/scene_setup code, and issues what a classic GL 2.1 program would: viewport = whole
 // image, clear (colour, depth to 1), gluPerspective or glOrtho, gluLookAt, "world" lights
 // right after the lookAt and "eye" lights under an identity modelview, the object's
-// transform ops as glRotatef/glTranslatef/glScalef in list order, materials, light model,
-// shading/culling/depth/normalize state, then vertex and normal arrays drawn with
-// glDrawElements(GL_TRIANGLES, ..., GL_UNSIGNED_INT). The mesh is drawn as given (the
-// caller builds it, e.g. with buildMesh, so both renderers see the same vertices). The
+// light model, shading/culling/depth/normalize state, then for each object, in order,
+// under glPushMatrix: its transform ops as glRotatef/glTranslatef/glScalef in list order,
+// its materials and colour, its vertex and normal arrays drawn with one
+// glDrawElements(GL_TRIANGLES, ..., GL_UNSIGNED_INT), glPopMatrix. The meshes are drawn as
+// given (the caller builds them, e.g. with buildMesh or PreparedScene, so both renderers
+// see the same vertices). The
 // result is RGBA8 with row 0 the top row. Creates and destroys its own GL context (see
 // gl_context.h); not thread-safe.
 #ifndef FFRASTER_TESTS_ORACLE_GL_ORACLE_H
@@ -34,12 +36,16 @@ struct OracleOptions {
   bool verbose = false;  // print the GL renderer strings
 };
 
+// The first object of the scene, drawn from `mesh`.
 OracleImage renderWithOpenGL(const Scene& scene, const Mesh& mesh,
                              const OracleOptions& options = {});
+// Objects 0 .. meshes.size() - 1 of the scene, one draw each.
+OracleImage renderObjectsWithOpenGL(const Scene& scene, const std::vector<const Mesh*>& meshes,
+                                    const OracleOptions& options = {});
 
 // The state part of renderWithOpenGL for the current context: viewport, projection,
-// view, lights, model transform, materials, light model and raster state; no clear, no
-// draw. The benchmark harness uses it to set up a context it keeps across frames.
+// view, lights, the first object's model transform and materials, light model and raster
+// state; no clear, no draw. The benchmark harness uses it to set up a context it keeps across frames.
 void setFixedFunctionState(const Scene& scene);
 
 }  // namespace ffraster::oracle

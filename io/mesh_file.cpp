@@ -1,0 +1,205 @@
+// Mesh files: see mesh_file.h for the contract.
+#include <io/mesh_file.h>
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <glm/glm.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+namespace ffraster {
+
+namespace {
+
+[[noreturn]] void refuse(const std::string& path, const std::string& what) {
+  throw MeshFileError(path + ": " + what);
+}
+
+std::string lowercase(std::string text) {
+  for (char& c : text) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+// What can be said about the path before Assimp reads it.
+void checkFile(const std::string& path, std::uint64_t max_bytes) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);
+  if (status.type() == fs::file_type::not_found) refuse(path, "no such mesh file");
+  if (error) refuse(path, "cannot be accessed: " + error.message());
+  if (fs::is_directory(status)) refuse(path, "is a directory, not a mesh file");
+  const std::string extension = lowercase(fs::path(path).extension().string());
+  if (extension != ".ply" && extension != ".obj" && extension != ".gltf" && extension != ".glb" &&
+      extension != ".stl") {
+    refuse(path, "is not a mesh file this tool reads (.ply, .obj, .gltf, .glb or .stl)");
+  }
+  const std::uintmax_t size = fs::file_size(path, error);
+  if (error) refuse(path, "cannot be read: " + error.message());
+  if (size == 0) refuse(path, "the mesh file is empty");
+  if (size > max_bytes) {
+    refuse(path, "the file alone (" + std::to_string(size) + " bytes) is more than the memory limit of " +
+                     std::to_string(max_bytes) + " bytes; raise it with --max-memory");
+  }
+  if (!std::ifstream(path, std::ios::binary)) refuse(path, "cannot be opened for reading");
+}
+
+// One mesh of the file under its node's accumulated transform.
+struct MeshInstance {
+  const aiMesh* mesh = nullptr;
+  aiMatrix4x4 transform;  // identity unless the node tree says otherwise
+};
+
+void collectInstances(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
+                      std::vector<MeshInstance>& out) {
+  const aiMatrix4x4 transform = parent * node.mTransformation;
+  for (unsigned k = 0; k < node.mNumMeshes; ++k) {
+    if (node.mMeshes[k] < scene.mNumMeshes) out.push_back({scene.mMeshes[node.mMeshes[k]], transform});
+  }
+  for (unsigned c = 0; c < node.mNumChildren; ++c) {
+    if (node.mChildren[c]) collectInstances(scene, *node.mChildren[c], transform, out);
+  }
+}
+
+std::vector<MeshInstance> meshInstances(const aiScene& scene) {
+  std::vector<MeshInstance> instances;
+  if (scene.mRootNode) {
+    collectInstances(scene, *scene.mRootNode, aiMatrix4x4(), instances);
+  } else {
+    for (unsigned m = 0; m < scene.mNumMeshes; ++m) instances.push_back({scene.mMeshes[m], aiMatrix4x4()});
+  }
+  return instances;
+}
+
+bool isExactIdentity(const aiMatrix4x4& m) {
+  const aiMatrix4x4 identity;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      if (m[r][c] != identity[r][c]) return false;
+    }
+  }
+  return true;
+}
+
+bool finite(const aiVector3D& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+struct Counts {
+  std::uint64_t vertices = 0, triangles = 0, other_faces = 0;
+  bool normals = true;  // every mesh has them
+};
+
+// Checks every instance's faces and floats and counts what the Mesh will hold.
+Counts checkAndCount(const std::string& path, const std::vector<MeshInstance>& instances) {
+  Counts counts;
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    const aiMesh& mesh = *instances[i].mesh;
+    const std::string where = "mesh " + std::to_string(i);
+    counts.normals = counts.normals && mesh.mNormals != nullptr;
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      if (!finite(mesh.mVertices[v])) refuse(path, where + ", vertex " + std::to_string(v) + ": a coordinate is NaN or infinite");
+      if (mesh.mNormals && !finite(mesh.mNormals[v])) {
+        refuse(path, where + ", vertex " + std::to_string(v) + ": a normal is NaN or infinite");
+      }
+    }
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices > 3) refuse(path, where + ", face " + std::to_string(f) + ": not triangulated");
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= mesh.mNumVertices) {
+          refuse(path, where + ", face " + std::to_string(f) + ": index " + std::to_string(face.mIndices[k]) +
+                           " is out of range (" + std::to_string(mesh.mNumVertices) + " vertices)");
+        }
+      }
+      if (face.mNumIndices == 3) ++counts.triangles; else ++counts.other_faces;
+    }
+    counts.vertices += mesh.mNumVertices;
+  }
+  if (counts.triangles == 0) {
+    refuse(path, counts.other_faces > 0 ? "has only points or lines, no triangles to draw"
+                                        : "has no faces (a point cloud?), no triangles to draw");
+  }
+  if (counts.vertices > std::numeric_limits<std::uint32_t>::max()) {
+    refuse(path, std::to_string(counts.vertices) + " vertices are more than 32-bit indices address");
+  }
+  return counts;
+}
+
+glm::dmat4 toDouble(const aiMatrix4x4& m) {
+  glm::dmat4 out;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) out[c][r] = double(m[r][c]);  // aiMatrix4x4 is row-major
+  }
+  return out;
+}
+
+void appendInstance(const MeshInstance& instance, bool with_normals, Mesh& out) {
+  const aiMesh& mesh = *instance.mesh;
+  const auto base = std::uint32_t(out.positions.size());
+  const bool identity = isExactIdentity(instance.transform);
+  const glm::dmat4 m = toDouble(instance.transform);
+  const glm::dmat3 normal_matrix = glm::transpose(glm::inverse(glm::dmat3(m)));
+  for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+    const aiVector3D& p = mesh.mVertices[v];
+    if (identity) {
+      out.positions.emplace_back(p.x, p.y, p.z);
+    } else {
+      out.positions.push_back(glm::vec3(glm::dvec3(m * glm::dvec4(p.x, p.y, p.z, 1.0))));
+    }
+    if (!with_normals) continue;
+    const aiVector3D& n = mesh.mNormals[v];
+    if (identity) {
+      out.normals.emplace_back(n.x, n.y, n.z);
+    } else {
+      const glm::dvec3 turned = normal_matrix * glm::dvec3(n.x, n.y, n.z);
+      const double length = glm::length(turned);
+      out.normals.push_back(length > 0.0 ? glm::vec3(turned / length) : glm::vec3(0.0f));
+    }
+  }
+  for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+    const aiFace& face = mesh.mFaces[f];
+    if (face.mNumIndices != 3) continue;
+    for (unsigned k = 0; k < 3; ++k) out.indices.push_back(base + face.mIndices[k]);
+  }
+}
+
+}  // namespace
+
+std::uint64_t meshArrayBytes(std::uint64_t vertices, bool normals, std::uint64_t triangles) {
+  return vertices * sizeof(glm::vec3) * (normals ? 2 : 1) + triangles * 3 * sizeof(std::uint32_t);
+}
+
+Mesh readMeshFile(const std::string& path, std::uint64_t max_bytes) {
+  checkFile(path, max_bytes);
+  Mesh mesh;
+  {
+    Assimp::Importer importer;  // owns the imported copy; freed at the end of this block
+    const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_ValidateDataStructure);
+    if (!scene) refuse(path, std::string("not a mesh Assimp can read: ") + importer.GetErrorString());
+    if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) refuse(path, "the file is incomplete (Assimp read no complete scene)");
+    if (scene->mNumMeshes == 0) refuse(path, "contains no mesh");
+    const std::vector<MeshInstance> instances = meshInstances(*scene);
+    if (instances.empty()) refuse(path, "no node of the file uses a mesh");
+    const Counts counts = checkAndCount(path, instances);
+    const std::uint64_t bytes = meshArrayBytes(counts.vertices, counts.normals, counts.triangles);
+    if (bytes > max_bytes) {
+      refuse(path, std::to_string(counts.triangles) + " triangles and " + std::to_string(counts.vertices) +
+                       " vertices need " + std::to_string(bytes) + " bytes, more than the memory limit of " +
+                       std::to_string(max_bytes) + " bytes; raise it with --max-memory");
+    }
+    mesh.positions.reserve(counts.vertices);
+    if (counts.normals) mesh.normals.reserve(counts.vertices);
+    mesh.indices.reserve(counts.triangles * 3);
+    for (const MeshInstance& instance : instances) appendInstance(instance, counts.normals, mesh);
+  }
+  return mesh;
+}
+
+Mesh readMeshObject(const SurfaceObject& object, std::uint64_t max_bytes) {
+  return readMeshFile(object.file, max_bytes);
+}
+
+}  // namespace ffraster

@@ -1,0 +1,52 @@
+// Mesh files: a scene's `"shape": "mesh"` object read from a PLY (ASCII or binary), OBJ,
+// glTF (.gltf / .glb) or STL file through Assimp, with the file's own floats.
+//
+// Contract: readMeshFile imports with only the post-processing steps that leave the data
+// alone: triangulation of polygons (aiProcess_Triangulate) and Assimp's read-only
+// validation (aiProcess_ValidateDataStructure); no vertex joining, no cache optimisation,
+// no generated normals, no pre-transformed vertices. The file's meshes become one Mesh in
+// the order of a depth-first walk of the node tree (children in order; for PLY, OBJ and
+// STL that is the file's order), each instance under its node's accumulated transform
+// (glTF node matrices). Where that transform is the identity (always for PLY, OBJ, STL)
+// positions and normals are the importer's floats, copied bit for bit; otherwise positions
+// are M * p and normals normalise(inverse-transpose(M) * n), computed in double from the
+// float matrix and rounded to float once. Triangle faces are kept in file order, their
+// indices offset by the vertices of the meshes before; point and line primitives are
+// dropped (a file with nothing else is refused). normals are filled only when every mesh
+// has them; uvs stay empty.
+//
+// Refused with MeshFileError, whose message starts with the path: a missing, empty,
+// unreadable or directory path; an extension other than .ply .obj .gltf .glb .stl; a file
+// Assimp cannot import or imports incompletely; no meshes; only points or lines; no
+// triangles; a non-finite position or normal; an index out of range; more than 2^32 - 1
+// vertices; and arrays (positions, normals, indices) larger than `max_bytes`, checked
+// before they are allocated (and the file itself larger than max_bytes before importing).
+// Assimp's own copy of the file is freed before readMeshFile returns.
+#ifndef FFRASTER_IO_MESH_FILE_H
+#define FFRASTER_IO_MESH_FILE_H
+
+#include <scene/mesh.h>
+#include <scene/scene.h>
+
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace ffraster {
+
+struct MeshFileError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+Mesh readMeshFile(const std::string& path,
+                  std::uint64_t max_bytes = std::numeric_limits<std::uint64_t>::max());
+// The arrays a mesh takes (what max_bytes is compared with).
+std::uint64_t meshArrayBytes(std::uint64_t vertices, bool normals, std::uint64_t triangles);
+// readMeshFile(object.file, max_bytes): the scene/render.h MeshReader of the tool.
+Mesh readMeshObject(const SurfaceObject& object,
+                    std::uint64_t max_bytes = std::numeric_limits<std::uint64_t>::max());
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_IO_MESH_FILE_H
