@@ -5,7 +5,6 @@
 #include <io/image_file.h>
 #include <io/ply_file.h>
 #include <scene/render.h>
-#include <scene/surface.h>
 
 #include <condition_variable>
 #include <deque>
@@ -90,31 +89,26 @@ void writeFrame(const DrawnFrame& frame, const AovFileOptions& aov_options) {
   }
 }
 
-// Draws frame after frame with the current scene's mesh, built when its scene comes up.
+// Draws a frame with its scene's prepared arrays (built once, while planning); writes each
+// scene's PLY when its first frame comes up.
 class FrameDrawer {
  public:
   FrameDrawer(const RenderPlan& plan, int threads) : plan_(plan) { options_.threads = threads; }
 
-  Framebuffer draw(const FramePlan& frame, const Scene& scene) {
+  Framebuffer draw(const FramePlan& frame) {
+    const ScenePlan& scene = plan_.scenes[frame.scene];
+    if (frame.scene != current_scene_) {
+      current_scene_ = frame.scene;
+      if (!scene.mesh_path.empty()) writePly(scene.mesh_path, scene.prepared->worldGeometry());
+    }
     options_.aovs = frame.write_aovs;
-    if (scene.object.evaluate == Evaluation::kVertexShader) return renderScene(scene, options_);
-    if (frame.scene != mesh_scene_) prepareMesh(frame.scene);
-    return renderSceneMesh(scene, mesh_, options_);
+    return scene.prepared->render(frame.camera, options_);
   }
 
  private:
-  void prepareMesh(int scene_index) {
-    const ScenePlan& scene = plan_.scenes[scene_index];
-    mesh_ = Mesh{};  // the previous scene's mesh goes before the next one is built
-    mesh_ = buildMesh(scene.scene.object);
-    mesh_scene_ = scene_index;
-    if (!scene.mesh_path.empty()) writePly(scene.mesh_path, mesh_);
-  }
-
   const RenderPlan& plan_;
   RenderOptions options_;
-  Mesh mesh_;
-  int mesh_scene_ = -1;
+  int current_scene_ = -1;
 };
 
 // Meshes asked for by scenes none of whose frames are drawn (all skipped, or an empty shard
@@ -124,7 +118,7 @@ void writeMeshesOfUndrawnScenes(const RenderPlan& plan) {
   for (const FramePlan& frame : plan.frames) drawn[frame.scene] = true;
   for (std::size_t i = 0; i < plan.scenes.size(); ++i) {
     if (!drawn[i] && !plan.scenes[i].mesh_path.empty()) {
-      writePly(plan.scenes[i].mesh_path, buildMesh(plan.scenes[i].scene.object));
+      writePly(plan.scenes[i].mesh_path, plan.scenes[i].prepared->worldGeometry());
     }
   }
 }
@@ -153,9 +147,8 @@ void renderPlannedFrames(const RenderPlan& plan, const FramePipelineOptions& opt
     FrameDrawer drawer(plan, options.threads);
     for (const FramePlan& frame : plan.frames) {
       if (!hand_over.reserve()) break;
-      Scene scene = frameScene(plan, frame);
-      Framebuffer framebuffer = drawer.draw(frame, scene);
-      hand_over.push(DrawnFrame{&frame, std::move(scene), std::move(framebuffer)});
+      Framebuffer framebuffer = drawer.draw(frame);
+      hand_over.push(DrawnFrame{&frame, frameScene(plan, frame), std::move(framebuffer)});
     }
   } catch (...) {
     draw_error = std::current_exception();

@@ -6,9 +6,9 @@
 // then AOVs, each carrying its stamp, frame_stamp.h) strictly in plan order and reports
 // each frame to `progress` once its files are in place. At most `frames_in_flight`
 // framebuffers exist at once (drawn or drawing, not yet written), so memory does not grow
-// with the number of frames. Each scene's mesh is built once, when its first frame is drawn
-// (and written to its PLY path, if any), and dropped when the next scene starts; only the
-// camera changes between frames. The bytes written are those of rendering each frame alone,
+// with the number of frames. Each scene's arrays were prepared once, while planning
+// (render_plan.h); only the camera changes between frames. A scene's PLY (world geometry)
+// is written when its first frame is drawn, or first thing when none of its frames is. The bytes written are those of rendering each frame alone,
 // for any thread count. The first exception, from drawing or writing, stops the pipeline:
 // frames already written stay, nothing later is written, and it is rethrown here.
 #ifndef FFRASTER_APPS_FRAME_PIPELINE_H

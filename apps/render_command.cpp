@@ -13,6 +13,7 @@
 #include <apps/render_plan.h>
 #include <io/file_writer.h>
 #include <io/image_file.h>
+#include <io/mesh_file.h>
 #include <scene/scene_file.h>
 
 #include <cstdio>
@@ -43,6 +44,10 @@ int planOrFail(const RenderArguments& args, RenderPlan& plan) {
   } catch (const FrameSequenceError& e) {
     return fail(kExitBadInput, e.what());
   } catch (const RenderBudgetError& e) {
+    return fail(kExitBadInput, e.what());
+  } catch (const MeshFileError& e) {
+    return fail(kExitBadInput, e.what());
+  } catch (const SceneError& e) {  // a mesh object's normals the file does not have
     return fail(kExitBadInput, e.what());
   }
 }

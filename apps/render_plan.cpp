@@ -4,6 +4,7 @@
 #include <apps/frame_stamp.h>
 #include <apps/render_budget.h>
 #include <io/image_file.h>
+#include <io/mesh_file.h>
 #include <scene/default_scene.h>
 #include <scene/scene_file.h>
 
@@ -109,9 +110,23 @@ FrameRange orbitRange(const RenderArguments& args, const FrameRange& range) {
   return orbit;
 }
 
+// Mesh files are read now, so a bad one writes nothing; each may use what is left of the budget.
+void prepareScene(ScenePlan& plan, bool aovs, std::uint64_t max_memory) {
+  checkRenderBudget(plan.scene, aovs, max_memory);
+  std::uint64_t loaded = 0;
+  const MeshReader read_within_budget = [&](const SurfaceObject& object) {
+    const std::uint64_t used = estimateRenderBytes(plan.scene, aovs, loaded);
+    Mesh mesh = readMeshObject(object, max_memory > used ? max_memory - used : 0);
+    loaded += meshArrayBytes(mesh.vertexCount(), true, mesh.triangleCount());  // normals: file's or computed
+    return mesh;
+  };
+  plan.prepared = std::make_shared<const PreparedScene>(plan.scene, read_within_budget);
+  checkRenderBudget(plan.scene, aovs, max_memory, loaded);
+}
+
 void addScene(RenderPlan& plan, const RenderArguments& args, const std::string& scene_path,
               const FrameRange& orbit, const std::vector<int>& frames, OutputPaths& outputs) {
-  ScenePlan scene{sceneName(scene_path), loadScene(scene_path), ""};
+  ScenePlan scene{sceneName(scene_path), loadScene(scene_path), nullptr, ""};
   const bool sequence = !args.frames.empty();
   for (const int frame : frames) {
     FramePlan job;
@@ -134,7 +149,7 @@ void addScene(RenderPlan& plan, const RenderArguments& args, const std::string& 
     checkMeshOutputPath(scene.mesh_path);
     outputs.add(scene.mesh_path);
   }
-  checkRenderBudget(scene.scene, !args.aov_path.empty(), args.max_memory);
+  prepareScene(scene, !args.aov_path.empty(), args.max_memory);
   plan.scenes.push_back(std::move(scene));
 }
 

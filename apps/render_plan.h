@@ -8,6 +8,9 @@
 // file's stem ("default_scene" for the built-in scene); with several scenes every given path
 // must contain it, and no two outputs of the plan may share a path. Frame patterns
 // (frame_sequence.h) are expanded before "{name}", so a scene name cannot act as one.
+// Each scene is prepared (scene/render.h: its surfaces built, its model files read within the
+// memory budget) while planning, so a bad model file is bad input too; a MeshFileError or
+// SceneError from that passes through.
 // The orbit's turn spans --orbit-range when given (a scheduler's chunk --frames 9-16 of a
 // 1-24 turntable: --orbit-range 1-24), else the --frames range; every frame rendered must lie
 // in it. The frames are listed scene by scene, in frame order. skipUpToDateOutputs (--skip-existing)
@@ -18,9 +21,11 @@
 
 #include <apps/frame_sequence.h>
 #include <io/aov_file.h>
+#include <scene/render.h>
 #include <scene/scene.h>
 
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -51,6 +56,7 @@ struct RenderInputError : std::runtime_error {
 struct ScenePlan {
   std::string name;       // what "{name}" expands to
   Scene scene;
+  std::shared_ptr<const PreparedScene> prepared;  // every object's arrays, built or read once
   std::string mesh_path;  // expanded; empty: no PLY
 };
 
