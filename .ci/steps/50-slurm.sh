@@ -11,12 +11,12 @@
 #     rewritten (mtimes).
 #  4. tools/farm/render-chunk.sh (OpenCue / Deadline / OpenJD chunks), parallel-shards.sh
 #     and parallel-scenes.sh (GNU parallel) each give the local run's files.
-# Needs build/ffraster (tools/setup.sh). Bounded to 6 minutes; measured about 1.5-2 minutes
-# on a loaded 2-core machine.
+# Needs build/ffraster (tools/setup.sh). Bounded to 8 minutes; measured 1.5-2.5 minutes on a
+# 2-core machine at load 10-14, and 4.9 minutes with a full ctest -j2 running beside it.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 if [ -z "${FFRASTER_SLURM_STEP_TIMED:-}" ]; then
-  FFRASTER_SLURM_STEP_TIMED=1 exec timeout --kill-after=20 360 bash "$0" "$@"
+  FFRASTER_SLURM_STEP_TIMED=1 exec timeout --kill-after=20 480 bash "$0" "$@"
 fi
 
 install_missing() {
