@@ -44,6 +44,7 @@ if(NOT FFRASTER_CORE_ONLY)
   find_package(PNG REQUIRED)
   find_package(ZLIB REQUIRED)
   find_package(CLI11 REQUIRED)
+  find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of the frame stamps (apps/frame_stamp.h)
 endif()
 
 add_subdirectory(raster)
