@@ -1,6 +1,7 @@
 // AOV files through the OpenEXR library: see aov_file.h for the contract.
 #include <io/aov_file.h>
 
+#include <io/cryptomatte.h>
 #include <io/file_writer.h>
 #include <io/image_file.h>
 #include <scene/scene_file.h>
@@ -159,13 +160,48 @@ class AtomicExrStream : public Imf::OStream {
   std::string error_;
 };
 
+// The ID passes: id.object and id.primitive as UINT channels straight from the
+// framebuffer's planes, and the Cryptomatte object layer (io/cryptomatte.h) as four FLOAT
+// channels plus its attributes.
+struct IdPasses {
+  const std::uint32_t* object_id;
+  const std::uint32_t* primitive_id;
+  CryptomatteLayer layer;
+};
+
+IdPasses idPasses(const Scene& scene, const Framebuffer& framebuffer, std::vector<Plane>& planes) {
+  std::vector<std::string> names;
+  for (const SurfaceObject& object : scene.objects) names.push_back(object.name);
+  IdPasses ids{framebuffer.aovs().object_id.data(), framebuffer.aovs().primitive_id.data(), cryptoObjectLayer(names)};
+  const std::vector<std::uint32_t>& object_id = framebuffer.aovs().object_id;
+  const std::string layer = std::string(kCryptoObjectLayer) + "00.";
+  std::vector<float> rank0(object_id.size(), 0.0f), coverage(object_id.size(), 0.0f);
+  for (std::size_t i = 0; i < object_id.size(); ++i) {
+    if (object_id[i] == 0 || object_id[i] > ids.layer.object_ids.size()) continue;  // background: 0, 0
+    rank0[i] = ids.layer.object_ids[object_id[i] - 1];
+    coverage[i] = 1.0f;  // no anti-aliasing: one object a pixel
+  }
+  planes.push_back({layer + "R", std::move(rank0)});
+  planes.push_back({layer + "G", std::move(coverage)});
+  planes.push_back({layer + "B", std::vector<float>(object_id.size(), 0.0f)});  // rank 1: none
+  planes.push_back({layer + "A", std::vector<float>(object_id.size(), 0.0f)});
+  return ids;
+}
+
 void writeExr(const std::string& path, const Scene& scene, int width, int height,
-              std::vector<Plane>& planes, ExrCompression compression, const FileMetadata& metadata) {
+              std::vector<Plane>& planes, const IdPasses& ids, ExrCompression compression,
+              const FileMetadata& metadata) {
   Imf::Header header(width, height);  // display window = data window, increasing y
   header.compression() = toImf(compression);
   addCameraAttributes(header, scene);
   for (const auto& [key, value] : metadata) header.insert(key, Imf::StringAttribute(value));
+  for (const auto& [key, value] : ids.layer.attributes) header.insert(key, Imf::StringAttribute(value));
   Imf::FrameBuffer slices;
+  for (const auto& [name, values] : {std::pair{"id.object", ids.object_id}, std::pair{"id.primitive", ids.primitive_id}}) {
+    header.channels().insert(name, Imf::Channel(Imf::UINT));
+    slices.insert(name, Imf::Slice(Imf::UINT, reinterpret_cast<char*>(const_cast<std::uint32_t*>(values)),
+                                   sizeof(std::uint32_t), sizeof(std::uint32_t) * std::size_t(width)));
+  }
   for (Plane& plane : planes) {
     header.channels().insert(plane.name, Imf::Channel(Imf::FLOAT));
     slices.insert(plane.name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(plane.values.data()),
@@ -210,7 +246,8 @@ void writeAovFile(const std::string& path, const Scene& scene, const Framebuffer
                   const AovFileOptions& options, const FileMetadata& metadata) {
   if (!framebuffer.hasAovs()) throw ImageFileError(path + ": the render has no AOV planes");
   std::vector<Plane> planes = buildPlanes(scene, framebuffer, options);
-  writeExr(path, scene, framebuffer.width(), framebuffer.height(), planes, options.compression, metadata);
+  const IdPasses ids = idPasses(scene, framebuffer, planes);
+  writeExr(path, scene, framebuffer.width(), framebuffer.height(), planes, ids, options.compression, metadata);
 }
 
 }  // namespace ffraster

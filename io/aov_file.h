@@ -11,6 +11,12 @@
 //   depth.window the 24-bit z-buffer value / (2^24 - 1) as the depth test saw it
 //   P.X P.Y P.Z  eye-space position (GL eye space: camera at 0 looking down -z)
 //   uv.U uv.V    the surface parameters
+//   id.object    UINT: the object's index in the scene's objects + 1; 0 on the background
+//   id.primitive UINT: the triangle's index in its object (file order for a mesh); 0 on
+//                the background (read it with id.object: triangle 0 is 0 too)
+//   CryptoObject00.R/G/B/A  the Cryptomatte object layer (io/cryptomatte.h): the hashed
+//                object name and coverage 1, rank 1 empty; attributes
+//                cryptomatte/<key>/name|hash|conversion|manifest
 // A pixel is covered when its eye-space position is not (0, 0, 0) (the rasterizer leaves the
 // cleared AOV planes untouched elsewhere). Background: A = 0, N = P = uv = 0, depth.window
 // as the buffer holds it (1 after the clear). Attributes: worldToCamera and worldToNDC

@@ -91,6 +91,8 @@ void Framebuffer::clearSpan(int x0, int x1, int y0, int y1, bool streaming) cons
       std::fill_n(aovs_.eye_normal.data() + first, n, glm::vec3(0.0f));
       std::fill_n(aovs_.eye_position.data() + first, n, glm::vec3(0.0f));
       std::fill_n(aovs_.uv.data() + first, n, glm::vec2(0.0f));
+      std::fill_n(aovs_.object_id.data() + first, n, 0u);
+      std::fill_n(aovs_.primitive_id.data() + first, n, 0u);
     }
   }
 }
@@ -138,12 +140,14 @@ void Framebuffer::enableAovs() {
   aovs_.eye_normal.assign(pixels, glm::vec3(0.0f));
   aovs_.eye_position.assign(pixels, glm::vec3(0.0f));
   aovs_.uv.assign(pixels, glm::vec2(0.0f));
+  aovs_.object_id.assign(pixels, 0u);
+  aovs_.primitive_id.assign(pixels, 0u);
   has_aovs_ = true;
 }
 
 std::uint64_t Framebuffer::bytesNeeded(int width, int height, bool with_aovs) {
   const std::uint64_t pixels = std::uint64_t(width) * std::uint64_t(height);
-  const std::uint64_t per_pixel = 4 + 4 + (with_aovs ? sizeof(glm::vec3) * 2 + sizeof(glm::vec2) : 0);
+  const std::uint64_t per_pixel = 4 + 4 + (with_aovs ? sizeof(glm::vec3) * 2 + sizeof(glm::vec2) + 2 * sizeof(std::uint32_t) : 0);
   return pixels * per_pixel;
 }
 

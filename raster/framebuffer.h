@@ -4,7 +4,10 @@
 // values in uint32 (cleared to 0xFFFFFF, i.e. 1.0). Row 0 is the TOP row of the image, as
 // in a window-system buffer, so pixel (x, y) lives at index y * width + x. The optional
 // AOV planes (enabled with enableAovs) receive, per covered pixel, the interpolated
-// eye-space normal (renormalised), eye-space position and surface parameters (u, v).
+// eye-space normal (renormalised), eye-space position and surface parameters (u, v), and
+// the ids of what covers it: the draw's object id (DrawOptions::object_id) and the
+// triangle's index in its draw's index list (clipped pieces keep their triangle's);
+// cleared to 0.
 //
 // clear() is deferred: it records the clear values and marks every kTileSize tile
 // pending. The raster stage clears a tile (in cache) just before it first draws into it
@@ -38,6 +41,8 @@ struct AovBuffers {
   std::vector<glm::vec3> eye_normal;
   std::vector<glm::vec3> eye_position;
   std::vector<glm::vec2> uv;
+  std::vector<std::uint32_t> object_id;
+  std::vector<std::uint32_t> primitive_id;
 };
 
 // Raw pixel access for the raster stage, valid inside the rectangle it was prepared for.

@@ -66,10 +66,14 @@ class DrawContext {
         fragment_{state.raster.depth_test, setup_.layout},
         vertices_(shader, viewport_, setup_.layout, workspace.vertices), chunk_sets_(workspace.chunk_sets) {}
 
-  // Vertex stage, culling, set-up and binning of one batch into chunk set `set`.
+  // The id.object value of this draw's fragments (AOVs only).
+  void setObjectId(std::uint32_t object_id) { fragment_.object_id = object_id; }
+
+  // Vertex stage, culling, set-up and binning of one batch into chunk set `set`; the batch
+  // starts at triangle `first_triangle` of the draw (id.primitive with AOVs).
   // Returns the pixels in the bounds of the triangles set up: a measure of raster work.
   std::size_t prepareBatch(const std::uint32_t* indices, std::size_t triangle_count, int set,
-                           DrawStatistics& stats) {
+                           DrawStatistics& stats, std::size_t first_triangle) {
     ChunkSet& chunks = chunk_sets_[set];
     auto start = Clock::now();
     vertices_.transform(indices, triangle_count);
@@ -81,7 +85,7 @@ class DrawContext {
     vertices_.shadeNeeded();
     stats.vertex_seconds += secondsSince(start);
     start = Clock::now();
-    setUpAndBinChunks(setup_, vertices_, viewport_, indices, grid_, chunks);
+    setUpAndBinChunks(setup_, vertices_, viewport_, indices, grid_, chunks, first_triangle);
     stats.setup_seconds += secondsSince(start);
     stats.triangles_in += triangle_count;
     std::size_t bounds_pixels = 0;
@@ -128,6 +132,7 @@ DrawStatistics drawTriangles(const PipelineState& state, const VertexShader& sha
   tbb::task_arena arena(threads);
   arena.execute([&] {
     DrawContext context(state, shader, framebuffer, workspace);
+    context.setObjectId(options.object_id);
     // When the front end dominates (dense meshes: small triangles, most culled), batch n + 1
     // is prepared while batch n rasterizes, so the raster tasks fill the threads the front
     // end's phases leave idle; when the raster stage dominates, running both at once
@@ -140,7 +145,7 @@ DrawStatistics drawTriangles(const PipelineState& state, const VertexShader& sha
     try {
       for (std::size_t first = 0; first < triangle_count; first += kBatchTriangles) {
         const std::size_t count = std::min(kBatchTriangles, triangle_count - first);
-        const std::size_t raster_pixels = context.prepareBatch(indices + 3 * first, count, set, stats);
+        const std::size_t raster_pixels = context.prepareBatch(indices + 3 * first, count, set, stats, first);
         rasterizing.wait();
         if (raster_pixels < kOverlapBelowPixelsPerTriangle * count) {
           rasterizing.run([&context, &raster_seconds, set] { context.rasterizeBatch(set, raster_seconds); });

@@ -19,14 +19,16 @@ namespace {
 class ChunkAssembly {
  public:
   ChunkAssembly(const SetupContext& setup, const BatchVertices& vertices, const Viewport& viewport,
-                const TileGrid& grid, ChunkBins& chunk)
-      : setup_(setup), vertices_(vertices), viewport_(viewport), grid_(grid), chunk_(chunk) {}
+                const TileGrid& grid, ChunkBins& chunk, std::uint32_t first_triangle)
+      : setup_(setup), vertices_(vertices), viewport_(viewport), grid_(grid), chunk_(chunk),
+        first_triangle_(first_triangle) {}
 
   void run(const std::uint32_t* indices) {
     clearBins(chunk_, grid_);
     // Triangles inside the frustum are set up eight at a time; one to be clipped first
     // lets those before it through, so binning stays in primitive order.
     SetupInput pending[8];
+    std::uint32_t pending_triangles[8];  // their index in the batch, for id.primitive
     int pending_count = 0;
     for (std::uint32_t t : chunk_.survivors) {
       const std::uint32_t* tri = indices + 3 * std::size_t(t);
@@ -40,18 +42,19 @@ class ChunkAssembly {
         inside = inside && !cull.flagged();
       }
       if (inside) {
-        if (++pending_count == 8) setUpAndBinPending(pending, pending_count);
+        pending_triangles[pending_count] = t;
+        if (++pending_count == 8) setUpAndBinPending(pending, pending_triangles, pending_count);
         continue;
       }
-      setUpAndBinPending(pending, pending_count);
-      clipAndSetUp(tri);
+      setUpAndBinPending(pending, pending_triangles, pending_count);
+      clipAndSetUp(tri, t);
     }
-    setUpAndBinPending(pending, pending_count);
+    setUpAndBinPending(pending, pending_triangles, pending_count);
   }
 
  private:
   // Sets up the pending triangles into the chunk's next records and bins those accepted.
-  void setUpAndBinPending(const SetupInput* pending, int& count) {
+  void setUpAndBinPending(const SetupInput* pending, const std::uint32_t* triangles, int& count) {
     if (count == 0) return;
     ChunkBins& chunk = chunk_;
     const std::size_t base = chunk.setup_count;
@@ -71,6 +74,7 @@ class ChunkAssembly {
       if (!(accepted >> k & 1)) continue;
       // Culling kept only triangles setup accepts; should one be refused, close the gap.
       if (chunk.setup_count != base + k) chunk.setups[chunk.setup_count] = chunk.setups[base + k];
+      if (setup_.layout.aovs) chunk.setups[chunk.setup_count].primitive = first_triangle_ + triangles[k];
       bin(chunk.setups[chunk.setup_count], chunk, grid_);
     }
     count = 0;
@@ -78,7 +82,7 @@ class ChunkAssembly {
 
   // A triangle partly outside the frustum (those inside go to setUpAndBinPending):
   // trivially reject, or clip, then set up and bin the pieces.
-  void clipAndSetUp(const std::uint32_t* tri) {
+  void clipAndSetUp(const std::uint32_t* tri, std::uint32_t triangle) {
     const RasterVertex& a = vertices_.vertex(tri[0]);
     const RasterVertex& b = vertices_.vertex(tri[1]);
     const RasterVertex& c = vertices_.vertex(tri[2]);
@@ -86,17 +90,20 @@ class ChunkAssembly {
     ClippedPolygon polygon;
     clipTriangle(a, b, c, viewport_, polygon);
     for (int i = 2; i < polygon.count; ++i) {
-      emit(polygon.vertices[i - 1], polygon.vertices[i], polygon.vertices[0], c);
+      emit(polygon.vertices[i - 1], polygon.vertices[i], polygon.vertices[0], c, triangle);
     }
   }
 
-  void emit(const RasterVertex& a, const RasterVertex& b, const RasterVertex& c, const RasterVertex& provoking) {
+  void emit(const RasterVertex& a, const RasterVertex& b, const RasterVertex& c, const RasterVertex& provoking,
+            std::uint32_t triangle) {
     // Set up in place into the next record: a rejected triangle (only clipped pieces get
     // here and fail) leaves it to be overwritten. Fields a rejected or earlier triangle
     // left behind are never read (the layout is fixed per draw).
     if (chunk_.setup_count == chunk_.setups.size()) chunk_.setups.emplace_back();
     TriangleSetup& setup = chunk_.setups[chunk_.setup_count];
-    if (setupTriangle(setup_, a, b, c, provoking, setup)) bin(setup, chunk_, grid_);
+    if (!setupTriangle(setup_, a, b, c, provoking, setup)) return;
+    if (setup_.layout.aovs) setup.primitive = first_triangle_ + triangle;  // every piece: its triangle's
+    bin(setup, chunk_, grid_);
   }
 
   const SetupContext& setup_;
@@ -104,6 +111,7 @@ class ChunkAssembly {
   const Viewport& viewport_;
   const TileGrid& grid_;
   ChunkBins& chunk_;
+  std::uint32_t first_triangle_;  // the batch's first triangle in the draw
 };
 
 }  // namespace
@@ -129,9 +137,10 @@ void cullChunks(const SetupContext& setup, BatchVertices& vertices, const std::u
 }
 
 void setUpAndBinChunks(const SetupContext& setup, const BatchVertices& vertices, const Viewport& viewport,
-                       const std::uint32_t* indices, const TileGrid& grid, ChunkSet& chunks) {
+                       const std::uint32_t* indices, const TileGrid& grid, ChunkSet& chunks,
+                       std::size_t first_triangle) {
   tbb::parallel_for(std::size_t(0), chunks.count, [&](std::size_t c) {
-    ChunkAssembly(setup, vertices, viewport, grid, chunks[c]).run(indices);
+    ChunkAssembly(setup, vertices, viewport, grid, chunks[c], std::uint32_t(first_triangle)).run(indices);
   });
 }
 

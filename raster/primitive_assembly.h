@@ -11,7 +11,9 @@
 // inside the frustum as it is (eight at a time through setupTriangles), one partly outside
 // trivially rejected or clipped (clipping.h) into a fan of triangles, each set up with the
 // original provoking vertex. A chunk's set-ups and bins are in primitive order whatever
-// the grouping, and chunks are independent, so both run chunks in parallel.
+// the grouping, and chunks are independent, so both run chunks in parallel. With AOVs each
+// set-up (every clipped piece too) carries its triangle's index in the draw,
+// first_triangle + its index in the batch, for the id.primitive pass.
 #ifndef FFRASTER_RASTER_PRIMITIVE_ASSEMBLY_H
 #define FFRASTER_RASTER_PRIMITIVE_ASSEMBLY_H
 
@@ -29,7 +31,8 @@ void cullChunks(const SetupContext& setup, BatchVertices& vertices, const std::u
                 std::size_t triangle_count, ChunkSet& chunks);
 
 void setUpAndBinChunks(const SetupContext& setup, const BatchVertices& vertices, const Viewport& viewport,
-                       const std::uint32_t* indices, const TileGrid& grid, ChunkSet& chunks);
+                       const std::uint32_t* indices, const TileGrid& grid, ChunkSet& chunks,
+                       std::size_t first_triangle = 0);
 
 }  // namespace ffraster
 

@@ -35,7 +35,8 @@ namespace {
 }
 
 [[gnu::always_inline]] inline void writeAovs(const TriangleSetup& setup, float px, float py,
-                                             float w, std::size_t index, AovBuffers& aovs) {
+                                             float w, std::size_t index, std::uint32_t object_id,
+                                             AovBuffers& aovs) {
   float values[kAovPlanes];
   for (int k = 0; k < kAovPlanes; ++k) values[k] = setup.aov[k].at(px, py) * w;
   glm::vec3 normal(values[0], values[1], values[2]);
@@ -44,6 +45,8 @@ namespace {
   aovs.eye_normal[index] = normal;
   aovs.eye_position[index] = glm::vec3(values[3], values[4], values[5]);
   aovs.uv[index] = glm::vec2(values[6], values[7]);
+  aovs.object_id[index] = object_id;
+  aovs.primitive_id[index] = setup.primitive;
 }
 
 #if FFRASTER_HAVE_AVX2_RASTER
@@ -348,7 +351,7 @@ void rasterizeRectScalar(const TriangleSetup& setup, const FragmentState& state,
       const float w = 1.0f / setup.one_over_w.at(fx, fy);
       shadeColor(setup, state.layout, fx, fy, w, color_row + std::size_t(px) * 4);
       if (state.layout.aovs) {
-        writeAovs(setup, fx, fy, w, std::size_t(py) * target.width + px, *target.aovs);
+        writeAovs(setup, fx, fy, w, std::size_t(py) * target.width + px, state.object_id, *target.aovs);
       }
     }
   }

@@ -22,6 +22,7 @@ namespace ffraster {
 struct FragmentState {
   bool depth_test = true;
   InterpolationLayout layout{};
+  std::uint32_t object_id = 0;  // AOVs only: the id.object value of this draw
 };
 
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,

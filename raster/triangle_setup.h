@@ -67,6 +67,9 @@ struct TriangleSetup {
   // check per rectangle (never wrong, only slower).
   bool edges_fit_int32 = false;
   bool front_facing = true;
+  // With AOVs only: the triangle's index in its draw (the id.primitive pass); set by the
+  // pipeline, not by setup.
+  std::uint32_t primitive = 0;
   AttributePlane z;
   AttributePlane one_over_w;
   AttributePlane color[kMaxColorPlanes];  // primary rgba, then secondary rgba if separate

@@ -10,6 +10,7 @@
 // where the analytic surface faces the ray (|cos| >= 0.3) and the tolerance is the issue's
 // 1e-4 relative. The plane is exact (up to float interpolation), checked at 1e-5.
 #include <io/aov_file.h>
+#include <io/cryptomatte.h>
 #include <scene/render.h>
 #include <scene/scene_file.h>
 #include <scene/scene_setup.h>
@@ -111,12 +112,25 @@ TEST(AovFile, ChannelsAreFloatWithTheDocumentedNames) {
   const ExrImage image = readExr(writeAovsOf(smoothTorusScene(), "ffraster_aov_channels.exr"));
   EXPECT_EQ(image.spec.width, 160);
   EXPECT_EQ(image.spec.height, 120);
-  EXPECT_EQ(image.spec.nchannels, int(kChannels.size()));
+  const char* const id_channels[] = {"id.object", "id.primitive"};
+  const char* const crypto_channels[] = {"CryptoObject00.R", "CryptoObject00.G", "CryptoObject00.B", "CryptoObject00.A"};
+  EXPECT_EQ(image.spec.nchannels, int(kChannels.size()) + 2 + 4);
   for (const std::string& name : kChannels) {
     const int index = image.spec.channelindex(name);
     ASSERT_GE(index, 0) << name;
     EXPECT_EQ(image.spec.channelformat(index), OIIO::TypeDesc::FLOAT) << name;
   }
+  for (const std::string name : crypto_channels) {
+    ASSERT_GE(image.spec.channelindex(name), 0) << name;
+    EXPECT_EQ(image.spec.channelformat(image.spec.channelindex(name)), OIIO::TypeDesc::FLOAT) << name;
+  }
+  for (const std::string name : id_channels) {
+    ASSERT_GE(image.spec.channelindex(name), 0) << name;
+    EXPECT_EQ(image.spec.channelformat(image.spec.channelindex(name)), OIIO::TypeDesc::UINT) << name;
+  }
+  EXPECT_EQ(image.spec.get_string_attribute("cryptomatte/3ae39a5/name"), "CryptoObject");
+  EXPECT_EQ(image.spec.get_string_attribute("cryptomatte/3ae39a5/manifest"),
+            "{\"object0\":\"" + cryptomatteHexId("object0") + "\"}");
   EXPECT_EQ(image.spec.get_string_attribute("compression"), "zip");
   EXPECT_EQ(image.spec.x, 0);
   EXPECT_EQ(image.spec.full_width, 160);

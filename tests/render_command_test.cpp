@@ -77,7 +77,7 @@ TEST(RenderCommand, WritesAnAovFileOiioCanRead) {
   EXPECT_EQ(run.error_output, "");  // no progress bar when stderr is not a terminal
   auto input = OIIO::ImageInput::open((directory / "aovs.exr").string());
   ASSERT_TRUE(input);
-  EXPECT_EQ(input->spec().nchannels, 14);
+  EXPECT_EQ(input->spec().nchannels, 20);  // 14 geometric, id.object, id.primitive, CryptoObject00.RGBA
   EXPECT_EQ(input->spec().get_string_attribute("compression"), "dwab");
   EXPECT_TRUE(fs::exists(directory / "beauty.png"));
 }
