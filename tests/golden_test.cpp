@@ -14,6 +14,7 @@
 // rewrites only the references whose image changed and lists them.
 #include <apps/image_compare.h>
 #include <io/image_file.h>
+#include <io/mesh_file.h>
 #include <scene/render.h>
 #include <scene/scene_file.h>
 
@@ -138,7 +139,7 @@ TEST_P(GoldenImage, MatchesReferenceExactly) {
   const std::string name = GetParam();
   const fs::path base = fs::path(FFRASTER_SOURCE_DIR) / "reference" / name;
   const Scene scene = loadSceneFile(base.string() + ".json");
-  const Rgba8Image actual = imageFromFramebuffer(renderScene(scene));
+  const Rgba8Image actual = imageFromFramebuffer(renderScene(scene, {}, [](const SurfaceObject& o) { return readMeshObject(o); }));
   const std::string expected_path = base.string() + ".png";
   const Rgba8Image expected = readImage(expected_path);
   const ImageDifference difference = compareImages(actual, expected);
