@@ -349,3 +349,32 @@ TEST_F(BadInputTest, UnknownOutputExtension) {
 }
 
 }  // namespace
+
+// Section: bad mesh files (the battery of tests/mesh_file_test.cpp, here through the tool:
+// exit status 2, the file named, nothing written).
+namespace ffraster {
+namespace {
+
+TEST_F(BadInputTest, BadMeshFilesAreRefusedAndNothingIsWritten) {
+  const std::string models = "/usr/share/assimp/models";
+  const std::pair<std::string, std::string> cases[] = {
+      {"missing.ply", "missing.ply: no such mesh file"},
+      {models + "/invalid/empty.ply", "empty.ply: the mesh file is empty"},
+      {models + "/OBJ/testline.obj", "testline.obj: has only points or lines"},
+      {models + "/PLY/pond.0.ply", "pond.0.ply: not a mesh Assimp can read"},
+      {models + "/glTF2/BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", "NaN or infinite"},
+      {models + "/glTF2/IndexOutOfRange/AllIndicesOutOfRange.gltf", "AllIndicesOutOfRange.gltf: "},
+  };
+  for (const auto& [file, expected] : cases) {
+    expectSceneRefused(R"({"objects": [{}, {"shape": "mesh", "file": ")" + file + R"("}]})", expected);
+  }
+  // Over --max-memory: the file (68484 bytes) fits what the framebuffer (640 x 480) and the
+  // pipeline's 64 MiB leave, its arrays (4104 vertices, 1368 triangles) do not.
+  write("scene.json", R"({"objects": [{"shape": "mesh", "file": ")" + models + R"(/STL/Spider_binary.stl"}]})");
+  const std::uint64_t before_meshes = 640ull * 480 * 8 + (64ull << 20);
+  expectRefused({"render", "scene.json", "-o", "out.png", "--max-memory", std::to_string(before_meshes + 90000)},
+                "1368 triangles and 4104 vertices need");
+}
+
+}  // namespace
+}  // namespace ffraster
