@@ -1,6 +1,7 @@
 // AOV files through the OpenEXR library: see aov_file.h for the contract.
 #include <io/aov_file.h>
 
+#include <io/cryptomatte.h>
 #include <io/file_writer.h>
 #include <io/image_file.h>
 #include <scene/scene_file.h>
@@ -46,10 +47,24 @@ struct HalfPixel {
   Imath::half nx, ny, nz, u, v;
 };
 
+// The Cryptomatte object layer's rank 0 (R: the hashed name, G: coverage) and the empty
+// rank 1 (B, A) of one pixel.
+struct CryptoPixel {
+  float r, g, b, a;
+};
+
 struct ComputedPlanes {
   std::vector<DerivedPixel> derived;
   std::vector<HalfPixel> halves;  // empty unless AovType::kHalf
+  CryptomatteLayer crypto_layer;
+  std::vector<CryptoPixel> crypto;
 };
+
+// id.object is the index in the scene's objects + 1; 0 (the background) has no ID.
+CryptoPixel cryptoPixel(std::uint32_t object_id, const CryptomatteLayer& layer) {
+  if (object_id == 0 || object_id > layer.object_ids.size()) return {};
+  return {layer.object_ids[object_id - 1], 1.0f, 0.0f, 0.0f};  // no anti-aliasing: coverage 1
+}
 
 // What turns an eye-space normal into the normal the file stores.
 glm::dmat3 normalTransform(const Scene& scene, NormalSpace space) {
@@ -91,6 +106,10 @@ ComputedPlanes computePlanes(const Scene& scene, const Framebuffer& framebuffer,
   ComputedPlanes planes;
   planes.derived.resize(pixels);
   if (options.type == AovType::kHalf) planes.halves.resize(pixels);
+  std::vector<std::string> names;
+  for (const SurfaceObject& object : scene.objects) names.push_back(object.name);
+  planes.crypto_layer = cryptoObjectLayer(names);
+  planes.crypto.resize(pixels);
   const glm::dmat3 normal_transform = normalTransform(scene, options.normal_space);
   // Resolve any pending clear once, before the rows run in parallel.
   (void)framebuffer.color();
@@ -98,6 +117,7 @@ ComputedPlanes computePlanes(const Scene& scene, const Framebuffer& framebuffer,
     for (std::size_t i = std::size_t(y) * width, end = i + width; i < end; ++i) {
       planes.derived[i] = derivePixel(i, framebuffer, normal_transform, options.depth_background);
       if (!planes.halves.empty()) planes.halves[i] = halfPixel(planes.derived[i], framebuffer.aovs().uv[i]);
+      planes.crypto[i] = cryptoPixel(framebuffer.aovs().object_id[i], planes.crypto_layer);
     }
   });
   return planes;
@@ -126,6 +146,11 @@ std::vector<ChannelGroup> channelGroups(const Framebuffer& framebuffer, const Co
   const std::size_t v3 = sizeof(glm::vec3), v2 = sizeof(glm::vec2);
   const float* p = &framebuffer.aovs().eye_position.data()->x;
   const float* uv = &framebuffer.aovs().uv.data()->x;
+  const std::uint32_t* object_id = framebuffer.aovs().object_id.data();
+  const std::uint32_t* primitive_id = framebuffer.aovs().primitive_id.data();
+  const CryptoPixel* c = planes.crypto.data();
+  const std::size_t cs = sizeof(CryptoPixel), us = sizeof(std::uint32_t);
+  const std::string crypto = std::string(kCryptoObjectLayer) + "00.";
   ChannelGroup normal{"N", {{"N.X", Imf::FLOAT, &d->nx, ds}, {"N.Y", Imf::FLOAT, &d->ny, ds}, {"N.Z", Imf::FLOAT, &d->nz, ds}}};
   ChannelGroup surface{"uv", {{"uv.U", Imf::FLOAT, uv, v2}, {"uv.V", Imf::FLOAT, uv + 1, v2}}};
   if (!planes.halves.empty()) {
@@ -143,6 +168,9 @@ std::vector<ChannelGroup> channelGroups(const Framebuffer& framebuffer, const Co
       {"depth.window", {{"depth.window", Imf::FLOAT, &d->window_depth, ds}}},
       {"P", {{"P.X", Imf::FLOAT, p, v3}, {"P.Y", Imf::FLOAT, p + 1, v3}, {"P.Z", Imf::FLOAT, p + 2, v3}}},
       surface,
+      {"id", {{"id.object", Imf::UINT, object_id, us}, {"id.primitive", Imf::UINT, primitive_id, us}}},
+      {kCryptoObjectLayer, {{crypto + "R", Imf::FLOAT, &c->r, cs}, {crypto + "G", Imf::FLOAT, &c->g, cs},
+                            {crypto + "B", Imf::FLOAT, &c->b, cs}, {crypto + "A", Imf::FLOAT, &c->a, cs}}},
   };
 }
 
@@ -242,11 +270,13 @@ class AtomicExrStream : public Imf::OStream {
 };
 
 void writeExr(const std::string& path, const Scene& scene, int width, int height,
-              const std::vector<ExrChannel>& channels, ExrCompression compression, const FileMetadata& metadata) {
+              const std::vector<ExrChannel>& channels, const FileMetadata& attributes,
+              ExrCompression compression, const FileMetadata& metadata) {
   Imf::Header header(width, height);  // display window = data window, increasing y
   header.compression() = toImf(compression);
   addCameraAttributes(header, scene);
   for (const auto& [key, value] : metadata) header.insert(key, Imf::StringAttribute(value));
+  for (const auto& [key, value] : attributes) header.insert(key, Imf::StringAttribute(value));
   Imf::FrameBuffer slices;
   for (const ExrChannel& channel : channels) {
     header.channels().insert(channel.name, Imf::Channel(channel.type));
@@ -274,7 +304,8 @@ void writeExr(const std::string& path, const Scene& scene, int width, int height
 }  // namespace
 
 const std::vector<std::string>& aovChannelNames() {
-  static const std::vector<std::string> names = {"R", "G", "B", "A", "N", "Z", "depth.window", "P", "uv"};
+  static const std::vector<std::string> names = {"R", "G", "B", "A", "N", "Z", "depth.window", "P", "uv",
+                                                 "id", kCryptoObjectLayer};
   return names;
 }
 
@@ -300,7 +331,13 @@ void writeAovFile(const std::string& path, const Scene& scene, const Framebuffer
   if (!framebuffer.hasAovs()) throw ImageFileError(path + ": the render has no AOV planes");
   const ComputedPlanes planes = computePlanes(scene, framebuffer, options);
   const std::vector<ExrChannel> channels = selectedChannels(framebuffer, planes, options);
-  writeExr(path, scene, framebuffer.width(), framebuffer.height(), channels, options.compression, metadata);
+  // The Cryptomatte attributes (name, hash, conversion, manifest) go with its channels.
+  FileMetadata crypto_attributes;
+  if (wanted(options, kCryptoObjectLayer)) {
+    crypto_attributes.assign(planes.crypto_layer.attributes.begin(), planes.crypto_layer.attributes.end());
+  }
+  writeExr(path, scene, framebuffer.width(), framebuffer.height(), channels, crypto_attributes,
+           options.compression, metadata);
 }
 
 }  // namespace ffraster
