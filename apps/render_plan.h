@@ -20,7 +20,7 @@
 #define FFRASTER_APPS_RENDER_PLAN_H
 
 #include <apps/frame_sequence.h>
-include <io/aov_file.h>
+#include <io/aov_file.h>
 #include <io/image_file.h>
 #include <scene/render.h>
 #include <scene/scene.h>
