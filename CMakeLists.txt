@@ -29,6 +29,33 @@ target_compile_options(ffraster_fp_flags INTERFACE
 # Warnings are ffraster's own business and are not passed on to users of the package.
 add_compile_options("$<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall;-Wextra>")
 
+# The Python module (python/): pybind11 from Debian, built for Debian's own /usr/bin/python3
+# (the one with python3-numpy and python3-pytest; a `python3` earlier on PATH may be another
+# build). On by default when pybind11 is found.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(pybind11_FOUND)
+  set(FFRASTER_PYTHON_DEFAULT ON)
+else()
+  set(FFRASTER_PYTHON_DEFAULT OFF)
+endif()
+option(FFRASTER_BUILD_PYTHON "Build the Python module ffraster (python/; needs pybind11)" ${FFRASTER_PYTHON_DEFAULT})
+if(FFRASTER_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "FFRASTER_BUILD_PYTHON needs pybind11-dev, python3-pybind11 and python3-dev")
+  endif()
+  # The static libraries go into the module's shared object. Without semantic interposition
+  # -fPIC code calls and reads its own symbols directly, as -fPIE code does, so the tool
+  # does not slow down.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options("$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>")
+endif()
+
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -50,6 +77,9 @@ if(FFRASTER_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(FFRASTER_BUILD_PYTHON)
+  add_subdirectory(python)  # after enable_testing: it registers the pytest suite with CTest
 endif()
 
 # Install: library, headers, tool and a CMake package for find_package(ffraster).

@@ -11,6 +11,8 @@ packages=(
   libopenimageio-dev openimageio-tools libopenexr-dev openexr
   libgtest-dev libgmock-dev
   libosmesa6-dev libglu1-mesa-dev   # test-only: the OpenGL oracle (Mesa llvmpipe)
+  python3-dev pybind11-dev python3-pybind11 python3-numpy   # the Python module (python/)
+  python3-pytest python3-opengl     # test-only: its pytest suite; bench/pyopengl_osmesa.py
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,108 @@
+"""ffraster: OpenGL 2.1 fixed-function rendering on the CPU, bit-exact and deterministic, into
+numpy arrays. No GPU, no display, no GL context.
+
+    import ffraster
+    scene = ffraster.Scene.from_file("reference/default_scene.json")
+    result = ffraster.render(scene, aovs=True)
+    result.color   # (H, W, 4) uint8      result.depth   # (H, W) float32, scene units
+    result.normal  # (H, W, 3) float32    result.write_png("out.png")
+
+See docs/python.md.
+"""
+
+import os
+
+from . import _core
+from ._camera import Camera, frustum_from_intrinsics
+from ._scene import Lights, Scene, SceneError, Section
+
+RenderResult = _core.RenderResult
+
+__all__ = ["Camera", "ImageFileError", "Lights", "Renderer", "RenderResult", "Scene", "SceneError",
+           "Section", "frustum_from_intrinsics", "render"]
+
+
+class ImageFileError(OSError):
+    """A file could not be written or read (the message names it)."""
+
+
+def render(scene, threads=0, aovs=False):
+    """Renders `scene` (a Scene) and returns a RenderResult.
+
+    threads: worker threads, 0 for all cores; the bytes do not depend on it.
+    aovs: also fill the geometric planes (normal, position, uv, and from them depth and
+    coverage). color, zbuffer and depth_window are always there.
+
+    result.depth is positive eye-space depth in scene units (the distance along the view
+    axis, -z in GL eye space), +inf on the background. The GIL is released while drawing.
+    """
+    return _core.render(scene._native, threads, aovs)
+
+
+class Renderer:
+    """A scene prepared once (its meshes built) and drawn many times under a changing camera.
+
+        renderer = ffraster.Renderer(scene, aovs=True)
+        for pose in poses:
+            renderer.camera.set_pose(pose)
+            result = renderer.render()
+
+    Only the camera can change (renderer.camera, same fields and methods as scene.camera, but
+    the image size is fixed); make a new Renderer for other changes. Results are new objects;
+    a framebuffer is reused only once no result (or array of one) refers to it, so a loop
+    holding one result at a time alternates between two framebuffers.
+    """
+
+    def __init__(self, scene, aovs=False, threads=0):
+        self._scene = scene.copy()
+        self.threads = threads
+        self._native = _core.NativeRenderer(self._scene._native, aovs, threads)
+
+    @property
+    def camera(self):
+        camera = Camera(self._scene, ("camera",))
+        object.__setattr__(camera, "_fixed_size", True)
+        return camera
+
+    @property
+    def scene(self):
+        """A copy of the scene as it is drawn now (with the current camera)."""
+        return self._scene.copy()
+
+    def render(self, threads=None):
+        return self._native.render(self._scene._native, self.threads if threads is None else threads)
+
+    @property
+    def mesh_builds(self):
+        return self._native.mesh_builds
+
+    @property
+    def framebuffers_allocated(self):
+        return self._native.framebuffers_allocated
+
+
+def _io():
+    from . import _io as io  # links the image libraries: loaded on the first file written
+    return io
+
+
+def _write_png(result, path):
+    """Writes the colour image as PNG through the tool's writer (atomically: a temporary file
+    renamed into place). Raises ImageFileError naming the file."""
+    _io().write_png(result, os.fspath(path))
+
+
+def _write_aovs(result, path, normal_space="eye", depth_background=float("inf"), compression="zip"):
+    """Writes every pass as one OpenEXR file, exactly as `ffraster render --aovs` does
+    (docs/aovs.md): normal_space "eye" or "world", depth_background for Z where nothing was
+    drawn, compression one of none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab."""
+    _io().write_aovs(result, os.fspath(path), normal_space, depth_background, compression)
+
+
+RenderResult.write_png = _write_png
+RenderResult.write_aovs = _write_aovs
+
+
+def read_image(path):
+    """An image file (any format the tool reads) as (H, W, 4) uint8 RGBA."""
+    return _io().read_image(os.fspath(path))

@@ -1,0 +1,200 @@
+"""Scenes from Python: a thin, editable view over the scene format.
+
+A Scene holds a checked native scene. Reading a field goes through the canonical JSON
+(sceneToJson); writing one rebuilds the whole scene through the same strict parser as a scene
+file, so an edit from Python is refused exactly as that value in a file would be, with a
+SceneError naming the JSON path (``camera.fovy: 200 is not in (0, 180)``), and the scene is
+left as it was.
+"""
+
+import json
+import math
+import os
+
+from . import _core
+
+SceneError = _core.SceneError
+
+
+def _jsonable(value):
+    """json.dumps' fallback: numpy arrays and scalars as plain lists and numbers."""
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    raise TypeError(f"{type(value).__name__} is not a scene value (numbers, lists, strings, bools)")
+
+
+def _dumps(document):
+    return json.dumps(document, default=_jsonable)
+
+
+class Scene:
+    """A scene, always valid. Build it with from_file, from_json or from_dict (or Scene() for
+    the format's defaults); edit it through its sections (scene.camera.eye = ..., scene.lights[0]
+    .diffuse = ..., scene.image.width = ...); to_dict() gives the canonical form."""
+
+    __slots__ = ("_native",)
+
+    def __init__(self, _native=None):
+        self._native = _native if _native is not None else _core.parse_scene("{}")
+
+    @classmethod
+    def from_file(cls, path):
+        return cls(_core.load_scene(os.fspath(path)))
+
+    @classmethod
+    def from_json(cls, text):
+        return cls(_core.parse_scene(text))
+
+    @classmethod
+    def from_dict(cls, document):
+        return cls(_core.parse_scene(_dumps(document)))
+
+    def to_json(self):
+        """Canonical JSON: every field, fixed key order, shortest floats."""
+        return self._native.to_json()
+
+    def to_dict(self):
+        return json.loads(self._native.to_json())
+
+    def copy(self):
+        return Scene(_core.parse_scene(self._native.to_json()))
+
+    def edit(self, change):
+        """Applies change(document) to the scene's dict and checks the result as a whole."""
+        document = self.to_dict()
+        change(document)
+        self._native = _core.parse_scene(_dumps(document))
+
+    @property
+    def width(self):
+        return self._native.width
+
+    @property
+    def height(self):
+        return self._native.height
+
+    @property
+    def image(self):
+        return Section(self, ("image",))
+
+    @property
+    def camera(self):
+        from ._camera import Camera
+        return Camera(self, ("camera",))
+
+    @property
+    def material(self):
+        return Section(self, ("material",))
+
+    @property
+    def back_material(self):
+        return Section(self, ("back_material",))
+
+    @property
+    def light_model(self):
+        return Section(self, ("light_model",))
+
+    @property
+    def state(self):
+        return Section(self, ("state",))
+
+    @property
+    def object(self):
+        return Section(self, ("object",))
+
+    @property
+    def lights(self):
+        return Lights(self)
+
+    def __repr__(self):
+        return f"ffraster.Scene({self.to_json()})"
+
+    def __eq__(self, other):
+        return isinstance(other, Scene) and other.to_json() == self.to_json()
+
+
+def _lookup(document, path):
+    for key in path:
+        document = document[key]
+    return document
+
+
+class Section:
+    """One JSON object of a scene (camera, image, a light, ...): attributes are its keys."""
+
+    _optional = ()  # keys that may be absent: reading one gives None, setting None removes it
+
+    def __init__(self, scene, path):
+        object.__setattr__(self, "_scene", scene)
+        object.__setattr__(self, "_path", path)
+
+    def to_dict(self):
+        return _lookup(self._scene.to_dict(), self._path)
+
+    def __getattr__(self, name):
+        if name.startswith("_"):
+            raise AttributeError(name)
+        values = self.to_dict()
+        if name in values:
+            return values[name]
+        if name in self._optional:
+            return None
+        raise AttributeError(f"{'.'.join(map(str, self._path))} has no field {name!r}")
+
+    def __setattr__(self, name, value):
+        self.update(**{name: value})
+
+    def update(self, **fields):
+        """Sets several fields at once (e.g. near and far), checked together."""
+        def change(document):
+            section = _lookup(document, self._path)
+            self._apply(section, fields)
+        self._scene.edit(change)
+
+    def _apply(self, section, fields):
+        for name, value in fields.items():
+            if value is None:
+                section.pop(name, None)
+            else:
+                section[name] = value
+
+    def __dir__(self):
+        return sorted(set(self.to_dict()) | set(self._optional) | set(type(self).__dict__))
+
+    def __repr__(self):
+        return f"<{'.'.join(map(str, self._path))} {json.dumps(self.to_dict())}>"
+
+
+class Lights:
+    """scene.lights: a list view; lights[i] is an editable Section, append takes a dict."""
+
+    def __init__(self, scene):
+        self._scene = scene
+
+    def __len__(self):
+        return len(self._scene.to_dict()["lights"])
+
+    def __getitem__(self, index):
+        count = len(self)
+        if not -count <= index < count:
+            raise IndexError(f"lights[{index}]: the scene has {count} lights")
+        return Section(self._scene, ("lights", index % count))
+
+    def __iter__(self):
+        return (self[i] for i in range(len(self)))
+
+    def __setitem__(self, index, light):
+        self._scene.edit(lambda d: d["lights"].__setitem__(index, dict(light)))
+
+    def __delitem__(self, index):
+        self._scene.edit(lambda d: d["lights"].__delitem__(index))
+
+    def append(self, light=None, **fields):
+        entry = dict(light or {}, **fields)
+        self._scene.edit(lambda d: d["lights"].append(entry))
+
+    def clear(self):
+        self._scene.edit(lambda d: d["lights"].clear())
+
+    def __repr__(self):
+        return f"<lights {json.dumps(self._scene.to_dict()['lights'])}>"

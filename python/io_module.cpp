@@ -1,0 +1,92 @@
+// The _io extension of the Python module ffraster: a result written through the tool's own
+// writers (io/image_file.h, io/aov_file.h), with the same checks and the same atomic
+// write-then-rename. Imported by the package only when a file is written or read, because
+// the image library it links is slow to load. Errors raise ffraster.ImageFileError.
+#include <python/render_frame.h>
+
+#include <io/aov_file.h>
+#include <io/image_file.h>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <cctype>
+#include <filesystem>
+#include <limits>
+#include <string>
+
+namespace py = pybind11;
+
+namespace ffraster::python {
+
+namespace {
+
+void writePng(const RenderResult& result, const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (extension != ".png") throw py::value_error("write_png: " + path + ": the name must end in .png");
+  py::gil_scoped_release release;
+  checkImageOutputPath(path);
+  writeImage(path, result.frame->framebuffer);
+}
+
+NormalSpace normalSpaceNamed(const std::string& name) {
+  if (name == "eye") return NormalSpace::kEye;
+  if (name == "world") return NormalSpace::kWorld;
+  throw py::value_error("normal_space: '" + name + "' is not \"eye\" or \"world\"");
+}
+
+ExrCompression compressionNamed(const std::string& name) {
+  const auto& names = exrCompressionNames();
+  const auto found = names.find(name);
+  if (found != names.end()) return found->second;
+  std::string known;
+  for (const auto& entry : names) known += (known.empty() ? "" : ", ") + entry.first;
+  throw py::value_error("compression: '" + name + "' is not one of " + known);
+}
+
+void writeAovs(const RenderResult& result, const std::string& path, const std::string& normal_space,
+               float depth_background, const std::string& compression) {
+  AovFileOptions options;
+  options.normal_space = normalSpaceNamed(normal_space);
+  options.depth_background = depth_background;
+  options.compression = compressionNamed(compression);
+  if (!result.frame->framebuffer.hasAovs()) {
+    throw py::value_error("write_aovs: this render has no AOV planes; render with aovs=True");
+  }
+  py::gil_scoped_release release;
+  checkAovOutputPath(path);
+  writeAovFile(path, result.scene, result.frame->framebuffer, options);
+}
+
+py::array_t<std::uint8_t> readRgba8(const std::string& path) {
+  Rgba8Image image;
+  {
+    py::gil_scoped_release release;
+    image = readImage(path);
+  }
+  py::array_t<std::uint8_t> array({image.height, image.width, 4});
+  std::copy(image.pixels.begin(), image.pixels.end(), array.mutable_data());
+  return array;
+}
+
+}  // namespace
+
+}  // namespace ffraster::python
+
+PYBIND11_MODULE(_io, m) {
+  using namespace ffraster::python;
+  m.doc() = "ffraster's file writers (loaded on first use by the package ffraster)";
+  py::module_::import("ffraster._core");  // RenderResult's type
+  py::register_exception_translator([](std::exception_ptr thrown) {
+    try {
+      if (thrown) std::rethrow_exception(thrown);
+    } catch (const ffraster::ImageFileError& e) {
+      PyErr_SetString(py::module_::import("ffraster").attr("ImageFileError").ptr(), e.what());
+    }
+  });
+  m.def("write_png", &writePng, py::arg("result"), py::arg("path"));
+  m.def("write_aovs", &writeAovs, py::arg("result"), py::arg("path"), py::arg("normal_space") = "eye",
+        py::arg("depth_background") = std::numeric_limits<float>::infinity(), py::arg("compression") = "zip");
+  m.def("read_image", &readRgba8, py::arg("path"), "An image file as (H, W, 4) uint8 RGBA");
+}

@@ -1,0 +1,67 @@
+// Prepared renderer: a scene whose geometry is built once and drawn many times, each time
+// with the camera the caller gives (the loop "move the camera, render" of data generation).
+//
+// Contract: the mesh (or, for "evaluate": "vertex_shader", the parameter grid) is built at
+// construction and never again; render() draws it with the scene's state under the given
+// camera, into a framebuffer from a small pool: a pooled frame is reused when no result
+// holds it any more, so a loop that keeps one result at a time alternates between two
+// framebuffers and allocates nothing. Same bytes as renderScene on the scene with that
+// camera. render() may be called from several threads at once.
+#ifndef FFRASTER_PYTHON_PREPARED_RENDERER_H
+#define FFRASTER_PYTHON_PREPARED_RENDERER_H
+
+#include <python/render_frame.h>
+#include <scene/mesh.h>
+#include <scene/scene.h>
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+namespace ffraster::python {
+
+// Runs `work` on `threads` worker threads (0: all of them), so that every parallel part of a
+// render (mesh build, draw, clears) honours the count.
+template <typename Work>
+void runWithThreads(int threads, Work&& work);
+
+class PreparedRenderer {
+ public:
+  PreparedRenderer(const Scene& scene, bool aovs, int threads);
+  RenderResult render(const Camera& camera, int threads);
+
+  const Scene& scene() const { return scene_; }
+  std::uint64_t meshBuilds() const { return mesh_builds_; }
+  std::uint64_t framebuffersAllocated() const;
+
+ private:
+  std::shared_ptr<RenderFrame> takeFrame();
+
+  Scene scene_;
+  bool aovs_;
+  Mesh mesh_;  // the mesh, or the parameter grid of the vertex-shader path
+  std::uint64_t mesh_builds_ = 0;
+  mutable std::mutex pool_mutex_;
+  std::vector<std::shared_ptr<RenderFrame>> pool_;
+};
+
+}  // namespace ffraster::python
+
+#include <tbb/task_arena.h>
+
+namespace ffraster::python {
+
+template <typename Work>
+void runWithThreads(int threads, Work&& work) {
+  if (threads <= 0) {
+    work();
+    return;
+  }
+  tbb::task_arena arena(threads);
+  arena.execute(work);
+}
+
+}  // namespace ffraster::python
+
+#endif  // FFRASTER_PYTHON_PREPARED_RENDERER_H

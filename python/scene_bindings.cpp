@@ -1,0 +1,50 @@
+// Scene bindings: the native Scene (opaque to Python; the package's Scene wraps it), read
+// and written only through the scene format, so every edit from Python passes the same
+// strict checks as a scene file, and the matrices a camera defines.
+#include <python/bindings.h>
+
+#include <scene/scene_file.h>
+#include <scene/scene_setup.h>
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+namespace py = pybind11;
+
+namespace ffraster::python {
+
+namespace {
+
+// A numpy (4, 4) float64 array in row-major order: a[row, column] = m[column][row].
+py::array_t<double> matrixArray(const glm::dmat4& m) {
+  py::array_t<double> array({4, 4});
+  auto out = array.mutable_unchecked<2>();
+  for (int row = 0; row < 4; ++row) {
+    for (int column = 0; column < 4; ++column) out(row, column) = m[column][row];
+  }
+  return array;
+}
+
+// OpenEXR's worldToCamera (RenderMan camera space: +z into the picture), as the AOV file
+// writes it: the view matrix followed by z -> -z.
+glm::dmat4 worldToCameraMatrix(const Scene& scene) {
+  glm::dmat4 flip_z(1.0);
+  flip_z[2][2] = -1.0;
+  return flip_z * viewMatrix(scene.camera);
+}
+
+}  // namespace
+
+void bindScene(py::module_& m) {
+  py::class_<Scene>(m, "NativeScene", "A checked scene (use ffraster.Scene)")
+      .def_property_readonly("width", [](const Scene& s) { return s.image.width; })
+      .def_property_readonly("height", [](const Scene& s) { return s.image.height; })
+      .def("to_json", &sceneToJson, "The scene as canonical JSON (every field, fixed key order)")
+      .def("view_matrix", [](const Scene& s) { return matrixArray(viewMatrix(s.camera)); })
+      .def("projection_matrix", [](const Scene& s) { return matrixArray(projectionMatrix(s)); })
+      .def("world_to_camera", [](const Scene& s) { return matrixArray(worldToCameraMatrix(s)); });
+  m.def("parse_scene", &parseScene, py::arg("json_text"), "Parses scene JSON; raises SceneError");
+  m.def("load_scene", &loadSceneFile, py::arg("path"), "Reads a scene file; raises SceneError");
+}
+
+}  // namespace ffraster::python
