@@ -112,7 +112,10 @@ void addCameraAttributes(Imf::Header& header, const Scene& scene) {
   header.insert("ffraster/far", Imf::FloatAttribute(camera.far_plane));
   const bool perspective = camera.projection == Projection::kPerspective;
   header.insert("ffraster/projection", Imf::StringAttribute(perspective ? "perspective" : "orthographic"));
-  if (perspective) {
+  if (perspective && camera.frustum) {
+    const glm::vec4& f = *camera.frustum;
+    header.insert("ffraster/frustum", Imf::Box2fAttribute(Imath::Box2f({f.x, f.z}, {f.y, f.w})));
+  } else if (perspective) {
     header.insert("ffraster/fovy", Imf::FloatAttribute(camera.fovy));
   } else {
     const Imath::Box2f window({camera.ortho.x, camera.ortho.z}, {camera.ortho.y, camera.ortho.w});

@@ -16,7 +16,8 @@
 // as the buffer holds it (1 after the clear). Attributes: worldToCamera and worldToNDC
 // (OpenEXR's conventions, see docs/aovs.md), "ffraster/near", "ffraster/far",
 // "ffraster/projection" ("perspective" or "orthographic"), then "ffraster/fovy" (vertical,
-// degrees) or "ffraster/orthoWindow" (box2f: left, bottom - right, top), and the scene as
+// degrees), "ffraster/frustum" (a camera.frustum; box2f at the near plane: left, bottom - right,
+// top) or "ffraster/orthoWindow" (box2f: left, bottom - right, top), and the scene as
 // "ffraster/scene" (scene_file.h's canonical JSON). Written to a temporary file
 // beside the target and renamed; errors throw ImageFileError naming the path. The
 // framebuffer must have its AOV planes (RenderOptions.aovs).

@@ -10,6 +10,7 @@
 
 #include <glm/glm.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct Camera {
   Projection projection = Projection::kPerspective;
   float fovy = 40.0f;                                 // degrees
   glm::vec4 ortho{-2.0f, 2.0f, -1.5f, 1.5f};          // left, right, bottom, top
+  // glFrustum's left, right, bottom, top at the near plane (an off-centre principal point);
+  // perspective only, and then it replaces fovy.
+  std::optional<glm::vec4> frustum;
   float near_plane = 0.5f;
   float far_plane = 20.0f;
 };

@@ -431,18 +431,31 @@ void checkClipPlanes(const Camera& camera, const ObjectFields& fields) {
   }
 }
 
-// glOrtho refuses left == right and bottom == top (GL_INVALID_VALUE); so do we. Mirrored boxes
-// (left > right) are legal GL and accepted.
-void checkOrthoBox(const Camera& camera, const ObjectFields& fields) {
-  const glm::vec4& box = camera.ortho;
+// glOrtho and glFrustum refuse left == right and bottom == top (GL_INVALID_VALUE); so do we.
+// Mirrored boxes (left > right) are legal GL and accepted.
+void checkWindowBox(const glm::vec4& box, const std::string& path) {
   const float width = box[1] - box[0];
   const float height = box[3] - box[2];
   if (width == 0.0f || height == 0.0f) {
-    fail(fields.pathOf("ortho"), "left equals right or bottom equals top, so the box is empty");
+    fail(path, "left equals right or bottom equals top, so the box is empty");
   }
   if (!std::isfinite(width) || !std::isfinite(height)) {
-    fail(fields.pathOf("ortho"), "right - left or top - bottom is not a finite float");
+    fail(path, "right - left or top - bottom is not a finite float");
   }
+}
+
+// The frustum replaces gluPerspective's fovy: only a perspective camera has one, and a scene
+// that gave both would say two different things.
+void checkFrustum(const Camera& camera, const ObjectFields& fields) {
+  if (!fields.find("frustum")) return;
+  if (camera.projection != Projection::kPerspective) {
+    fail(fields.pathOf("frustum"),
+         "only a \"perspective\" camera has a frustum (this one is \"ortho\"; use camera.ortho)");
+  }
+  if (fields.find("fovy")) {
+    fail(fields.pathOf("fovy"), "must be omitted when camera.frustum is given (the frustum sets the view)");
+  }
+  checkWindowBox(*camera.frustum, fields.pathOf("frustum"));
 }
 
 std::string formatVec3(const glm::vec3& v) {
@@ -467,17 +480,20 @@ void checkViewDirection(const Camera& camera, const ObjectFields& fields) {
 Camera parseCamera(const Json& value, const std::string& path) {
   Camera camera;
   const ObjectFields fields(value, path,
-                            {"eye", "center", "up", "projection", "fovy", "ortho", "near", "far"});
+                            {"eye", "center", "up", "projection", "fovy", "ortho", "frustum", "near",
+                             "far"});
   fields.read("eye", camera.eye, readVec3);
   fields.read("center", camera.center, readVec3);
   fields.read("up", camera.up, readVec3);
   fields.read("projection", camera.projection, enumOf(kProjectionNames));
   fields.read("fovy", camera.fovy, floatIn(openRange(0.0f, 180.0f)));
   fields.read("ortho", camera.ortho, readVec4);
+  fields.read("frustum", camera.frustum, readVec4);
   fields.read("near", camera.near_plane, readFloat);
   fields.read("far", camera.far_plane, readFloat);
   checkClipPlanes(camera, fields);
-  checkOrthoBox(camera, fields);
+  checkWindowBox(camera.ortho, fields.pathOf("ortho"));
+  checkFrustum(camera, fields);
   checkViewDirection(camera, fields);
   return camera;
 }
@@ -754,7 +770,12 @@ Json cameraJson(const Camera& camera) {
   json["center"] = floatsJson(camera.center);
   json["up"] = floatsJson(camera.up);
   json["projection"] = nameOf(camera.projection, kProjectionNames);
-  json["fovy"] = floatJson(camera.fovy);
+  // A frustum replaces fovy (the two together would not read back).
+  if (camera.frustum) {
+    json["frustum"] = floatsJson(*camera.frustum);
+  } else {
+    json["fovy"] = floatJson(camera.fovy);
+  }
   json["ortho"] = floatsJson(camera.ortho);
   json["near"] = floatJson(camera.near_plane);
   json["far"] = floatJson(camera.far_plane);

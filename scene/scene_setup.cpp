@@ -25,6 +25,21 @@ glm::dmat4 perspectiveMatrix(double fovy_degrees, double aspect, double near_pla
   return m;
 }
 
+// glFrustum (GL 2.1 section 2.11.2): the window [left, right] x [bottom, top] at the near plane.
+glm::dmat4 frustumMatrix(const glm::dvec4& lrbt, double near_plane, double far_plane) {
+  const double l = lrbt[0], r = lrbt[1], b = lrbt[2], t = lrbt[3];
+  const double depth = far_plane - near_plane;
+  glm::dmat4 m(0.0);
+  m[0][0] = 2.0 * near_plane / (r - l);
+  m[1][1] = 2.0 * near_plane / (t - b);
+  m[2][0] = (r + l) / (r - l);
+  m[2][1] = (t + b) / (t - b);
+  m[2][2] = -(far_plane + near_plane) / depth;
+  m[2][3] = -1.0;
+  m[3][2] = -2.0 * near_plane * far_plane / depth;
+  return m;
+}
+
 glm::dmat4 orthoMatrix(const glm::dvec4& lrbt, double near_plane, double far_plane) {
   const double l = lrbt[0], r = lrbt[1], b = lrbt[2], t = lrbt[3];
   glm::dmat4 m(1.0);
@@ -118,6 +133,7 @@ glm::dmat4 projectionMatrix(const Scene& scene) {
   if (camera.projection == Projection::kOrtho) {
     return orthoMatrix(glm::dvec4(camera.ortho), camera.near_plane, camera.far_plane);
   }
+  if (camera.frustum) return frustumMatrix(glm::dvec4(*camera.frustum), camera.near_plane, camera.far_plane);
   const double aspect = double(scene.image.width) / double(scene.image.height);
   return perspectiveMatrix(camera.fovy, aspect, camera.near_plane, camera.far_plane);
 }

@@ -1,5 +1,5 @@
 // Scene setup: what an OpenGL 2.1 program would do between glClear and glDrawElements
-// for a Scene: the projection (gluPerspective / glOrtho), the view (gluLookAt), the
+// for a Scene: the projection (gluPerspective / glFrustum / glOrtho), the view (gluLookAt), the
 // lights specified right after the view (or with an identity modelview for "eye"
 // lights), the model transform ops (glRotatef / glTranslatef / glScalef), materials,
 // the light model and the enables.
@@ -17,6 +17,7 @@
 namespace ffraster {
 
 glm::dmat4 perspectiveMatrix(double fovy_degrees, double aspect, double near_plane, double far_plane);
+glm::dmat4 frustumMatrix(const glm::dvec4& left_right_bottom_top, double near_plane, double far_plane);
 glm::dmat4 orthoMatrix(const glm::dvec4& left_right_bottom_top, double near_plane, double far_plane);
 glm::dmat4 lookAtMatrix(const glm::dvec3& eye, const glm::dvec3& center, const glm::dvec3& up);
 glm::dmat4 modelMatrix(const std::vector<TransformOp>& ops);

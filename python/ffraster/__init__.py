@@ -81,7 +81,7 @@ class Renderer:
         return self._native.framebuffers_allocated
 
 
-def _io():
+def _io_module():
     from . import _io as io  # links the image libraries: loaded on the first file written
     return io
 
@@ -89,14 +89,14 @@ def _io():
 def _write_png(result, path):
     """Writes the colour image as PNG through the tool's writer (atomically: a temporary file
     renamed into place). Raises ImageFileError naming the file."""
-    _io().write_png(result, os.fspath(path))
+    _io_module().write_png(result, os.fspath(path))
 
 
 def _write_aovs(result, path, normal_space="eye", depth_background=float("inf"), compression="zip"):
     """Writes every pass as one OpenEXR file, exactly as `ffraster render --aovs` does
     (docs/aovs.md): normal_space "eye" or "world", depth_background for Z where nothing was
     drawn, compression one of none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab."""
-    _io().write_aovs(result, os.fspath(path), normal_space, depth_background, compression)
+    _io_module().write_aovs(result, os.fspath(path), normal_space, depth_background, compression)
 
 
 RenderResult.write_png = _write_png
@@ -105,4 +105,4 @@ RenderResult.write_aovs = _write_aovs
 
 def read_image(path):
     """An image file (any format the tool reads) as (H, W, 4) uint8 RGBA."""
-    return _io().read_image(os.fspath(path))
+    return _io_module().read_image(os.fspath(path))

@@ -39,6 +39,9 @@ void loadProjection(const Scene& scene) {
   glLoadIdentity();
   if (c.projection == Projection::kOrtho) {
     glOrtho(c.ortho.x, c.ortho.y, c.ortho.z, c.ortho.w, c.near_plane, c.far_plane);
+  } else if (c.frustum) {
+    const glm::vec4& f = *c.frustum;
+    glFrustum(f.x, f.y, f.z, f.w, c.near_plane, c.far_plane);
   } else {
     const double aspect = double(scene.image.width) / double(scene.image.height);
     gluPerspective(c.fovy, aspect, c.near_plane, c.far_plane);

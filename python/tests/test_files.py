@@ -1,0 +1,74 @@
+"""Files through the tool's writers, and what importing the module loads."""
+
+import os
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+import ffraster
+
+
+def test_write_png_reads_back(small_scene, tmp_path):
+    r = ffraster.render(small_scene)
+    path = tmp_path / "out.png"
+    r.write_png(path)
+    assert np.array_equal(ffraster.read_image(path), r.color)
+    assert [p.name for p in tmp_path.iterdir()] == ["out.png"]  # no temporary left
+
+
+def test_write_errors(small_scene, tmp_path):
+    r = ffraster.render(small_scene)
+    with pytest.raises(ValueError, match=r"\.png"):
+        r.write_png(tmp_path / "out.jpg")
+    with pytest.raises(ffraster.ImageFileError, match="does not exist"):
+        r.write_png(tmp_path / "missing" / "out.png")
+    with pytest.raises(ValueError, match="aovs=True"):
+        r.write_aovs(tmp_path / "aovs.exr")
+    with_aovs = ffraster.render(small_scene, aovs=True)
+    with pytest.raises(ValueError, match="normal_space"):
+        with_aovs.write_aovs(tmp_path / "aovs.exr", normal_space="object")
+    with pytest.raises(ffraster.ImageFileError, match=r"\.exr"):
+        with_aovs.write_aovs(tmp_path / "aovs.png")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_write_aovs_matches_the_tool(small_scene, tmp_path):
+    import shutil
+    if shutil.which("exrheader") is None:
+        pytest.skip("exrheader (openexr) not installed")
+    r = ffraster.render(small_scene, aovs=True)
+    path = tmp_path / "aovs.exr"
+    r.write_aovs(path, compression="piz")
+    header = subprocess.run(["exrheader", str(path)], capture_output=True, text=True, check=True).stdout
+    for channel in ("N.X,", "Z,", "depth.window,", "P.Z,", "uv.V,"):
+        assert f"    {channel} 32-bit floating-point" in header, channel
+    assert "piz" in header
+    assert '"width":160' in header  # the scene as drawn
+
+
+def loaded_libraries(code):
+    """The shared objects mapped after running `code` in a fresh interpreter."""
+    program = textwrap.dedent(code) + "\nprint(open('/proc/self/maps').read())"
+    env = dict(os.environ)
+    result = subprocess.run([sys.executable, "-c", program], capture_output=True, text=True, env=env, check=True)
+    return result.stdout
+
+
+def test_import_and_render_load_no_image_library(tmp_path):
+    scene = os.path.join(os.path.dirname(__file__), "..", "..", "reference", "04_torus_smooth.json")
+    maps = loaded_libraries(f"""
+        import ffraster
+        r = ffraster.render(ffraster.Scene.from_file({scene!r}), aovs=True)
+        r.depth, r.normal
+    """)
+    assert "_core" in maps
+    assert "libOpenImageIO" not in maps and "libOpenEXR" not in maps and "_io." not in maps
+    # The check can fail: writing a file loads them.
+    maps = loaded_libraries(f"""
+        import ffraster
+        ffraster.render(ffraster.Scene.from_file({scene!r})).write_png({str(tmp_path / 'a.png')!r})
+    """)
+    assert "_io." in maps

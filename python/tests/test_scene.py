@@ -1,0 +1,90 @@
+"""Scenes from Python: the tool's strict errors with their JSON path, edits, canonical dicts."""
+
+import json
+
+import pytest
+
+import ffraster
+from conftest import REPO
+
+
+def test_three_ways_to_read_a_scene_agree():
+    path = REPO / "reference" / "06_torus_tbn.json"
+    text = path.read_text()
+    a = ffraster.Scene.from_file(path)
+    b = ffraster.Scene.from_json(text)
+    c = ffraster.Scene.from_dict(json.loads(text))
+    assert a.to_json() == b.to_json() == c.to_json()
+    assert a == c
+
+
+def test_errors_are_the_tools_and_carry_the_json_path():
+    with pytest.raises(ffraster.SceneError) as error:
+        ffraster.Scene.from_dict({"lights": [{}, {}, {"spot_cutoff": 95}]})
+    assert str(error.value) == "lights[2].spot_cutoff: 95 is not in [0, 90] and not 180"
+    assert error.value.path == "lights[2].spot_cutoff"
+    assert isinstance(error.value, ValueError)
+    with pytest.raises(ffraster.SceneError) as error:
+        ffraster.Scene.from_json('{"camera": {"fov": 40}}')
+    assert error.value.path == "camera.fov"
+    with pytest.raises(ffraster.SceneError) as error:
+        ffraster.Scene.from_json("{")
+    assert error.value.path == "scene"
+    with pytest.raises(ffraster.SceneError, match="no such file"):
+        ffraster.Scene.from_file(REPO / "no" / "such.json")
+
+
+def test_to_dict_is_canonical_and_reads_back():
+    scene = ffraster.Scene.from_file(REPO / "reference" / "default_scene.json")
+    document = scene.to_dict()
+    assert list(document) == ["version", "image", "camera", "object", "material", "back_material",
+                              "lights", "light_model", "state"]
+    assert ffraster.Scene.from_dict(document).to_json() == scene.to_json()
+
+
+def test_camera_lights_and_state_are_editable_and_checked(default_scene):
+    scene = default_scene
+    scene.camera.eye = (0.0, -5.0, 1.0)
+    assert scene.camera.eye == [0.0, -5.0, 1.0]
+    scene.lights[0].diffuse = [0.5, 0.25, 1, 1]
+    assert scene.to_dict()["lights"][0]["diffuse"] == [0.5, 0.25, 1.0, 1.0]
+    scene.lights.append(position=[0, 0, 5, 1], space="eye")
+    assert len(scene.lights) == 2 and scene.lights[1].space == "eye"
+    del scene.lights[1]
+    assert len(scene.lights) == 1
+    scene.state.cull_face = "front"
+    before = scene.to_json()
+    with pytest.raises(ffraster.SceneError) as error:
+        scene.camera.fovy = 200
+    assert error.value.path == "camera.fovy"
+    with pytest.raises(ffraster.SceneError, match="camera.far"):
+        scene.camera.near = 30  # beyond far: refused as a file would be
+    scene.camera.update(near=30, far=40)  # both at once is fine
+    scene.camera.update(near=0.5, far=20)
+    assert scene.to_json() == before  # refused edits changed nothing
+    with pytest.raises(AttributeError):
+        scene.camera.no_such_field  # noqa: B018
+
+
+def test_numpy_values_are_accepted(default_scene):
+    np = pytest.importorskip("numpy")
+    default_scene.camera.eye = np.array([1, -4, 2], dtype=np.float32)
+    default_scene.material.shininess = np.float32(12.5)
+    assert default_scene.camera.eye == [1.0, -4.0, 2.0]
+    assert default_scene.material.shininess == 12.5
+
+
+def test_frustum_and_fovy_exclude_each_other(default_scene):
+    camera = default_scene.camera
+    assert camera.frustum is None
+    camera.frustum = [-0.2, 0.3, -0.15, 0.2]
+    assert "fovy" not in default_scene.to_dict()["camera"]
+    assert camera.frustum == [-0.2, 0.3, -0.15, 0.2]
+    with pytest.raises(ffraster.SceneError) as error:
+        ffraster.Scene.from_dict({"camera": {"fovy": 30, "frustum": [-1, 1, -1, 1]}})
+    assert error.value.path == "camera.fovy"
+    with pytest.raises(ffraster.SceneError) as error:
+        camera.projection = "ortho"
+    assert error.value.path == "camera.frustum"
+    camera.fovy = 30
+    assert camera.frustum is None and camera.fovy == 30
