@@ -83,6 +83,8 @@ PYBIND11_MODULE(_io, m) {
       if (thrown) std::rethrow_exception(thrown);
     } catch (const ffraster::ImageFileError& e) {
       PyErr_SetString(py::module_::import("ffraster").attr("ImageFileError").ptr(), e.what());
+    } catch (const ffraster::IoError& e) {  // the file system failed: same Python class (an OSError)
+      PyErr_SetString(py::module_::import("ffraster").attr("ImageFileError").ptr(), e.what());
     }
   });
   m.def("write_png", &writePng, py::arg("result"), py::arg("path"));
