@@ -21,13 +21,39 @@ namespace ffraster::python {
 
 namespace {
 
-void writePng(const RenderResult& result, const std::string& path) {
+void requirePngName(const std::string& path) {
   std::string extension = std::filesystem::path(path).extension().string();
   for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (extension != ".png") throw py::value_error("write_png: " + path + ": the name must end in .png");
+}
+
+void writePng(const RenderResult& result, const std::string& path) {
+  requirePngName(path);
   py::gil_scoped_release release;
   checkImageOutputPath(path);
   writeImage(path, result.frame->framebuffer);
+}
+
+// Any (H, W, 3) or (H, W, 4) uint8 image (e.g. a normal map made with numpy), row 0 on top.
+void writeArrayPng(const std::string& path, const py::array& pixels) {
+  requirePngName(path);
+  if (pixels.dtype().kind() != 'u' || pixels.itemsize() != 1 || pixels.ndim() != 3 ||
+      (pixels.shape(2) != 3 && pixels.shape(2) != 4)) {
+    throw py::value_error("write_png: expected an (H, W, 3) or (H, W, 4) uint8 array");
+  }
+  const auto view = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(pixels);
+  Rgba8Image image;
+  image.height = int(view.shape(0));
+  image.width = int(view.shape(1));
+  const int channels = int(view.shape(2));
+  image.pixels.assign(std::size_t(image.width) * image.height * 4, 255);
+  const std::uint8_t* in = view.data();
+  for (std::size_t i = 0; i < std::size_t(image.width) * image.height; ++i) {
+    for (int c = 0; c < channels; ++c) image.pixels[4 * i + c] = in[channels * i + c];
+  }
+  py::gil_scoped_release release;
+  checkImageOutputPath(path);
+  writeImage(path, image);
 }
 
 NormalSpace normalSpaceNamed(const std::string& name) {
@@ -88,6 +114,7 @@ PYBIND11_MODULE(_io, m) {
     }
   });
   m.def("write_png", &writePng, py::arg("result"), py::arg("path"));
+  m.def("write_array_png", &writeArrayPng, py::arg("path"), py::arg("pixels"));
   m.def("write_aovs", &writeAovs, py::arg("result"), py::arg("path"), py::arg("normal_space") = "eye",
         py::arg("depth_background") = std::numeric_limits<float>::infinity(), py::arg("compression") = "zip");
   m.def("read_image", &readRgba8, py::arg("path"), "An image file as (H, W, 4) uint8 RGBA");

@@ -15,9 +15,14 @@ bool inVertexShader(const Scene& scene) { return scene.object.evaluate == Evalua
 
 }  // namespace
 
-PreparedRenderer::PreparedRenderer(const Scene& scene, bool aovs, int threads) : scene_(scene), aovs_(aovs) {
+PreparedRenderer::PreparedRenderer(const Scene& scene, const Mesh* mesh, bool aovs, int threads)
+    : scene_(scene), aovs_(aovs), vertex_shader_(!mesh && inVertexShader(scene)) {
   runWithThreads(threads, [&] {
-    mesh_ = inVertexShader(scene_) ? buildParameterGrid(scene_.object) : buildMesh(scene_.object);
+    if (mesh) {
+      mesh_ = *mesh;
+    } else {
+      mesh_ = vertex_shader_ ? buildParameterGrid(scene_.object) : buildMesh(scene_.object);
+    }
   });
   ++mesh_builds_;
 }
@@ -47,7 +52,7 @@ RenderResult PreparedRenderer::render(const Camera& camera, int threads) {
   runWithThreads(threads, [&] {
     framebuffer.clear(result.scene.image.clear_color);
     const DrawOptions options{threads};
-    if (inVertexShader(result.scene)) {
+    if (vertex_shader_) {
       const SurfaceVertexShader shader(state, result.scene.object, mesh_.uvs.data(), mesh_.uvs.size());
       drawTriangles(state, shader, mesh_.indices.data(), mesh_.indices.size(), framebuffer, options);
     } else {

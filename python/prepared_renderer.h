@@ -28,7 +28,8 @@ void runWithThreads(int threads, Work&& work);
 
 class PreparedRenderer {
  public:
-  PreparedRenderer(const Scene& scene, bool aovs, int threads);
+  // `mesh`, when given, is drawn instead of the scene's generated object (a numpy mesh).
+  PreparedRenderer(const Scene& scene, const Mesh* mesh, bool aovs, int threads);
   RenderResult render(const Camera& camera, int threads);
 
   const Scene& scene() const { return scene_; }
@@ -41,6 +42,7 @@ class PreparedRenderer {
   Scene scene_;
   bool aovs_;
   Mesh mesh_;  // the mesh, or the parameter grid of the vertex-shader path
+  bool vertex_shader_ = false;
   std::uint64_t mesh_builds_ = 0;
   mutable std::mutex pool_mutex_;
   std::vector<std::shared_ptr<RenderFrame>> pool_;

@@ -67,7 +67,8 @@ py::array aovView(const py::object& self, const char* plane, const std::vector<V
   return planeView(self, frame, &select(frame.framebuffer.aovs())[0].x, Vec::length());
 }
 
-RenderResult renderOnce(const Scene& scene, int threads, bool aovs) {
+// `mesh` (a numpy mesh), when given, is drawn instead of the scene's generated object.
+RenderResult renderOnce(const Scene& scene, int threads, bool aovs, const Mesh* mesh) {
   checkThreads(threads);
   py::gil_scoped_release release;
   RenderOptions options;
@@ -75,7 +76,7 @@ RenderResult renderOnce(const Scene& scene, int threads, bool aovs) {
   options.aovs = aovs;
   std::shared_ptr<RenderFrame> frame;
   runWithThreads(threads, [&] {
-    frame = std::make_shared<RenderFrame>(renderScene(scene, options));
+    frame = std::make_shared<RenderFrame>(mesh ? renderSceneMesh(scene, *mesh, options) : renderScene(scene, options));
     frame->framebuffer.resolveClears();
   });
   return RenderResult{std::move(frame), scene};
@@ -168,12 +169,12 @@ void bindResult(py::module_& m) {
 
 void bindRenderer(py::module_& m) {
   py::class_<PreparedRenderer>(m, "NativeRenderer")
-      .def(py::init([](const Scene& scene, bool aovs, int threads) {
+      .def(py::init([](const Scene& scene, const Mesh* mesh, bool aovs, int threads) {
              checkThreads(threads);
              py::gil_scoped_release release;
-             return std::make_unique<PreparedRenderer>(scene, aovs, threads);
+             return std::make_unique<PreparedRenderer>(scene, mesh, aovs, threads);
            }),
-           py::arg("scene"), py::arg("aovs") = false, py::arg("threads") = 0)
+           py::arg("scene"), py::arg("mesh") = nullptr, py::arg("aovs") = false, py::arg("threads") = 0)
       .def(
           "render",
           [](PreparedRenderer& renderer, const Scene& camera_from, int threads) {
@@ -191,7 +192,8 @@ void bindRenderer(py::module_& m) {
 void bindRender(py::module_& m) {
   bindResult(m);
   bindRenderer(m);
-  m.def("render", &renderOnce, py::arg("scene"), py::arg("threads") = 0, py::arg("aovs") = false);
+  m.def("render", &renderOnce, py::arg("scene"), py::arg("threads") = 0, py::arg("aovs") = false,
+        py::arg("mesh") = nullptr);
 }
 
 }  // namespace ffraster::python

@@ -3,11 +3,14 @@
 // strict checks as a scene file, and the matrices a camera defines.
 #include <python/bindings.h>
 
+#include <scene/mesh.h>
 #include <scene/scene_file.h>
 #include <scene/scene_setup.h>
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
+
+#include <cstring>
 
 namespace py = pybind11;
 
@@ -33,9 +36,39 @@ glm::dmat4 worldToCameraMatrix(const Scene& scene) {
   return flip_z * viewMatrix(scene.camera);
 }
 
+template <typename T, int N>
+std::vector<glm::vec<N, float>> vectorsFrom(const py::array_t<T, py::array::c_style>& array) {
+  std::vector<glm::vec<N, float>> out(std::size_t(array.shape(0)));
+  std::memcpy(out.data(), array.data(), out.size() * sizeof(out[0]));
+  return out;
+}
+
+// The package's Mesh has checked shapes, dtypes, finiteness and index range; this copies the
+// arrays once into the renderer's own vectors.
+Mesh meshFromArrays(const py::array_t<float, py::array::c_style>& positions,
+                    const py::array_t<float, py::array::c_style>& normals,
+                    const py::array_t<std::uint32_t, py::array::c_style>& indices) {
+  if (positions.ndim() != 2 || positions.shape(1) != 3 || normals.ndim() != 2 || normals.shape(1) != 3 ||
+      normals.shape(0) != positions.shape(0) || indices.ndim() != 2 || indices.shape(1) != 3) {
+    throw py::value_error("NativeMesh: expected (N, 3) positions and normals and (M, 3) indices");
+  }
+  Mesh mesh;
+  mesh.positions = vectorsFrom<float, 3>(positions);
+  mesh.normals = vectorsFrom<float, 3>(normals);
+  mesh.indices.assign(indices.data(), indices.data() + indices.size());
+  for (std::uint32_t index : mesh.indices) {
+    if (index >= mesh.positions.size()) throw py::value_error("NativeMesh: an index is out of range");
+  }
+  return mesh;
+}
+
 }  // namespace
 
 void bindScene(py::module_& m) {
+  py::class_<Mesh>(m, "NativeMesh", "A mesh's arrays as the renderer draws them (use ffraster.Mesh)")
+      .def(py::init(&meshFromArrays), py::arg("positions"), py::arg("normals"), py::arg("indices"))
+      .def_property_readonly("vertex_count", &Mesh::vertexCount)
+      .def_property_readonly("triangle_count", &Mesh::triangleCount);
   py::class_<Scene>(m, "NativeScene", "A checked scene (use ffraster.Scene)")
       .def_property_readonly("width", [](const Scene& s) { return s.image.width; })
       .def_property_readonly("height", [](const Scene& s) { return s.image.height; })

@@ -14,12 +14,13 @@ import os
 
 from . import _core
 from ._camera import Camera, frustum_from_intrinsics
+from ._mesh import Mesh, area_weighted_normals
 from ._scene import Lights, Scene, SceneError, Section
 
 RenderResult = _core.RenderResult
 
-__all__ = ["Camera", "ImageFileError", "Lights", "Renderer", "RenderResult", "Scene", "SceneError",
-           "Section", "frustum_from_intrinsics", "render"]
+__all__ = ["Camera", "ImageFileError", "Lights", "Mesh", "Renderer", "RenderResult", "Scene", "SceneError",
+           "Section", "frustum_from_intrinsics", "read_image", "render", "write_png"]
 
 
 class ImageFileError(OSError):
@@ -36,7 +37,7 @@ def render(scene, threads=0, aovs=False):
     result.depth is positive eye-space depth in scene units (the distance along the view
     axis, -z in GL eye space), +inf on the background. The GIL is released while drawing.
     """
-    return _core.render(scene._native, threads, aovs)
+    return _core.render(scene._native, threads, aovs, scene._mesh._native if scene._mesh else None)
 
 
 class Renderer:
@@ -56,7 +57,8 @@ class Renderer:
     def __init__(self, scene, aovs=False, threads=0):
         self._scene = scene.copy()
         self.threads = threads
-        self._native = _core.NativeRenderer(self._scene._native, aovs, threads)
+        mesh = self._scene._mesh._native if self._scene._mesh else None
+        self._native = _core.NativeRenderer(self._scene._native, mesh, aovs, threads)
 
     @property
     def camera(self):
@@ -101,6 +103,12 @@ def _write_aovs(result, path, normal_space="eye", depth_background=float("inf"),
 
 RenderResult.write_png = _write_png
 RenderResult.write_aovs = _write_aovs
+
+
+def write_png(path, pixels):
+    """Writes an (H, W, 3) or (H, W, 4) uint8 array (row 0 on top) as PNG, through the tool's
+    writer, e.g. a normal map: ``((result.normal * 0.5 + 0.5) * 255).round().astype(np.uint8)``."""
+    _io_module().write_array_png(os.fspath(path), pixels)
 
 
 def read_image(path):

@@ -32,10 +32,12 @@ class Scene:
     the format's defaults); edit it through its sections (scene.camera.eye = ..., scene.lights[0]
     .diffuse = ..., scene.image.width = ...); to_dict() gives the canonical form."""
 
-    __slots__ = ("_native",)
+    __slots__ = ("_native", "_mesh", "_mesh_name")
 
     def __init__(self, _native=None):
         self._native = _native if _native is not None else _core.parse_scene("{}")
+        self._mesh = None  # a numpy Mesh drawn in place of the generated object
+        self._mesh_name = None
 
     @classmethod
     def from_file(cls, path):
@@ -57,7 +59,33 @@ class Scene:
         return json.loads(self._native.to_json())
 
     def copy(self):
-        return Scene(_core.parse_scene(self._native.to_json()))
+        twin = Scene(_core.parse_scene(self._native.to_json()))
+        twin._mesh, twin._mesh_name = self._mesh, self._mesh_name  # meshes are never modified
+        return twin
+
+    def add_mesh(self, mesh, name="object0", transform=None, material=None, color=None):
+        """Draws `mesh` (an ffraster.Mesh) as the scene's object, in place of the generated
+        torus or plane: transform (the format's list of rotate/translate/scale ops), material
+        (a material dict) and color (lighting off) apply to it. One mesh a scene for now; the
+        arrays are not part of to_dict()."""
+        if self._mesh is not None:
+            raise ValueError("this scene already has a mesh (one mesh a scene in this version)")
+        def change(document):
+            if transform is not None:
+                document["object"]["transform"] = list(transform)
+            if color is not None:
+                document["object"]["color"] = color
+            if material is not None:
+                document["material"] = dict(material)
+                document["back_material"] = dict(material)
+        self.edit(change)
+        self._mesh, self._mesh_name = mesh, name
+        return self.object
+
+    @property
+    def mesh(self):
+        """The numpy Mesh drawn as the object, or None for the generated surface."""
+        return self._mesh
 
     def edit(self, change):
         """Applies change(document) to the scene's dict and checks the result as a whole."""

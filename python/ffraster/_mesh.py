@@ -1,0 +1,87 @@
+"""Meshes from numpy arrays, checked once, copied once into the renderer's own arrays.
+
+Conversions: lossless ones are made once, explicitly documented: a non-contiguous float32
+array is copied contiguous; indices of any integer dtype are converted to uint32 after the
+range check. Lossy ones are refused: float64 (or any non-float32) positions and normals
+would be rounded to float32, so ffraster asks for `a.astype(np.float32)` instead of
+drawing floats the caller did not give.
+"""
+
+from . import _core
+
+
+def _numpy():
+    import numpy
+    return numpy
+
+
+def _vectors(name, array, count=None):
+    np = _numpy()
+    array = np.asarray(array)
+    if array.ndim != 2 or array.shape[1] != 3:
+        raise ValueError(f"{name}: expected shape (N, 3), got {array.shape}")
+    if count is not None and array.shape[0] != count:
+        raise ValueError(f"{name}: {array.shape[0]} rows, but positions has {count}")
+    if array.dtype != np.float32:
+        raise ValueError(f"{name}: dtype {array.dtype}, expected float32 (ffraster draws the floats it is "
+                         f"given; convert with {name}.astype(np.float32), which rounds)")
+    if not np.all(np.isfinite(array)):
+        row = int(np.argwhere(~np.isfinite(array))[0][0])
+        raise ValueError(f"{name}[{row}]: {array[row].tolist()} is not finite")
+    return np.ascontiguousarray(array)  # the one copy, only if not contiguous already
+
+
+def _triangles(indices, vertex_count):
+    np = _numpy()
+    indices = np.asarray(indices)
+    if indices.ndim != 2 or indices.shape[1] != 3:
+        raise ValueError(f"indices: expected shape (M, 3), got {indices.shape}")
+    if indices.dtype.kind not in "iu":
+        raise ValueError(f"indices: dtype {indices.dtype}, expected an integer type (uint32 best)")
+    if indices.size and (indices.min() < 0 or indices.max() >= vertex_count):
+        bad = int(np.argwhere((indices < 0) | (indices >= vertex_count))[0][0])
+        raise ValueError(f"indices[{bad}]: {indices[bad].tolist()} is not in [0, {vertex_count}) "
+                         f"(there are {vertex_count} vertices)")
+    return np.ascontiguousarray(indices, dtype=np.uint32)
+
+
+def area_weighted_normals(positions, indices):
+    """Unit vertex normals: the sum of the adjacent faces' cross products (area-weighted),
+    normalised; what the scene format's "normals": "mesh" means."""
+    np = _numpy()
+    p = positions.astype(np.float64)
+    a, b, c = p[indices[:, 0]], p[indices[:, 1]], p[indices[:, 2]]
+    face = np.cross(b - a, c - a)
+    normals = np.zeros_like(p)
+    for k in range(3):
+        np.add.at(normals, indices[:, k], face)
+    length = np.linalg.norm(normals, axis=1, keepdims=True)
+    return np.divide(normals, length, out=np.zeros_like(normals), where=length > 0).astype(np.float32)
+
+
+class Mesh:
+    """A triangle mesh: positions (N, 3) float32, indices (M, 3) integers (counter-clockwise
+    seen from the front), normals (N, 3) float32 or None for area-weighted ones.
+
+    Put it in a scene with scene.add_mesh(mesh, name=..., transform=..., material=...).
+    """
+
+    def __init__(self, positions, indices, normals=None):
+        self.positions = _vectors("positions", positions)
+        self.indices = _triangles(indices, self.positions.shape[0])
+        if normals is None:
+            self.normals = area_weighted_normals(self.positions, self.indices)
+        else:
+            self.normals = _vectors("normals", normals, self.positions.shape[0])
+        self._native = _core.NativeMesh(self.positions, self.normals, self.indices)
+
+    @property
+    def vertex_count(self):
+        return self.positions.shape[0]
+
+    @property
+    def triangle_count(self):
+        return self.indices.shape[0]
+
+    def __repr__(self):
+        return f"ffraster.Mesh({self.vertex_count} vertices, {self.triangle_count} triangles)"

@@ -1,0 +1,77 @@
+"""Meshes from numpy: the checks, the conversions, and drawing them."""
+
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import ffraster
+from conftest import REPO
+
+
+def quad():
+    positions = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], np.float32)
+    return positions, np.array([[0, 1, 2], [0, 2, 3]], np.uint32)
+
+
+def test_checks_name_what_is_wrong():
+    positions, indices = quad()
+    with pytest.raises(ValueError, match=r"positions: expected shape \(N, 3\)"):
+        ffraster.Mesh(positions[:, :2], indices)
+    with pytest.raises(ValueError, match="positions: dtype float64.*astype"):
+        ffraster.Mesh(positions.astype(np.float64), indices)
+    bad = positions.copy()
+    bad[2, 1] = np.nan
+    with pytest.raises(ValueError, match=r"positions\[2\].*not finite"):
+        ffraster.Mesh(bad, indices)
+    with pytest.raises(ValueError, match=r"indices\[1\]: \[0, 2, 4\] is not in \[0, 4\)"):
+        ffraster.Mesh(positions, np.array([[0, 1, 2], [0, 2, 4]]))
+    with pytest.raises(ValueError, match="indices: dtype float32"):
+        ffraster.Mesh(positions, indices.astype(np.float32))
+    with pytest.raises(ValueError, match="normals: 3 rows, but positions has 4"):
+        ffraster.Mesh(positions, indices, normals=positions[:3])
+
+
+def test_lossless_conversions_are_made_once():
+    positions, indices = quad()
+    strided = np.zeros((4, 6), np.float32)
+    strided[:, ::2] = positions  # a non-contiguous view
+    mesh = ffraster.Mesh(strided[:, ::2], indices.astype(np.int64))
+    assert mesh.positions.flags.c_contiguous and np.array_equal(mesh.positions, positions)
+    assert mesh.indices.dtype == np.uint32
+    assert np.allclose(mesh.normals, [0, 0, 1])  # area-weighted when not given
+
+
+def test_a_mesh_is_drawn_with_its_transform_and_the_exact_floats():
+    positions, indices = quad()
+    scene = ffraster.Scene.from_dict({"image": {"width": 64, "height": 48},
+                                      "camera": {"eye": [0, 0, 5], "up": [0, 1, 0]},
+                                      "lights": [{"position": [0, 0, 1, 0]}]})
+    scene.add_mesh(ffraster.Mesh(positions, indices), name="quad", transform=[{"translate": [0, 0, 1]}])
+    r = ffraster.render(scene, aovs=True)
+    assert r.coverage.any() and not r.coverage.all()
+    assert np.allclose(r.depth[r.coverage], 4.0, atol=1e-5)  # z = 1 seen from z = 5
+    assert np.allclose(r.normal[r.coverage], [0, 0, 1])
+    renderer = ffraster.Renderer(scene, aovs=True)
+    assert np.array_equal(renderer.render().depth, r.depth)
+    with pytest.raises(ValueError, match="already has a mesh"):
+        scene.add_mesh(ffraster.Mesh(positions, indices))
+
+
+def test_the_example_runs_as_written(tmp_path):
+    example = REPO / "python" / "examples" / "depth_normals.py"
+    # As docs/python.md says: PYTHONPATH names the build's python/ folder (here, where this
+    # ffraster came from, absolute because the example runs in another directory).
+    env = dict(os.environ, PYTHONPATH=str(pathlib.Path(ffraster.__file__).resolve().parents[1]))
+    subprocess.run([sys.executable, str(example)], cwd=tmp_path, env=env, check=True, capture_output=True)
+    depth = np.load(tmp_path / "depth.npy")
+    normal = np.load(tmp_path / "normal.npy")
+    assert depth.shape == (480, 640) and normal.shape == (480, 640, 3)
+    covered = np.isfinite(depth)
+    assert abs(depth[covered].min() - 3.0) < 1e-3  # the unit sphere 4 in front of the camera
+    assert np.array_equal(ffraster.read_image(tmp_path / "normal.png")[..., :3],
+                          ((normal * 0.5 + 0.5) * 255).round().astype(np.uint8))
+    assert (tmp_path / "depth.png").stat().st_size > 0
