@@ -139,7 +139,8 @@ def main():
         "osmesa_renderer": gl.renderer_name,
         "coverage_mismatch_pixels": int(np.count_nonzero(np.isfinite(ff_depth) != np.isfinite(gl_depth))),
         "max_depth_difference": float(np.max(np.abs(ff_depth[both] - gl_depth[both]))),
-        "max_normal_difference": float(np.max(np.abs(ff_normal[both] - gl_normal[both]))),
+        "normal_difference_median": float(np.median(np.linalg.norm(ff_normal[both] - gl_normal[both], axis=1))),
+        "normal_difference_p99": float(np.percentile(np.linalg.norm(ff_normal[both] - gl_normal[both], axis=1), 99)),
     }))
 
 

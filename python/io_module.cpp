@@ -6,6 +6,7 @@
 
 #include <io/aov_file.h>
 #include <io/image_file.h>
+#include <io/mesh_file.h>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -85,6 +86,9 @@ void writeAovs(const RenderResult& result, const std::string& path, const std::s
   writeAovFile(path, result.scene, result.frame->framebuffer, options);
 }
 
+// The tool's model-file reader, for _core's MeshReader (passed as a capsule).
+Mesh readModelFile(const SurfaceObject& object) { return readMeshObject(object); }
+
 py::array_t<std::uint8_t> readRgba8(const std::string& path) {
   Rgba8Image image;
   {
@@ -117,5 +121,8 @@ PYBIND11_MODULE(_io, m) {
   m.def("write_array_png", &writeArrayPng, py::arg("path"), py::arg("pixels"));
   m.def("write_aovs", &writeAovs, py::arg("result"), py::arg("path"), py::arg("normal_space") = "eye",
         py::arg("depth_background") = std::numeric_limits<float>::infinity(), py::arg("compression") = "zip");
+  m.def("mesh_file_reader", [] {
+    return py::capsule(reinterpret_cast<void*>(&readModelFile), "ffraster.FileMeshReader");
+  });
   m.def("read_image", &readRgba8, py::arg("path"), "An image file as (H, W, 4) uint8 RGBA");
 }

@@ -14,6 +14,9 @@
 #include <scene/scene_file.h>
 
 #include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <map>
 
 #include <stdexcept>
 #include <string>
@@ -67,16 +70,32 @@ py::array aovView(const py::object& self, const char* plane, const std::vector<V
   return planeView(self, frame, &select(frame.framebuffer.aovs())[0].x, Vec::length());
 }
 
-// `mesh` (a numpy mesh), when given, is drawn instead of the scene's generated object.
-RenderResult renderOnce(const Scene& scene, int threads, bool aovs, const Mesh* mesh) {
+using FileMeshReader = Mesh (*)(const SurfaceObject&);
+
+// Mesh objects: a numpy mesh by its key (the object's "file"), a model file through the _io
+// extension's reader (a capsule holding a FileMeshReader) when the package passed one.
+MeshReader meshReader(std::map<std::string, const Mesh*> numpy_meshes, const py::object& file_reader) {
+  FileMeshReader read_file = nullptr;
+  if (!file_reader.is_none()) read_file = reinterpret_cast<FileMeshReader>(file_reader.cast<py::capsule>().get_pointer());
+  return [numpy_meshes, read_file](const SurfaceObject& object) -> Mesh {
+    const auto found = numpy_meshes.find(object.file);
+    if (found != numpy_meshes.end()) return *found->second;  // the one copy into the renderer
+    if (read_file) return read_file(object);
+    throw SceneError(object.file + ": not a mesh of this scene (a numpy mesh's key or a model file)");
+  };
+}
+
+RenderResult renderOnce(const Scene& scene, int threads, bool aovs, std::map<std::string, const Mesh*> numpy_meshes,
+                        const py::object& file_reader) {
   checkThreads(threads);
+  const MeshReader read_mesh = meshReader(std::move(numpy_meshes), file_reader);
   py::gil_scoped_release release;
   RenderOptions options;
   options.threads = threads;
   options.aovs = aovs;
   std::shared_ptr<RenderFrame> frame;
   runWithThreads(threads, [&] {
-    frame = std::make_shared<RenderFrame>(mesh ? renderSceneMesh(scene, *mesh, options) : renderScene(scene, options));
+    frame = std::make_shared<RenderFrame>(renderScene(scene, options, read_mesh));
     frame->framebuffer.resolveClears();
   });
   return RenderResult{std::move(frame), scene};
@@ -169,12 +188,15 @@ void bindResult(py::module_& m) {
 
 void bindRenderer(py::module_& m) {
   py::class_<PreparedRenderer>(m, "NativeRenderer")
-      .def(py::init([](const Scene& scene, const Mesh* mesh, bool aovs, int threads) {
+      .def(py::init([](const Scene& scene, std::map<std::string, const Mesh*> numpy_meshes,
+                       const py::object& file_reader, bool aovs, int threads) {
              checkThreads(threads);
+             const MeshReader read_mesh = meshReader(std::move(numpy_meshes), file_reader);
              py::gil_scoped_release release;
-             return std::make_unique<PreparedRenderer>(scene, mesh, aovs, threads);
+             return std::make_unique<PreparedRenderer>(scene, read_mesh, aovs, threads);
            }),
-           py::arg("scene"), py::arg("mesh") = nullptr, py::arg("aovs") = false, py::arg("threads") = 0)
+           py::arg("scene"), py::arg("numpy_meshes"), py::arg("file_reader"), py::arg("aovs") = false,
+           py::arg("threads") = 0)
       .def(
           "render",
           [](PreparedRenderer& renderer, const Scene& camera_from, int threads) {
@@ -192,8 +214,8 @@ void bindRenderer(py::module_& m) {
 void bindRender(py::module_& m) {
   bindResult(m);
   bindRenderer(m);
-  m.def("render", &renderOnce, py::arg("scene"), py::arg("threads") = 0, py::arg("aovs") = false,
-        py::arg("mesh") = nullptr);
+  m.def("render", &renderOnce, py::arg("scene"), py::arg("threads"), py::arg("aovs"), py::arg("numpy_meshes"),
+        py::arg("file_reader"));
 }
 
 }  // namespace ffraster::python

@@ -9,7 +9,9 @@ packages=(
   cmake g++ make pkg-config ca-certificates
   libglm-dev libtbb-dev nlohmann-json3-dev libcli11-dev
   libopenimageio-dev openimageio-tools libopenexr-dev openexr libpng-dev zlib1g-dev
+  libassimp-dev                     # model files: PLY, OBJ, glTF, STL (io/mesh_file.cpp)
   libgtest-dev libgmock-dev
+  assimp-testmodels                 # test-only: real and broken models (/usr/share/assimp/models)
   libosmesa6-dev libglu1-mesa-dev   # test-only: the OpenGL oracle (Mesa llvmpipe)
   python3-dev pybind11-dev python3-pybind11 python3-numpy   # the Python module (python/)
   python3-pytest python3-opengl     # test-only: its pytest suite; bench/pyopengl_osmesa.py

@@ -22,7 +22,7 @@ mesh = ffraster.Mesh(positions, indices.astype(np.uint32), normals=positions)  #
 
 # A camera as computer vision gives it: intrinsics and a camera-to-world pose (OpenCV axes).
 scene = ffraster.Scene()
-scene.add_mesh(mesh, name="sphere")
+scene.add_mesh(mesh, name="sphere", replace=True)
 scene.camera.set_intrinsics(fx=500, fy=500, cx=319.5, cy=239.5, width=640, height=480, near=0.1, far=20)
 pose = np.array([[1, 0, 0, 0], [0, 0, 1, -4], [0, -1, 0, 0], [0, 0, 0, 1]], float)  # 4 in front, looking +y
 scene.camera.set_pose(pose)

@@ -37,7 +37,8 @@ def render(scene, threads=0, aovs=False):
     result.depth is positive eye-space depth in scene units (the distance along the view
     axis, -z in GL eye space), +inf on the background. The GIL is released while drawing.
     """
-    return _core.render(scene._native, threads, aovs, scene._mesh._native if scene._mesh else None)
+    meshes, file_reader = scene._native_meshes()
+    return _core.render(scene._native, threads, aovs, meshes, file_reader)
 
 
 class Renderer:
@@ -57,8 +58,8 @@ class Renderer:
     def __init__(self, scene, aovs=False, threads=0):
         self._scene = scene.copy()
         self.threads = threads
-        mesh = self._scene._mesh._native if self._scene._mesh else None
-        self._native = _core.NativeRenderer(self._scene._native, mesh, aovs, threads)
+        meshes, file_reader = self._scene._native_meshes()
+        self._native = _core.NativeRenderer(self._scene._native, meshes, file_reader, aovs, threads)
 
     @property
     def camera(self):

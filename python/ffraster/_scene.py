@@ -32,12 +32,11 @@ class Scene:
     the format's defaults); edit it through its sections (scene.camera.eye = ..., scene.lights[0]
     .diffuse = ..., scene.image.width = ...); to_dict() gives the canonical form."""
 
-    __slots__ = ("_native", "_mesh", "_mesh_name")
+    __slots__ = ("_native", "_meshes")
 
     def __init__(self, _native=None):
         self._native = _native if _native is not None else _core.parse_scene("{}")
-        self._mesh = None  # a numpy Mesh drawn in place of the generated object
-        self._mesh_name = None
+        self._meshes = {}  # numpy meshes by the key their object's "file" holds
 
     @classmethod
     def from_file(cls, path):
@@ -60,38 +59,54 @@ class Scene:
 
     def copy(self):
         twin = Scene(_core.parse_scene(self._native.to_json()))
-        twin._mesh, twin._mesh_name = self._mesh, self._mesh_name  # meshes are never modified
+        twin._meshes = dict(self._meshes)  # meshes are never modified: shared
         return twin
 
-    def add_mesh(self, mesh, name="object0", transform=None, material=None, color=None):
-        """Draws `mesh` (an ffraster.Mesh) as the scene's object, in place of the generated
-        torus or plane: transform (the format's list of rotate/translate/scale ops), material
-        (a material dict) and color (lighting off) apply to it. One mesh a scene for now; the
-        arrays are not part of to_dict()."""
-        if self._mesh is not None:
-            raise ValueError("this scene already has a mesh (one mesh a scene in this version)")
+    def add_mesh(self, mesh, name=None, transform=None, material=None, back_material=None, color=None,
+                 replace=False):
+        """Adds `mesh` (an ffraster.Mesh) as an object: {"shape": "mesh"} whose "file" is the
+        mesh's key ("numpy:<n>"; the arrays are not part of to_dict()). transform is the format's
+        list of rotate/translate/scale ops, material a material dict, name its ID-pass name.
+        replace=True makes it the scene's only object (a scene always has at least one)."""
+        key = f"numpy:{id(mesh):x}"
+        entry = {"shape": "mesh", "file": key}
+        for field, value in (("name", name), ("transform", transform), ("material", material),
+                             ("back_material", back_material), ("color", color)):
+            if value is not None:
+                entry[field] = value
+        if isinstance(entry.get("transform"), tuple):
+            entry["transform"] = list(entry["transform"])
         def change(document):
-            if transform is not None:
-                document["object"]["transform"] = list(transform)
-            if color is not None:
-                document["object"]["color"] = color
-            if material is not None:
-                document["material"] = dict(material)
-                document["back_material"] = dict(material)
+            if replace:
+                document["objects"] = [entry]
+            else:
+                document["objects"].append(entry)
         self.edit(change)
-        self._mesh, self._mesh_name = mesh, name
-        return self.object
-
-    @property
-    def mesh(self):
-        """The numpy Mesh drawn as the object, or None for the generated surface."""
-        return self._mesh
+        if replace:
+            self._meshes = {}
+        self._meshes[key] = mesh
+        return self.objects[len(self.objects) - 1]
 
     def edit(self, change):
         """Applies change(document) to the scene's dict and checks the result as a whole."""
         document = self.to_dict()
         change(document)
         self._native = _core.parse_scene(_dumps(document))
+
+    @property
+    def objects(self):
+        return Objects(self)
+
+    def _native_meshes(self):
+        """What the renderer needs for the mesh objects: the numpy meshes in use by key, and the
+        model-file reader when an object names a file (it loads the _io extension)."""
+        files = [o["file"] for o in self.to_dict()["objects"] if o["shape"] == "mesh"]
+        meshes = {key: self._meshes[key]._native for key in files if key in self._meshes}
+        reader = None
+        if any(key not in self._meshes for key in files):
+            from . import _io
+            reader = _io.mesh_file_reader()
+        return meshes, reader
 
     @property
     def width(self):
@@ -126,9 +141,6 @@ class Scene:
     def state(self):
         return Section(self, ("state",))
 
-    @property
-    def object(self):
-        return Section(self, ("object",))
 
     @property
     def lights(self):
@@ -196,33 +208,41 @@ class Section:
 class Lights:
     """scene.lights: a list view; lights[i] is an editable Section, append takes a dict."""
 
+    _key = "lights"
+
     def __init__(self, scene):
         self._scene = scene
 
     def __len__(self):
-        return len(self._scene.to_dict()["lights"])
+        return len(self._scene.to_dict()[self._key])
 
     def __getitem__(self, index):
         count = len(self)
         if not -count <= index < count:
-            raise IndexError(f"lights[{index}]: the scene has {count} lights")
-        return Section(self._scene, ("lights", index % count))
+            raise IndexError(f"{self._key}[{index}]: the scene has {count} {self._key}")
+        return Section(self._scene, (self._key, index % count))
 
     def __iter__(self):
         return (self[i] for i in range(len(self)))
 
-    def __setitem__(self, index, light):
-        self._scene.edit(lambda d: d["lights"].__setitem__(index, dict(light)))
+    def __setitem__(self, index, entry):
+        self._scene.edit(lambda d: d[self._key].__setitem__(index, dict(entry)))
 
     def __delitem__(self, index):
-        self._scene.edit(lambda d: d["lights"].__delitem__(index))
+        self._scene.edit(lambda d: d[self._key].__delitem__(index))
 
-    def append(self, light=None, **fields):
-        entry = dict(light or {}, **fields)
-        self._scene.edit(lambda d: d["lights"].append(entry))
+    def append(self, entry=None, **fields):
+        entry = dict(entry or {}, **fields)
+        self._scene.edit(lambda d: d[self._key].append(entry))
 
     def clear(self):
-        self._scene.edit(lambda d: d["lights"].clear())
+        self._scene.edit(lambda d: d[self._key].clear())
 
     def __repr__(self):
-        return f"<lights {json.dumps(self._scene.to_dict()['lights'])}>"
+        return f"<{self._key} {json.dumps(self._scene.to_dict()[self._key])}>"
+
+
+class Objects(Lights):
+    """scene.objects: the objects drawn in order (objects[i] is an editable Section)."""
+
+    _key = "objects"

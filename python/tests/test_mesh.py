@@ -50,15 +50,28 @@ def test_a_mesh_is_drawn_with_its_transform_and_the_exact_floats():
     scene = ffraster.Scene.from_dict({"image": {"width": 64, "height": 48},
                                       "camera": {"eye": [0, 0, 5], "up": [0, 1, 0]},
                                       "lights": [{"position": [0, 0, 1, 0]}]})
-    scene.add_mesh(ffraster.Mesh(positions, indices), name="quad", transform=[{"translate": [0, 0, 1]}])
+    scene.add_mesh(ffraster.Mesh(positions, indices), name="quad", transform=[{"translate": [0, 0, 1]}],
+                   replace=True)
+    assert scene.to_dict()["objects"][0]["name"] == "quad" and len(scene.objects) == 1
     r = ffraster.render(scene, aovs=True)
     assert r.coverage.any() and not r.coverage.all()
     assert np.allclose(r.depth[r.coverage], 4.0, atol=1e-5)  # z = 1 seen from z = 5
     assert np.allclose(r.normal[r.coverage], [0, 0, 1])
     renderer = ffraster.Renderer(scene, aovs=True)
     assert np.array_equal(renderer.render().depth, r.depth)
-    with pytest.raises(ValueError, match="already has a mesh"):
-        scene.add_mesh(ffraster.Mesh(positions, indices))
+    # A second object, nearer, hides part of the first; copies keep their meshes.
+    scene.add_mesh(ffraster.Mesh(positions * np.float32(0.5), indices), transform=[{"translate": [0, 0, 2]}])
+    both = ffraster.render(scene.copy(), aovs=True)
+    assert np.isclose(both.depth[24, 32], 3.0) and np.isclose(both.depth[24, 18], 4.0)
+
+
+def test_model_files_from_python_load_the_readers_only_then():
+    model = pathlib.Path("/usr/share/assimp/models/PLY/Wuson.ply")
+    if not model.exists():
+        pytest.skip("assimp-testmodels not installed")
+    scene = ffraster.Scene.from_dict({"image": {"width": 64, "height": 48},
+                                      "objects": [{"shape": "mesh", "file": str(model)}]})
+    assert ffraster.render(scene).color.shape == (48, 64, 4)
 
 
 def test_the_example_runs_as_written(tmp_path):

@@ -37,7 +37,7 @@ def test_errors_are_the_tools_and_carry_the_json_path():
 def test_to_dict_is_canonical_and_reads_back():
     scene = ffraster.Scene.from_file(REPO / "reference" / "default_scene.json")
     document = scene.to_dict()
-    assert list(document) == ["version", "image", "camera", "object", "material", "back_material",
+    assert list(document) == ["version", "image", "camera", "material", "back_material", "objects",
                               "lights", "light_model", "state"]
     assert ffraster.Scene.from_dict(document).to_json() == scene.to_json()
 
@@ -53,6 +53,8 @@ def test_camera_lights_and_state_are_editable_and_checked(default_scene):
     del scene.lights[1]
     assert len(scene.lights) == 1
     scene.state.cull_face = "front"
+    scene.objects[0].transform = [{"rotate": [30, 0, 0, 1]}]
+    assert scene.objects[0].transform == [{"rotate": [30.0, 0.0, 0.0, 1.0]}]
     before = scene.to_json()
     with pytest.raises(ffraster.SceneError) as error:
         scene.camera.fovy = 200
