@@ -3,8 +3,9 @@
 
     /usr/bin/python3 bench/python_speed.py [--rounds 5] [--frames 20]
 
-import: wall time of `import ffraster` in a fresh /usr/bin/python3 (the interpreter's own
-start-up subtracted: `python3 -c pass` timed the same way), minimum over the rounds.
+import: `import ffraster` timed inside a fresh /usr/bin/python3 (perf_counter around the
+import statement), minimum over the rounds; and the whole process (`python3 -c "import
+ffraster"` minus `python3 -c pass`).
 frame: Renderer.render() of bench/hd_262k.json (the mesh built once, a framebuffer reused:
 clear + draw, what `ffraster bench` times), median over --frames, against `ffraster bench
 --frames N` in the same round; the rounds alternate the two and the minima are compared,
@@ -32,9 +33,12 @@ def wall_ms(command, env):
 
 def import_ms(rounds):
     env = dict(os.environ, PYTHONPATH=PYTHONPATH)
+    timed = "import time; t = time.perf_counter(); import ffraster; print((time.perf_counter() - t) * 1e3)"
+    inside = min(float(subprocess.run([sys.executable, "-c", timed], env=env, check=True, capture_output=True,
+                                      text=True).stdout) for _ in range(rounds))
     bare = min(wall_ms([sys.executable, "-c", "pass"], env) for _ in range(rounds))
     full = min(wall_ms([sys.executable, "-c", "import ffraster"], env) for _ in range(rounds))
-    return full - bare, bare
+    return inside, full - bare
 
 
 def python_frame_ms(scene_path, frames, threads):
@@ -68,13 +72,13 @@ def main():
     parser.add_argument("--scene", default=str(REPO / "bench" / "hd_262k.json"))
     parser.add_argument("--tool", default=str(REPO / "build" / "ffraster"))
     args = parser.parse_args()
-    imported, bare = import_ms(args.rounds)
+    imported, process = import_ms(args.rounds)
     python_ms, tool_ms = [], []
     for _ in range(args.rounds):
         python_ms.append(python_frame_ms(args.scene, args.frames, args.threads))
         tool_ms.append(tool_frame_ms(args.tool, args.scene, args.frames, args.threads))
     print(json.dumps({
-        "import_ms": round(imported, 1), "interpreter_start_ms": round(bare, 1),
+        "import_ms": round(imported, 1), "import_process_ms": round(process, 1),
         "scene": os.path.relpath(args.scene, REPO), "threads": args.threads,
         "python_frame_ms_min": round(min(python_ms), 3), "tool_frame_ms_min": round(min(tool_ms), 3),
         "python_over_tool": round(min(python_ms) / min(tool_ms), 4),

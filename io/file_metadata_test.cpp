@@ -36,7 +36,7 @@ Scene smallScene() {
   Scene scene;
   scene.image.width = 64;
   scene.image.height = 48;
-  scene.object.segments = {32, 64};
+  scene.objects[0].segments = {32, 64};
   scene.lights.push_back(SceneLight{});
   return scene;
 }
