@@ -25,7 +25,8 @@
 // as the buffer holds it (1 after the clear). Attributes: worldToCamera and worldToNDC
 // (OpenEXR's conventions, see docs/aovs.md), "ffraster/near", "ffraster/far",
 // "ffraster/projection" ("perspective" or "orthographic"), then "ffraster/fovy" (vertical,
-// degrees) or "ffraster/orthoWindow" (box2f: left, bottom - right, top), and the scene as
+// degrees), "ffraster/frustum" (a camera.frustum; box2f at the near plane: left, bottom - right,
+// top) or "ffraster/orthoWindow" (box2f: left, bottom - right, top), and the scene as
 // "ffraster/scene" (scene_file.h's canonical JSON), then each metadata pair as a string
 // attribute (io/file_metadata.h). Written through the atomic file writer
 // (io/file_writer.h): a failing file system throws IoError naming the file and the reason;
