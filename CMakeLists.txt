@@ -31,6 +31,7 @@ add_compile_options("$<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall;-Wextra>")
 
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
+find_package(HWY REQUIRED)  # Google Highway (libhwy-dev): the SIMD kernels in raster/
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(ffrasterSanitizers)  # FFRASTER_SANITIZE, and libFuzzer instrumentation for fuzz/
 include(ffrasterFindOpenImageIO)

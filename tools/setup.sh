@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   cmake g++ make pkg-config ca-certificates
-  libglm-dev libtbb-dev nlohmann-json3-dev libcli11-dev
+  libglm-dev libtbb-dev libhwy-dev nlohmann-json3-dev libcli11-dev
   libopenimageio-dev openimageio-tools libopenexr-dev openexr
   libgtest-dev libgmock-dev
   libosmesa6-dev libglu1-mesa-dev   # test-only: the OpenGL oracle (Mesa llvmpipe)
