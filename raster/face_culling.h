@@ -54,7 +54,8 @@ inline CullVertex makeCullVertex(std::uint32_t clip_mask, const glm::vec4& windo
 inline SnappedPosition snappedPosition(const CullVertex& v) { return {v.x, v.y}; }
 
 // makeCullVertex(computeClipMask(clip[k]), viewport.toWindow(clip[k])) for count vertices
-// (eight at a time on AVX2 + FMA CPUs, with the same operations per lane).
+// (a vector at a time in the SIMD kernel, raster/face_culling_simd.h, with the same
+// operations per lane).
 void cullVertices(const glm::vec4* clip, std::size_t count, const Viewport& viewport, CullVertex* out);
 
 struct CullInput {

@@ -1,4 +1,4 @@
-// Face culling's SIMD kernel, written once with Highway: see face_culling_simd.h for the
+// Face culling's SIMD kernels (vertex records, triangles), written once with Highway: see face_culling_simd.h for the
 // contract and face_culling.cpp (triangleMayProduceFragments) for the decision it
 // reproduces.
 //
@@ -197,6 +197,56 @@ HWY_INLINE std::uint64_t survivors(D d, const SetupContext& context, const CullI
 }
 #endif  // FFRASTER_SIMD_KERNEL_TARGET
 
+// Vertex records, a vector of vertices at a time: the clip tests of computeClipMask
+// (ordered compares, so NaN is outside), Viewport::toWindow's x and y (exact 1 / w, a
+// product and one fused multiply-add each), and snapWindow's (c - 0.5) * 256 rounded to
+// nearest even (what roundHalfEven computes for every value it accepts), refused beyond
+// 2^29 or NaN as snapWindow refuses it; then makeCullVertex's choice.
+std::size_t CullVerticesSimd(const glm::vec4* clip, std::size_t count, const Viewport& viewport, CullVertex* out) {
+#if FFRASTER_SIMD_KERNEL_TARGET
+  const hn::CappedTag<float, 16> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  const std::size_t lanes = hn::Lanes(df);
+  const Viewport::Transform t = viewport.transform();
+  const auto zero = hn::Zero(df);
+  auto outsideBit = [&](hn::Mask<decltype(df)> inside, std::uint32_t bit) {
+    return hn::IfThenZeroElse(hn::RebindMask(di, inside), hn::Set(di, std::int32_t(bit)));
+  };
+  auto snap = [&](hn::Vec<decltype(df)> c, hn::Mask<decltype(di)>& valid) {
+    const auto v = hn::Mul(hn::Sub(c, hn::Set(df, 0.5f)), hn::Set(df, float(kSubpixelOne)));
+    valid = hn::RebindMask(di, hn::Le(hn::Abs(v), hn::Set(df, triangle_detail::kMaxSnapped)));
+    return hn::ConvertTo(di, hn::Round(v));
+  };
+  std::size_t k = 0;
+  for (; k + lanes <= count; k += lanes) {
+    hn::Vec<decltype(df)> x, y, z, w;
+    hn::LoadInterleaved4(df, &clip[k].x, x, y, z, w);
+    auto mask = outsideBit(hn::Le(x, w), clip_plane::kRight);
+    mask = hn::Or(mask, outsideBit(hn::Ge(hn::Add(x, w), zero), clip_plane::kLeft));
+    mask = hn::Or(mask, outsideBit(hn::Le(y, w), clip_plane::kTop));
+    mask = hn::Or(mask, outsideBit(hn::Ge(hn::Add(y, w), zero), clip_plane::kBottom));
+    mask = hn::Or(mask, outsideBit(hn::Ge(hn::Add(z, w), zero), clip_plane::kNear));
+    mask = hn::Or(mask, outsideBit(hn::Le(z, w), clip_plane::kFar));
+    const auto one_over_w = hn::Div(hn::Set(df, 1.0f), w);
+    const auto wx = hn::MulAdd(hn::Mul(x, one_over_w), hn::Set(df, t.scale_x), hn::Set(df, t.translate_x));
+    const auto wy = hn::MulAdd(hn::Mul(y, one_over_w), hn::Set(df, t.scale_y), hn::Set(df, t.translate_y));
+    hn::Mask<decltype(di)> valid_x, valid_y;
+    const auto sx = snap(wx, valid_x), sy = snap(wy, valid_y);
+    const auto inside = hn::Eq(mask, hn::Zero(di));
+    // Flagged: kFlagged + clip mask outside; kFlagged + kSnapInvalid inside but not snappable.
+    const auto flags = hn::IfThenElse(inside, hn::Set(di, std::int32_t(kSnapInvalid)), mask);
+    const auto flagged = hn::Add(hn::Set(di, kFlagged), flags);
+    const auto good = hn::And(inside, hn::And(valid_x, valid_y));
+    hn::StoreInterleaved2(hn::IfThenElse(good, sx, flagged), hn::IfThenElseZero(good, sy), di,
+                          reinterpret_cast<std::int32_t*>(out + k));
+  }
+  return k;
+#else
+  (void)clip, (void)count, (void)viewport, (void)out;
+  return 0;
+#endif
+}
+
 std::size_t CullTrianglesSimd(const SetupContext& context, const CullInput& input, std::size_t first,
                               std::size_t end, std::vector<std::uint32_t>& survivors_out) {
 #if FFRASTER_SIMD_KERNEL_TARGET
@@ -229,11 +279,16 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace ffraster {
 HWY_EXPORT(CullTrianglesSimd);
+HWY_EXPORT(CullVerticesSimd);
 
 namespace culling_detail {
 std::size_t cullTrianglesSimd(const SetupContext& context, const CullInput& input, std::size_t first,
                               std::size_t end, std::vector<std::uint32_t>& survivors) {
   return HWY_DYNAMIC_DISPATCH(CullTrianglesSimd)(context, input, first, end, survivors);
+}
+
+std::size_t cullVerticesSimd(const glm::vec4* clip, std::size_t count, const Viewport& viewport, CullVertex* out) {
+  return HWY_DYNAMIC_DISPATCH(CullVerticesSimd)(clip, count, viewport, out);
 }
 }  // namespace culling_detail
 }  // namespace ffraster

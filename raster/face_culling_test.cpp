@@ -203,7 +203,7 @@ std::vector<glm::vec4> awkwardClipPositions(std::mt19937& random) {
   return clip;
 }
 
-TEST(FaceCulling, DispatchedVertexPathGivesTheScalarRecords) {
+TEST_P(CullingKernel, VertexRecordsMatchTheScalarRecords) {
   std::mt19937 random(99);
   const std::vector<glm::vec4> clip = awkwardClipPositions(random);
   const Viewport viewport{96, 61};
