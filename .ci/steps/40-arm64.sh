@@ -77,11 +77,18 @@ build_native() {
 
 # Every scene the step checks: reference/*.json, then the conformance index's files. A
 # conformance scene missing from the index fails the step (nothing is skipped unnoticed).
+# Scenes with a "mesh" object are left out, by name on stderr: model files are read by
+# io/ (Assimp), which the core build does not have.
 list_scenes() {
-  ls "$root"/reference/*.json
   local index=$root/tests/conformance/index.json listed file
   listed=$(grep -o '"file": *"[^"]*"' "$index" | sed 's/.*"\([^"]*\)"$/\1/')
-  for file in $listed; do echo "$root/tests/conformance/$file"; done
+  for file in "$root"/reference/*.json $(for f in $listed; do echo "$root/tests/conformance/$f"; done); do
+    if grep -q '"shape": *"mesh"' "$file"; then
+      echo "40-arm64: left out (reads a model file, io/ is not in the core): ${file#"$root"/}" >&2
+    else
+      echo "$file"
+    fi
+  done
   for file in "$root"/tests/conformance/*.json; do
     [ "$(basename "$file")" = index.json ] && continue
     grep -qx "$(basename "$file")" <<<"$listed" ||
