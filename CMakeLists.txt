@@ -43,7 +43,9 @@ find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
 if(Python3_FOUND)
   find_package(pybind11 CONFIG QUIET)
 endif()
-if(pybind11_FOUND)
+# Off in sanitizer builds: an ASan-instrumented extension cannot be loaded by Debian's
+# uninstrumented python3 (ASan's runtime must come first), so its tests could only abort.
+if(pybind11_FOUND AND NOT FFRASTER_SANITIZE)
   set(FFRASTER_PYTHON_DEFAULT ON)
 else()
   set(FFRASTER_PYTHON_DEFAULT OFF)
