@@ -64,6 +64,7 @@ endif()
 
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
+find_package(HWY REQUIRED)  # Google Highway (libhwy-dev): the SIMD kernels in raster/
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(ffrasterSanitizers)  # FFRASTER_SANITIZE, and libFuzzer instrumentation for fuzz/
 find_package(nlohmann_json REQUIRED)

@@ -10,10 +10,10 @@
 //   - inside the frustum and accepted by triangleSurvives (triangle_setup.h: non-zero
 //     area, not culled, covers a sample or has bounds of more than 16 samples), or
 //   - partly outside the frustum but not wholly outside one clip plane (to be clipped).
-// The result does not depend on the code path: the AVX2 and AVX-512 paths test eight or
-// sixteen triangles at a time in exact 32-bit integer arithmetic where the triangle is
-// small enough for it (both extents below 2^14 in 1/256 pixel), and hand every other
-// triangle to the scalar test.
+// The result does not depend on the code path: the SIMD kernel (one Highway kernel, four
+// to sixteen triangles at a time by target) tests in exact 32-bit integer arithmetic where
+// the triangle is small enough for it (both extents below 2^14 in 1/256 pixel), and hands
+// every other triangle to the scalar test.
 #ifndef FFRASTER_RASTER_FACE_CULLING_H
 #define FFRASTER_RASTER_FACE_CULLING_H
 
@@ -54,7 +54,8 @@ inline CullVertex makeCullVertex(std::uint32_t clip_mask, const glm::vec4& windo
 inline SnappedPosition snappedPosition(const CullVertex& v) { return {v.x, v.y}; }
 
 // makeCullVertex(computeClipMask(clip[k]), viewport.toWindow(clip[k])) for count vertices
-// (eight at a time on AVX2 + FMA CPUs, with the same operations per lane).
+// (a vector at a time in the SIMD kernel, raster/face_culling_simd.h, with the same
+// operations per lane).
 void cullVertices(const glm::vec4* clip, std::size_t count, const Viewport& viewport, CullVertex* out);
 
 struct CullInput {
@@ -83,13 +84,12 @@ void cullTriangles(const SetupContext& context, const CullInput& input, std::siz
                    std::size_t end, std::vector<std::uint32_t>& survivors);
 
 namespace culling_detail {
-// The paths cullTriangles chooses from (eight triangles at a time on AVX2, sixteen on
-// AVX-512), for the tests that hold each to the scalar decision.
-enum class CullPath { kPortable, kAvx2, kAvx512 };
-CullPath fastestCullPath();  // what cullTriangles uses on this CPU and build
-// cullTriangles on `path`, or on fastestCullPath() where that is lower.
-void cullTrianglesOn(CullPath path, const SetupContext& context, const CullInput& input, std::size_t first,
-                     std::size_t end, std::vector<std::uint32_t>& survivors);
+// Triangle t's decision: triangleMayProduceFragments of its three vertices.
+bool survivesAt(const SetupContext& context, const CullInput& input, std::size_t t);
+// cullTriangles on the portable path alone (one triangle at a time), the reference the
+// tests hold the SIMD kernel (raster/face_culling_simd.h) to on every target.
+void cullTrianglesPortable(const SetupContext& context, const CullInput& input, std::size_t first,
+                           std::size_t end, std::vector<std::uint32_t>& survivors);
 }  // namespace culling_detail
 
 // The scalar decision for one triangle (what every path must agree with).

@@ -1,8 +1,9 @@
-// Tests of culling before lighting: the dispatched path (eight triangles at a time on AVX2
-// CPUs) keeps exactly the triangles the scalar test keeps, in primitive order, for every
-// cull mode and winding, on small, sub-pixel, degenerate, huge, clipped and invalid input.
+// Tests of culling before lighting: the SIMD kernel on every Highway target (four to
+// sixteen triangles at a time) keeps exactly the triangles the scalar test keeps, in
+// primitive order, for every cull mode and winding, on small, sub-pixel, degenerate, huge,
+// clipped and invalid input. A target this CPU lacks, or one without a kernel, is skipped.
 #include <raster/face_culling.h>
-#include <raster/simd_paths_test_util.h>
+#include <raster/simd_targets_test_util.h>
 
 #include <gtest/gtest.h>
 
@@ -94,8 +95,6 @@ std::vector<std::uint32_t> scalarSurvivors(const SetupContext& context, const Sc
   return kept;
 }
 
-using culling_detail::CullPath;
-
 // A 97 x 61 viewport (neither dimension a multiple of anything) with these culling rules.
 SetupContext cullingContext(CullMode mode, FrontFace face) {
   SetupContext context;
@@ -106,17 +105,17 @@ SetupContext cullingContext(CullMode mode, FrontFace face) {
   return context;
 }
 
-std::vector<CullPath> simdPaths() { return simdPathsUpTo(culling_detail::fastestCullPath()); }
-
-std::vector<std::uint32_t> survivorsOn(CullPath path, const SetupContext& context, const Scene& scene,
-                                       std::size_t first, std::size_t end) {
+std::vector<std::uint32_t> survivorsOf(const SetupContext& context, const Scene& scene, std::size_t first,
+                                       std::size_t end) {
   std::vector<std::uint32_t> kept;
-  culling_detail::cullTrianglesOn(path, context, scene.input(), first, end, kept);
+  cullTriangles(context, scene.input(), first, end, kept);
   return kept;
 }
 
-// Each SIMD path (AVX2, AVX-512) against the scalar decision.
-TEST(FaceCulling, EverySimdPathKeepsWhatTheScalarTestKeeps) {
+class CullingKernel : public PerSimdTarget {};
+
+// The kernel on this target against the scalar decision.
+TEST_P(CullingKernel, KeepsWhatTheScalarTestKeeps) {
   std::mt19937 random(20261213);
   for (CullMode mode : {CullMode::kNone, CullMode::kBack, CullMode::kFront, CullMode::kFrontAndBack}) {
     for (FrontFace face : {FrontFace::kCcw, FrontFace::kCw}) {
@@ -126,17 +125,14 @@ TEST(FaceCulling, EverySimdPathKeepsWhatTheScalarTestKeeps) {
         const std::vector<std::uint32_t> expected = scalarSurvivors(context, scene);
         // Culling both faces keeps only triangles to clip.
         EXPECT_GT(expected.size(), mode == CullMode::kFrontAndBack ? 100u : 3000u);
-        for (const CullPath path : simdPaths()) {
-          SCOPED_TRACE(path == CullPath::kAvx512 ? "AVX-512 path" : "AVX2 path");
-          EXPECT_EQ(survivorsOn(path, context, scene, 0, scene.indices.size() / 3), expected);
-          // Ranges not a multiple of the group size, at odd offsets: the tails take the scalar test.
-          std::vector<std::uint32_t> pieces;
-          for (std::size_t begin = 0; begin < 20011; begin += 4093) {
-            const std::vector<std::uint32_t> piece = survivorsOn(path, context, scene, begin, std::min<std::size_t>(begin + 4093, 20011));
-            pieces.insert(pieces.end(), piece.begin(), piece.end());
-          }
-          EXPECT_EQ(pieces, expected);
+        EXPECT_EQ(survivorsOf(context, scene, 0, scene.indices.size() / 3), expected);
+        // Ranges not a multiple of the group size, at odd offsets: the tails take the scalar test.
+        std::vector<std::uint32_t> pieces;
+        for (std::size_t begin = 0; begin < 20011; begin += 4093) {
+          const std::vector<std::uint32_t> piece = survivorsOf(context, scene, begin, std::min<std::size_t>(begin + 4093, 20011));
+          pieces.insert(pieces.end(), piece.begin(), piece.end());
         }
+        EXPECT_EQ(pieces, expected);
       }
     }
   }
@@ -159,7 +155,7 @@ TEST(FaceCulling, DispatchedPathKeepsWhatTheScalarTestKeeps) {
 }
 
 // Blocks in one run: the lookups without the table keep what the table's lookups keep.
-TEST(FaceCulling, ContiguousBlocksKeepWhatTheTableKeeps) {
+TEST_P(CullingKernel, ContiguousBlocksKeepWhatTheTableKeeps) {
   std::mt19937 random(7);
   SetupContext context;
   context.width = 97;
@@ -207,7 +203,7 @@ std::vector<glm::vec4> awkwardClipPositions(std::mt19937& random) {
   return clip;
 }
 
-TEST(FaceCulling, DispatchedVertexPathGivesTheScalarRecords) {
+TEST_P(CullingKernel, VertexRecordsMatchTheScalarRecords) {
   std::mt19937 random(99);
   const std::vector<glm::vec4> clip = awkwardClipPositions(random);
   const Viewport viewport{96, 61};
@@ -258,6 +254,8 @@ TEST(FaceCulling, DropsTrianglesThatMissTheirOnlySample) {
   EXPECT_EQ(kept, scalarSurvivors(context, scene));
   EXPECT_EQ(kept, std::vector<std::uint32_t>{1});
 }
+
+FFRASTER_INSTANTIATE_PER_SIMD_TARGET(CullingKernel);
 
 }  // namespace
 }  // namespace ffraster

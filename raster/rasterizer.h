@@ -4,7 +4,7 @@
 //
 // Contract: rasterizeTriangle visits the samples of `setup` inside the pixel rectangle
 // [x0, x1) x [y0, y1) (a tile), each once (row by row, or in blocks of two or four rows
-// on the AVX-512 path), and for each covered sample: evaluates
+// in the SIMD kernel, raster/rasterizer_simd.h), and for each covered sample: evaluates
 // window z, converts it to 24 bits and tests it against the depth buffer; on a pass
 // writes depth (if the test is enabled), the 8-bit colour and, with AOVs, the
 // renormalised eye normal, eye position and uv. Pixels of one tile are only ever written
@@ -40,16 +40,11 @@ PreparedTile prepareTile(const PixelRect& tile, Framebuffer& framebuffer);
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state, const PreparedTile& tile);
 
 namespace raster_detail {
-// The loops rasterizeTriangle chooses from, for the tests that compare each SIMD path
-// with the portable one bit for bit. The portable one-pixel-at-a-time loop is what other
-// CPUs, AOVs and edges beyond int32 take.
-enum class RasterPath { kPortable, kAvx2, kAvx512 };
-RasterPath fastestRasterPath();  // what rasterizeTriangle uses on this CPU and build
-// rasterizeTriangle on `path`, or on fastestRasterPath() where that is lower.
-void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
-                         const PixelRect& tile, Framebuffer& framebuffer);
-void rasterizeTriangleOn(RasterPath path, const TriangleSetup& setup, const FragmentState& state,
-                         const PreparedTile& tile);
+// The portable one-pixel-at-a-time loop alone (no SIMD kernel), the reference the tests
+// hold the kernel to on every target. It is also what rasterizeTriangle runs on CPUs
+// without a SIMD kernel target, with AOVs and where edge values leave int32.
+void rasterizeTrianglePortable(const TriangleSetup& setup, const FragmentState& state, const PixelRect& tile,
+                               Framebuffer& framebuffer);
 }  // namespace raster_detail
 
 }  // namespace ffraster

@@ -1,9 +1,9 @@
-// The rasterizer's SIMD paths, AVX2 and AVX-512 (and their int32 edge bound from set-up),
-// each against the portable one-pixel loop, bit for bit: colour, depth and AOV bytes of
-// whole sequences of overlapping triangles, drawn tile by tile as the pipeline does. A CPU
-// or build without a path skips it (a FFRASTER_PORTABLE build has none to compare).
+// The rasterizer's SIMD kernel on every Highway target (and the int32 edge bound from
+// set-up it relies on) against the portable one-pixel loop, bit for bit: colour, depth and
+// AOV bytes of whole sequences of overlapping triangles, drawn tile by tile as the pipeline
+// does. A target this CPU lacks, or one without a kernel, is skipped.
 #include <raster/rasterizer.h>
-#include <raster/simd_paths_test_util.h>
+#include <raster/simd_targets_test_util.h>
 #include <raster/triangle_setup.h>
 
 #include <gtest/gtest.h>
@@ -15,6 +15,8 @@
 
 namespace ffraster {
 namespace {
+
+class RasterizerKernel : public PerSimdTarget {};
 
 // Uniform floats from raw mt19937 bits: the same sequence with every standard library.
 class Random {
@@ -75,12 +77,10 @@ std::vector<TriangleSetup> randomSetups(const Options& options, std::uint32_t se
   return setups;
 }
 
-using raster_detail::RasterPath;
-
-std::vector<RasterPath> simdPaths() { return simdPathsUpTo(raster_detail::fastestRasterPath()); }
+enum class Path { kPortable, kDispatched };
 
 // Draws every setup tile by tile, triangles in order within a tile, like the pipeline.
-Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& options, RasterPath path) {
+Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& options, Path path) {
   Framebuffer framebuffer(options.width, options.height);
   if (options.layout.aovs) framebuffer.enableAovs();
   framebuffer.clear(glm::vec4(0.1f, 0.2f, 0.3f, 0.4f));
@@ -91,7 +91,11 @@ Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& option
     for (int tx = 0; tx < framebuffer.tileColumns(); ++tx) {
       const PixelRect tile = framebuffer.tileRect(tx, ty);
       for (const TriangleSetup& setup : setups) {
-        raster_detail::rasterizeTriangleOn(path, setup, state, tile, framebuffer);
+        if (path == Path::kPortable) {
+          raster_detail::rasterizeTrianglePortable(setup, state, tile, framebuffer);
+        } else {
+          rasterizeTriangle(setup, state, tile, framebuffer);
+        }
       }
     }
   }
@@ -113,11 +117,7 @@ void expectSameBytes(const Framebuffer& fast, const Framebuffer& scalar, const O
 
 void expectFastPathMatchesScalar(const Options& options, std::uint32_t seed) {
   const std::vector<TriangleSetup> setups = randomSetups(options, seed);
-  const Framebuffer scalar = draw(setups, options, RasterPath::kPortable);
-  for (const RasterPath path : simdPaths()) {
-    SCOPED_TRACE(path == RasterPath::kAvx512 ? "AVX-512 path" : "AVX2 path");
-    expectSameBytes(draw(setups, options, path), scalar, options);
-  }
+  expectSameBytes(draw(setups, options, Path::kDispatched), draw(setups, options, Path::kPortable), options);
 }
 
 void expectSameBytes(const Framebuffer& fast, const Framebuffer& scalar, const Options& options) {
@@ -134,9 +134,9 @@ void expectSameBytes(const Framebuffer& fast, const Framebuffer& scalar, const O
   }
 }
 
-TEST(RasterizerFastPath, SmallTrianglesMatchScalar) { expectFastPathMatchesScalar(Options{}, 1); }
+TEST_P(RasterizerKernel, SmallTrianglesMatchScalar) { expectFastPathMatchesScalar(Options{}, 1); }
 
-TEST(RasterizerFastPath, SubPixelTrianglesMatchScalar) {
+TEST_P(RasterizerKernel, SubPixelTrianglesMatchScalar) {
   Options options;
   options.min_size = 0.1f;
   options.max_size = 1.5f;
@@ -157,12 +157,12 @@ Options tileBorderOptions() {
   return options;
 }
 
-TEST(RasterizerFastPath, TrianglesOnTileBordersMatchScalar) { expectFastPathMatchesScalar(tileBorderOptions(), 3); }
+TEST_P(RasterizerKernel, TrianglesOnTileBordersMatchScalar) { expectFastPathMatchesScalar(tileBorderOptions(), 3); }
 
 // Narrow triangles (the 4 x 2 and 4 x 4 block paths) on the last rows and columns of a
 // framebuffer whose height is odd (a block's second row may lie past the bottom); many
 // small triangles, so every edge row and column is reached.
-TEST(RasterizerFastPath, NarrowTrianglesAtTheFramebufferEdgesMatchScalar) {
+TEST_P(RasterizerKernel, NarrowTrianglesAtTheFramebufferEdgesMatchScalar) {
   Options options;
   options.width = kTileSize;
   options.height = kTileSize + 3;
@@ -173,7 +173,7 @@ TEST(RasterizerFastPath, NarrowTrianglesAtTheFramebufferEdgesMatchScalar) {
   expectFastPathMatchesScalar(options, 13);
 }
 
-TEST(RasterizerFastPath, MediumTrianglesSpanningTilesMatchScalar) {
+TEST_P(RasterizerKernel, MediumTrianglesSpanningTilesMatchScalar) {
   Options options;
   options.width = 333;  // not a multiple of the tile size or of 8
   options.height = 141;
@@ -185,7 +185,7 @@ TEST(RasterizerFastPath, MediumTrianglesSpanningTilesMatchScalar) {
 
 // Vertices far outside the viewport: edge values need 64 bits over most tiles, so the
 // rasterizer must fall back (per rectangle) where int32 does not hold them.
-TEST(RasterizerFastPath, HugeTrianglesWithEdgesBeyondInt32MatchScalar) {
+TEST_P(RasterizerKernel, HugeTrianglesWithEdgesBeyondInt32MatchScalar) {
   Options options;
   options.width = 256;
   options.height = 192;
@@ -194,19 +194,19 @@ TEST(RasterizerFastPath, HugeTrianglesWithEdgesBeyondInt32MatchScalar) {
   expectFastPathMatchesScalar(options, 5);
 }
 
-TEST(RasterizerFastPath, DepthTestOffMatchesScalar) {
+TEST_P(RasterizerKernel, DepthTestOffMatchesScalar) {
   Options options;
   options.depth_test = false;
   expectFastPathMatchesScalar(options, 6);
 }
 
-TEST(RasterizerFastPath, FlatShadingMatchesScalar) {
+TEST_P(RasterizerKernel, FlatShadingMatchesScalar) {
   Options options;
   options.layout.flat = true;
   expectFastPathMatchesScalar(options, 7);
 }
 
-TEST(RasterizerFastPath, SeparateSpecularMatchesScalar) {
+TEST_P(RasterizerKernel, SeparateSpecularMatchesScalar) {
   Options options;
   options.layout.separate_specular = true;
   expectFastPathMatchesScalar(options, 8);
@@ -214,7 +214,7 @@ TEST(RasterizerFastPath, SeparateSpecularMatchesScalar) {
   expectFastPathMatchesScalar(options, 9);
 }
 
-TEST(RasterizerFastPath, AovsOnMatchScalar) {
+TEST_P(RasterizerKernel, AovsOnMatchScalar) {
   Options options;
   options.layout.aovs = true;
   options.layout.separate_specular = true;
@@ -223,7 +223,7 @@ TEST(RasterizerFastPath, AovsOnMatchScalar) {
 
 // The set-up's bound: when it says the edges fit int32, every value the eight-pixel loop
 // computes over the bounds (x up to x_max + 7) does, checked pixel by pixel in 64 bits.
-TEST(RasterizerFastPath, SetupInt32BoundHoldsAtEveryPixel) {
+TEST(RasterizerSetupBound, SetupInt32BoundHoldsAtEveryPixel) {
   for (const float reach : {0.0f, 40.0f, 400.0f, 3000.0f}) {
     Options options;
     options.reach = reach;
@@ -251,22 +251,20 @@ TEST(RasterizerFastPath, SetupInt32BoundHoldsAtEveryPixel) {
 }
 
 // With the flag cleared the rasterizer checks each rectangle itself: same bytes.
-TEST(RasterizerFastPath, PerRectangleFitCheckGivesTheSameBytes) {
+TEST_P(RasterizerKernel, PerRectangleFitCheckGivesTheSameBytes) {
   Options options;
   options.max_size = 30.0f;
   std::vector<TriangleSetup> setups = randomSetups(options, 12);
   std::vector<TriangleSetup> unflagged_setups = setups;
   for (TriangleSetup& setup : unflagged_setups) setup.edges_fit_int32 = false;
-  for (const RasterPath path : simdPaths()) {
-    const Framebuffer flagged = draw(setups, options, path);
-    const Framebuffer unflagged = draw(unflagged_setups, options, path);
-    EXPECT_TRUE(sameBytes(flagged.color(), unflagged.color()));
-    EXPECT_TRUE(sameBytes(flagged.depth(), unflagged.depth()));
-  }
+  const Framebuffer flagged = draw(setups, options, Path::kDispatched);
+  const Framebuffer unflagged = draw(unflagged_setups, options, Path::kDispatched);
+  EXPECT_TRUE(sameBytes(flagged.color(), unflagged.color()));
+  EXPECT_TRUE(sameBytes(flagged.depth(), unflagged.depth()));
 }
 
 // Tiles prepared once (the pipeline's way) against per-triangle preparation: same bytes.
-TEST(RasterizerFastPath, PreparedTilesGiveTheSameBytes) {
+TEST_P(RasterizerKernel, PreparedTilesGiveTheSameBytes) {
   const Options options = tileBorderOptions();
   const std::vector<TriangleSetup> setups = randomSetups(options, 14);
   Framebuffer prepared(options.width, options.height);
@@ -287,11 +285,13 @@ TEST(RasterizerFastPath, PreparedTilesGiveTheSameBytes) {
       for (const TriangleSetup& setup : setups) rasterizeTriangle(setup, state, tile);
     }
   }
-  const Framebuffer per_triangle = draw(setups, options, raster_detail::fastestRasterPath());
+  const Framebuffer per_triangle = draw(setups, options, Path::kDispatched);
   EXPECT_TRUE(sameBytes(prepared.color(), per_triangle.color()));
   EXPECT_TRUE(sameBytes(prepared.depth(), per_triangle.depth()));
   EXPECT_GT(drawnPixels(prepared), std::size_t(options.width) * options.height / 10);
 }
+
+FFRASTER_INSTANTIATE_PER_SIMD_TARGET(RasterizerKernel);
 
 }  // namespace
 }  // namespace ffraster

@@ -1,0 +1,295 @@
+// Face culling's SIMD kernels (vertex records, triangles), written once with Highway: see face_culling_simd.h for the
+// contract and face_culling.cpp (triangleMayProduceFragments) for the decision it
+// reproduces.
+//
+// A vector holds one corner of up to sixteen triangles. Per lane, in exact 32-bit integer
+// arithmetic (the triangle's extents are below 2^14 in 1/256 pixel, so every product and
+// edge value fits): the snapped area, its sign, facing and the cull mode; the sample
+// bounds; and, for bounds of at most 4 x 4 samples, each sample against the three edges
+// as makeEdge builds them (triangle_setup.cpp). Lanes the integer test cannot decide
+// exactly (clip flags, large extents, bounds beyond 4 x 4 with at most 16 samples) take
+// the scalar test.
+#include <raster/face_culling_simd.h>
+
+#include <raster/simd_kernels.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "raster/face_culling_simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace ffraster {
+namespace HWY_NAMESPACE {
+
+#if FFRASTER_SIMD_KERNEL_TARGET
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Up to sixteen triangles a group (AVX-512 sixteen, AVX2 eight, NEON four).
+using GroupTag = hn::CappedTag<std::int32_t, 16>;
+constexpr std::size_t kMaxGroupLanes = 16;
+
+// Gathers first, for a run of groups, into a small buffer, then tests: the lookups of a
+// group depend on one another (index, slot, position), and with the tests in the same
+// loop the CPU could not overlap one group's lookups with the next group's.
+constexpr std::size_t kRunGroups = 16;
+
+// x and y (six vectors: x of corners 0, 1, 2, then y) of one group in the run buffer.
+struct GroupPositions {
+  alignas(64) std::int32_t lanes[6][kMaxGroupLanes];
+};
+
+// x and y of the CullVertex records at `slot` (below 2^31): 64-bit gathers (a gather
+// costs per element), then x and y apart.
+template <class D>
+HWY_INLINE void gatherVertices(D d, const CullVertex* vertices, hn::Vec<D> slot, std::int32_t* x,
+                               std::int32_t* y) {
+  const hn::Half<D> dh;
+  const hn::Rebind<std::int64_t, hn::Half<D>> d64;
+  const auto* base = reinterpret_cast<const std::int64_t*>(vertices);
+  const auto low = hn::GatherIndex(d64, base, hn::PromoteTo(d64, hn::LowerHalf(dh, slot)));
+  const auto high = hn::GatherIndex(d64, base, hn::PromoteTo(d64, hn::UpperHalf(dh, slot)));
+  hn::Store(hn::ConcatEven(d, hn::BitCast(d, high), hn::BitCast(d, low)), d, x);
+  hn::Store(hn::ConcatOdd(d, hn::BitCast(d, high), hn::BitCast(d, low)), d, y);
+}
+
+// The slots of one corner's vertices, through the block-slot table or the contiguous run.
+template <class D>
+HWY_INLINE hn::Vec<D> slotsOf(D d, const CullInput& input, hn::Vec<D> index) {
+  if (input.contiguous_base >= 0) {
+    return hn::Sub(index, hn::Set(d, std::int32_t(std::uint32_t(input.contiguous_base))));
+  }
+  const auto bits = hn::Set(d, input.block_bits);
+  const hn::RebindToUnsigned<D> du;
+  const auto block = hn::BitCast(d, hn::Shr(hn::BitCast(du, index), hn::BitCast(du, bits)));
+  const auto table = hn::GatherIndex(d, reinterpret_cast<const std::int32_t*>(input.block_slot), block);
+  return hn::Add(hn::Shl(table, bits), hn::And(index, hn::Set(d, (1 << input.block_bits) - 1)));
+}
+
+// The three corners of the group's triangles from t on.
+template <class D>
+HWY_INLINE void gatherGroup(D d, const CullInput& input, std::size_t t, GroupPositions& out) {
+  hn::Vec<D> a, b, c;
+  hn::LoadInterleaved3(d, reinterpret_cast<const std::int32_t*>(input.indices + 3 * t), a, b, c);
+  gatherVertices(d, input.vertices, slotsOf(d, input, a), out.lanes[0], out.lanes[3]);
+  gatherVertices(d, input.vertices, slotsOf(d, input, b), out.lanes[1], out.lanes[4]);
+  gatherVertices(d, input.vertices, slotsOf(d, input, c), out.lanes[2], out.lanes[5]);
+}
+
+// One edge from a to b as makeEdge builds it, at the bounds' first sample:
+// dcdx (a.x - 256 x0) - dcdy (a.y - 256 y0) + bias (makeEdge's c + step_x x + step_y y
+// rearranged, exact), and its step per sample to the right.
+template <class D>
+HWY_INLINE void edgeAt(D d, hn::Vec<D> ax, hn::Vec<D> ay, hn::Vec<D> bx, hn::Vec<D> by, hn::Vec<D> x0,
+                       hn::Vec<D> y0, hn::Vec<D>& value, hn::Vec<D>& step_x, hn::Vec<D>& step_y) {
+  const auto zero = hn::Zero(d);
+  const auto dcdx = hn::Sub(ay, by), dcdy = hn::Sub(ax, bx);
+  const auto owned = hn::Or(hn::Lt(dcdx, zero), hn::And(hn::Eq(dcdx, zero), hn::Lt(dcdy, zero)));
+  const auto rx = hn::Sub(ax, hn::ShiftLeft<kSubpixelBits>(x0));
+  const auto ry = hn::Sub(ay, hn::ShiftLeft<kSubpixelBits>(y0));
+  const auto bias = hn::IfThenElseZero(owned, hn::Set(d, 1));
+  value = hn::Add(hn::Sub(hn::Mul(dcdx, rx), hn::Mul(dcdy, ry)), bias);
+  step_x = hn::Sub(zero, hn::ShiftLeft<kSubpixelBits>(dcdx));
+  step_y = hn::ShiftLeft<kSubpixelBits>(dcdy);
+}
+
+// Lanes of `candidates` with a sample inside, over bounds of at most 4 x 4 samples.
+template <class D>
+HWY_INLINE hn::Mask<D> coversSample(D d, const GroupPositions& p, hn::Mask<D> swap, hn::Vec<D> x0, hn::Vec<D> y0,
+                                    hn::Vec<D> columns, hn::Vec<D> rows, hn::Mask<D> candidates) {
+  const auto px0 = hn::Load(d, p.lanes[0]), px1 = hn::Load(d, p.lanes[1]), px2 = hn::Load(d, p.lanes[2]);
+  const auto py0 = hn::Load(d, p.lanes[3]), py1 = hn::Load(d, p.lanes[4]), py2 = hn::Load(d, p.lanes[5]);
+  // Positive area: swap vertices 0 and 1 where the snapped area is negative, as setup does.
+  const auto qx0 = hn::IfThenElse(swap, px1, px0), qx1 = hn::IfThenElse(swap, px0, px1);
+  const auto qy0 = hn::IfThenElse(swap, py1, py0), qy1 = hn::IfThenElse(swap, py0, py1);
+  hn::Vec<D> row0, row1, row2, step_x0, step_x1, step_x2, step_y0, step_y1, step_y2;
+  edgeAt(d, qx0, qy0, qx1, qy1, x0, y0, row0, step_x0, step_y0);
+  edgeAt(d, qx1, qy1, px2, py2, x0, y0, row1, step_x1, step_y1);
+  edgeAt(d, px2, py2, qx0, qy0, x0, y0, row2, step_x2, step_y2);
+  const auto zero = hn::Zero(d);
+  auto covered = hn::FirstN(d, 0);
+  for (int dy = 0; dy < 4; ++dy) {
+    const auto row_ok = hn::And(candidates, hn::Gt(rows, hn::Set(d, dy)));
+    if (hn::AllFalse(d, row_ok)) break;
+    auto v0 = row0, v1 = row1, v2 = row2;
+    for (int dx = 0; dx < 4; ++dx) {
+      const auto inside = hn::And(hn::And(row_ok, hn::Gt(columns, hn::Set(d, dx))),
+                                  hn::And(hn::And(hn::Gt(v0, zero), hn::Gt(v1, zero)), hn::Gt(v2, zero)));
+      covered = hn::Or(covered, inside);
+      v0 = hn::Add(v0, step_x0);
+      v1 = hn::Add(v1, step_x1);
+      v2 = hn::Add(v2, step_x2);
+    }
+    row0 = hn::Add(row0, step_y0);
+    row1 = hn::Add(row1, step_y1);
+    row2 = hn::Add(row2, step_y2);
+  }
+  return covered;
+}
+
+template <class D>
+HWY_INLINE std::uint64_t maskBits(D d, hn::Mask<D> mask) {
+  std::uint8_t bytes[8] = {};
+  hn::StoreMaskBits(d, mask, bytes);
+  std::uint64_t bits = 0;
+  for (int i = 0; i < 8; ++i) bits |= std::uint64_t(bytes[i]) << (8 * i);
+  return bits;
+}
+
+// A bit per lane (triangle t + lane) that may produce fragments.
+template <class D>
+HWY_INLINE std::uint64_t survivors(D d, const SetupContext& context, const CullInput& input, std::size_t t,
+                                   const GroupPositions& p) {
+  const auto zero = hn::Zero(d);
+  const auto x0 = hn::Load(d, p.lanes[0]), x1 = hn::Load(d, p.lanes[1]), x2 = hn::Load(d, p.lanes[2]);
+  const auto y0 = hn::Load(d, p.lanes[3]), y1 = hn::Load(d, p.lanes[4]), y2 = hn::Load(d, p.lanes[5]);
+  const auto min_x = hn::Min(x0, hn::Min(x1, x2)), max_x = hn::Max(x0, hn::Max(x1, x2));
+  const auto min_y = hn::Min(y0, hn::Min(y1, y2)), max_y = hn::Max(y0, hn::Max(y1, y2));
+  const auto extent_limit = hn::Set(d, (1 << 14) - 1);
+  const auto unflagged = hn::Gt(min_x, hn::Set(d, kFlagged + 255));
+  const auto small = hn::And(unflagged, hn::And(hn::Not(hn::Gt(hn::Sub(max_x, min_x), extent_limit)),
+                                                hn::Not(hn::Gt(hn::Sub(max_y, min_y), extent_limit))));
+  // Snapped area in 32 bits (|factors| < 2^14), its sign and facing.
+  const auto area = hn::Sub(hn::Mul(hn::Sub(x0, x1), hn::Sub(y2, y0)), hn::Mul(hn::Sub(x2, x0), hn::Sub(y0, y1)));
+  const auto counter_clockwise = hn::Gt(area, zero);
+  const auto front = context.raster.front_face == FrontFace::kCcw ? counter_clockwise : hn::Not(counter_clockwise);
+  auto kept = hn::Not(hn::Eq(area, zero));
+  switch (context.raster.cull_mode) {
+    case CullMode::kNone: break;
+    case CullMode::kBack: kept = hn::And(kept, front); break;
+    case CullMode::kFront: kept = hn::AndNot(front, kept); break;
+    case CullMode::kFrontAndBack: kept = hn::FirstN(d, 0); break;
+  }
+  // Sample bounds: ceil of the minimum, floor of the maximum, clipped to the viewport.
+  const auto round_up = hn::Set(d, kSubpixelOne - 1);
+  const auto bx0 = hn::Max(hn::ShiftRight<kSubpixelBits>(hn::Add(min_x, round_up)), zero);
+  const auto by0 = hn::Max(hn::ShiftRight<kSubpixelBits>(hn::Add(min_y, round_up)), zero);
+  const auto bx1 = hn::Min(hn::ShiftRight<kSubpixelBits>(max_x), hn::Set(d, context.width - 1));
+  const auto by1 = hn::Min(hn::ShiftRight<kSubpixelBits>(max_y), hn::Set(d, context.height - 1));
+  const auto one = hn::Set(d, 1);
+  const auto columns = hn::Add(hn::Sub(bx1, bx0), one), rows = hn::Add(hn::Sub(by1, by0), one);
+  kept = hn::And(kept, hn::And(hn::Gt(columns, zero), hn::Gt(rows, zero)));
+  const auto many_samples = hn::Gt(hn::Mul(columns, rows), hn::Set(d, 16));
+  const auto four = hn::Set(d, 4);
+  const auto within_4x4 = hn::AndNot(hn::Or(hn::Gt(columns, four), hn::Gt(rows, four)), kept);
+  const auto test_samples = hn::AndNot(many_samples, within_4x4);
+  auto result = hn::And(kept, many_samples);
+  if (!hn::AllFalse(d, test_samples)) {
+    const auto swap = hn::Lt(area, zero);
+    result = hn::Or(result, coversSample(d, p, swap, bx0, by0, columns, rows, test_samples));
+  }
+  // Undecided: not small, or kept with at most 16 samples in bounds wider than 4 x 4.
+  const auto undecided = hn::Or(hn::Not(small), hn::AndNot(hn::Or(many_samples, within_4x4), kept));
+  std::uint64_t bits = maskBits(d, hn::And(result, small));
+  std::uint64_t scalar = maskBits(d, undecided);
+  while (scalar) {
+    const int lane = __builtin_ctzll(scalar);
+    scalar &= scalar - 1;
+    bits &= ~(std::uint64_t(1) << lane);
+    if (culling_detail::survivesAt(context, input, t + lane)) bits |= std::uint64_t(1) << lane;
+  }
+  return bits;
+}
+#endif  // FFRASTER_SIMD_KERNEL_TARGET
+
+// Vertex records, a vector of vertices at a time: the clip tests of computeClipMask
+// (ordered compares, so NaN is outside), Viewport::toWindow's x and y (exact 1 / w, a
+// product and one fused multiply-add each), and snapWindow's (c - 0.5) * 256 rounded to
+// nearest even (what roundHalfEven computes for every value it accepts), refused beyond
+// 2^29 or NaN as snapWindow refuses it; then makeCullVertex's choice.
+std::size_t CullVerticesSimd(const glm::vec4* clip, std::size_t count, const Viewport& viewport, CullVertex* out) {
+#if FFRASTER_SIMD_KERNEL_TARGET
+  const hn::CappedTag<float, 16> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  const std::size_t lanes = hn::Lanes(df);
+  const Viewport::Transform t = viewport.transform();
+  const auto zero = hn::Zero(df);
+  auto outsideBit = [&](hn::Mask<decltype(df)> inside, std::uint32_t bit) {
+    return hn::IfThenZeroElse(hn::RebindMask(di, inside), hn::Set(di, std::int32_t(bit)));
+  };
+  auto snap = [&](hn::Vec<decltype(df)> c, hn::Mask<decltype(di)>& valid) {
+    const auto v = hn::Mul(hn::Sub(c, hn::Set(df, 0.5f)), hn::Set(df, float(kSubpixelOne)));
+    valid = hn::RebindMask(di, hn::Le(hn::Abs(v), hn::Set(df, triangle_detail::kMaxSnapped)));
+    return hn::ConvertTo(di, hn::Round(v));
+  };
+  std::size_t k = 0;
+  for (; k + lanes <= count; k += lanes) {
+    hn::Vec<decltype(df)> x, y, z, w;
+    hn::LoadInterleaved4(df, &clip[k].x, x, y, z, w);
+    auto mask = outsideBit(hn::Le(x, w), clip_plane::kRight);
+    mask = hn::Or(mask, outsideBit(hn::Ge(hn::Add(x, w), zero), clip_plane::kLeft));
+    mask = hn::Or(mask, outsideBit(hn::Le(y, w), clip_plane::kTop));
+    mask = hn::Or(mask, outsideBit(hn::Ge(hn::Add(y, w), zero), clip_plane::kBottom));
+    mask = hn::Or(mask, outsideBit(hn::Ge(hn::Add(z, w), zero), clip_plane::kNear));
+    mask = hn::Or(mask, outsideBit(hn::Le(z, w), clip_plane::kFar));
+    const auto one_over_w = hn::Div(hn::Set(df, 1.0f), w);
+    const auto wx = hn::MulAdd(hn::Mul(x, one_over_w), hn::Set(df, t.scale_x), hn::Set(df, t.translate_x));
+    const auto wy = hn::MulAdd(hn::Mul(y, one_over_w), hn::Set(df, t.scale_y), hn::Set(df, t.translate_y));
+    hn::Mask<decltype(di)> valid_x, valid_y;
+    const auto sx = snap(wx, valid_x), sy = snap(wy, valid_y);
+    const auto inside = hn::Eq(mask, hn::Zero(di));
+    // Flagged: kFlagged + clip mask outside; kFlagged + kSnapInvalid inside but not snappable.
+    const auto flags = hn::IfThenElse(inside, hn::Set(di, std::int32_t(kSnapInvalid)), mask);
+    const auto flagged = hn::Add(hn::Set(di, kFlagged), flags);
+    const auto good = hn::And(inside, hn::And(valid_x, valid_y));
+    hn::StoreInterleaved2(hn::IfThenElse(good, sx, flagged), hn::IfThenElseZero(good, sy), di,
+                          reinterpret_cast<std::int32_t*>(out + k));
+  }
+  return k;
+#else
+  (void)clip, (void)count, (void)viewport, (void)out;
+  return 0;
+#endif
+}
+
+std::size_t CullTrianglesSimd(const SetupContext& context, const CullInput& input, std::size_t first,
+                              std::size_t end, std::vector<std::uint32_t>& survivors_out) {
+#if FFRASTER_SIMD_KERNEL_TARGET
+  const GroupTag d;
+  const std::size_t lanes = hn::Lanes(d);
+  GroupPositions run[kRunGroups];
+  std::size_t t = first;
+  while (t + lanes <= end) {
+    const std::size_t groups = std::min(kRunGroups, (end - t) / lanes);
+    for (std::size_t g = 0; g < groups; ++g) gatherGroup(d, input, t + lanes * g, run[g]);
+    for (std::size_t g = 0; g < groups; ++g, t += lanes) {
+      std::uint64_t bits = survivors(d, context, input, t, run[g]);
+      while (bits) {
+        survivors_out.push_back(std::uint32_t(t + std::size_t(__builtin_ctzll(bits))));
+        bits &= bits - 1;
+      }
+    }
+  }
+  return t;
+#else
+  (void)context, (void)input, (void)end, (void)survivors_out;
+  return first;
+#endif
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace ffraster
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace ffraster {
+HWY_EXPORT(CullTrianglesSimd);
+HWY_EXPORT(CullVerticesSimd);
+
+namespace culling_detail {
+std::size_t cullTrianglesSimd(const SetupContext& context, const CullInput& input, std::size_t first,
+                              std::size_t end, std::vector<std::uint32_t>& survivors) {
+  return HWY_DYNAMIC_DISPATCH(CullTrianglesSimd)(context, input, first, end, survivors);
+}
+
+std::size_t cullVerticesSimd(const glm::vec4* clip, std::size_t count, const Viewport& viewport, CullVertex* out) {
+  return HWY_DYNAMIC_DISPATCH(CullVerticesSimd)(clip, count, viewport, out);
+}
+}  // namespace culling_detail
+}  // namespace ffraster
+#endif  // HWY_ONCE

@@ -1,0 +1,273 @@
+// The rasterizer's SIMD kernel, written once with Highway: see rasterizer_simd.h for the
+// contract and rasterizer.cpp for the portable loop it reproduces.
+//
+// A vector holds a block of kRows rows of W = lanes / kRows pixels: lane i is pixel
+// (i % W, i / W) of the block. Per lane it performs the portable loop's operations:
+// coverage from the three edge functions (> 0), window z from its plane (two fused
+// multiply-adds), the 24-bit conversion (clamp as an ordered compare and a min that maps
+// NaN to 0, multiply, round to nearest even), the GL_LESS test, 1 / w by exact division,
+// each colour plane times w, the colour sum, and the 8-bit conversion. Edge values step in
+// wrapping 32-bit arithmetic: a lane's value is exact wherever the pixel lies in the
+// rectangle, which the caller checked fits int32; other lanes are masked out, and masked
+// lanes neither read nor write memory (so neighbouring tiles, drawn by other threads,
+// are never touched).
+#include <raster/rasterizer_simd.h>
+
+#include <raster/simd_kernels.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "raster/rasterizer_simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace ffraster {
+namespace HWY_NAMESPACE {
+
+#if FFRASTER_SIMD_KERNEL_TARGET
+namespace hn = hwy::HWY_NAMESPACE;
+
+// The block: up to sixteen 32-bit lanes (AVX-512 sixteen, AVX2 eight, NEON four).
+using BlockTag = hn::CappedTag<std::uint32_t, 16>;
+
+// The tag of one row of a block of kRows rows.
+template <class D, int kRows>
+struct RowTagOf {
+  using type = typename RowTagOf<hn::Half<D>, kRows / 2>::type;
+};
+template <class D>
+struct RowTagOf<D, 1> {
+  using type = D;
+};
+
+// One row's masked load and store. NEON has no masked memory operations (Highway would
+// read, blend and write the whole vector, touching pixels of other tiles): lane by lane.
+template <class D>
+HWY_INLINE hn::Vec<D> loadMasked(D d, hn::Mask<D> mask, const std::uint32_t* p) {
+#if HWY_TARGET == HWY_NEON
+  alignas(16) std::uint32_t lanes[HWY_MAX_BYTES / 4], on[HWY_MAX_BYTES / 4];
+  hn::Store(hn::VecFromMask(d, mask), d, on);
+  for (std::size_t i = 0; i < hn::Lanes(d); ++i) lanes[i] = on[i] ? p[i] : 0u;
+  return hn::Load(d, lanes);
+#else
+  return hn::MaskedLoad(mask, d, p);
+#endif
+}
+
+template <class D>
+HWY_INLINE void storeMasked(D d, hn::Mask<D> mask, hn::Vec<D> v, std::uint32_t* p) {
+#if HWY_TARGET == HWY_NEON
+  alignas(16) std::uint32_t lanes[HWY_MAX_BYTES / 4], on[HWY_MAX_BYTES / 4];
+  hn::Store(hn::VecFromMask(d, mask), d, on);
+  hn::Store(v, d, lanes);
+  for (std::size_t i = 0; i < hn::Lanes(d); ++i) {
+    if (on[i]) p[i] = lanes[i];
+  }
+#else
+  hn::BlendedStore(v, mask, d, p);
+#endif
+}
+
+// The 32-bit values of a block's rows: row r holds lanes [r * W, (r + 1) * W).
+template <int kRows, class D>
+HWY_INLINE hn::Vec<D> loadRows(D d, hn::Mask<D> mask, std::uint32_t* const* rows) {
+  if constexpr (kRows == 1) {
+    return loadMasked(d, mask, rows[0]);
+  } else {
+    const hn::Half<D> dh;
+    const hn::Vec<D> on = hn::VecFromMask(d, mask);
+    const auto low = loadRows<kRows / 2>(dh, hn::MaskFromVec(hn::LowerHalf(dh, on)), rows);
+    const auto high = loadRows<kRows / 2>(dh, hn::MaskFromVec(hn::UpperHalf(dh, on)), rows + kRows / 2);
+    return hn::Combine(d, high, low);
+  }
+}
+
+template <int kRows, class D>
+HWY_INLINE void storeRows(D d, hn::Mask<D> mask, hn::Vec<D> v, std::uint32_t* const* rows) {
+  if constexpr (kRows == 1) {
+    storeMasked(d, mask, v, rows[0]);
+  } else {
+    const hn::Half<D> dh;
+    const hn::Vec<D> on = hn::VecFromMask(d, mask);
+    storeRows<kRows / 2>(dh, hn::MaskFromVec(hn::LowerHalf(dh, on)), hn::LowerHalf(dh, v), rows);
+    storeRows<kRows / 2>(dh, hn::MaskFromVec(hn::UpperHalf(dh, on)), hn::UpperHalf(dh, v), rows + kRows / 2);
+  }
+}
+
+// AttributePlane::at: fma(dady, py, fma(dadx, px, a0)).
+template <class DF>
+HWY_INLINE hn::Vec<DF> planeAt(DF df, const AttributePlane& p, hn::Vec<DF> px, hn::Vec<DF> py) {
+  return hn::MulAdd(hn::Set(df, p.dady), py, hn::MulAdd(hn::Set(df, p.dadx), px, hn::Set(df, p.a0)));
+}
+
+// round_half_even(clampUnit(c) * scale), as colorToUnorm8 / depthToUnorm24.
+template <class DF>
+HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> toUnorm(DF df, hn::Vec<DF> c, float scale) {
+  const hn::RebindToSigned<DF> di;
+  const auto clamped = hn::IfThenElseZero(hn::Gt(c, hn::Zero(df)), hn::Min(c, hn::Set(df, 1.0f)));  // NaN: 0
+  const auto scaled = hn::Mul(clamped, hn::Set(df, scale));
+  return hn::BitCast(hn::RebindToUnsigned<DF>(), hn::ConvertTo(di, hn::Round(scaled)));
+}
+
+// shadeColor's operations: the packed 8-bit RGBA of the block's fragments.
+template <class DF>
+HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> shade(DF df, const TriangleSetup& setup,
+                                                   const InterpolationLayout& layout, hn::Vec<DF> fx,
+                                                   hn::Vec<DF> fy) {
+  const auto w = hn::Div(hn::Set(df, 1.0f), planeAt(df, setup.one_over_w, fx, fy));
+  auto rgba = hn::Zero(hn::RebindToUnsigned<DF>());
+  for (int k = 0; k < 4; ++k) {
+    auto c = layout.flat ? hn::Set(df, setup.color[k].a0) : hn::Mul(planeAt(df, setup.color[k], fx, fy), w);
+    if (layout.separate_specular) {
+      const auto specular = layout.flat ? hn::Set(df, setup.color[k + 4].a0)
+                                        : hn::Mul(planeAt(df, setup.color[k + 4], fx, fy), w);
+      c = hn::Add(c, specular);
+    }
+    rgba = hn::Or(rgba, hn::ShiftLeftSame(toUnorm(df, c, 255.0f), 8 * k));
+  }
+  return rgba;
+}
+
+// The rectangle in blocks of kRows rows of Lanes(d) / kRows pixels.
+template <int kRows, class D>
+HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const FragmentState& state,
+                                  const PixelRect& r, const std::int32_t start[3],
+                                  const RasterTarget& target) {
+  const hn::Rebind<float, D> df;
+  const hn::RebindToSigned<D> di;
+  const int width = int(hn::Lanes(d)) / kRows;
+  alignas(64) std::uint32_t lane_x_of[HWY_MAX_BYTES / 4], lane_y_of[HWY_MAX_BYTES / 4];
+  for (int i = 0; i < int(hn::Lanes(d)); ++i) {
+    lane_x_of[i] = std::uint32_t(i % width);
+    lane_y_of[i] = std::uint32_t(i / width);
+  }
+  const auto lane_x = hn::Load(d, lane_x_of), lane_y = hn::Load(d, lane_y_of);
+  // The three edges' values at the block's lanes (no arrays: SVE vectors are sizeless).
+  auto edgeAtLanes = [&](int i) {
+    const auto sx = std::uint32_t(setup.edges[i].step_x), sy = std::uint32_t(setup.edges[i].step_y);
+    return hn::Add(hn::Set(d, std::uint32_t(start[i])),
+                   hn::Add(hn::Mul(lane_x, hn::Set(d, sx)), hn::Mul(lane_y, hn::Set(d, sy))));
+  };
+  auto stepX = [&](int i) { return hn::Set(d, std::uint32_t(setup.edges[i].step_x) * std::uint32_t(width)); };
+  auto stepRows = [&](int i) { return hn::Set(d, std::uint32_t(setup.edges[i].step_y) * std::uint32_t(kRows)); };
+  auto row_e0 = edgeAtLanes(0), row_e1 = edgeAtLanes(1), row_e2 = edgeAtLanes(2);
+  const auto step_x0 = stepX(0), step_x1 = stepX(1), step_x2 = stepX(2);
+  const auto step_rows0 = stepRows(0), step_rows1 = stepRows(1), step_rows2 = stepRows(2);
+  const auto lane_xi = hn::BitCast(di, lane_x), lane_yi = hn::BitCast(di, lane_y);
+  const auto zero = hn::Zero(di);
+  for (int py = r.y0; py < r.y1; py += kRows) {
+    const auto ys = hn::Add(hn::Set(di, py), lane_yi);
+    const auto in_rows = hn::Lt(ys, hn::Set(di, r.y1));
+    const auto fy = hn::ConvertTo(df, ys);
+    // Rows past the last are masked out: address the last row for them.
+    std::uint32_t* depth_rows[kRows];
+    std::uint32_t* color_rows[kRows];
+    for (int row = 0; row < kRows; ++row) {
+      const int y = std::min(py + row, r.y1 - 1);
+      depth_rows[row] = target.depthRow(y);
+      color_rows[row] = reinterpret_cast<std::uint32_t*>(target.colorRow(y));
+    }
+    auto e0 = row_e0, e1 = row_e1, e2 = row_e2;
+    for (int px = r.x0; px < r.x1; px += width) {
+      const auto xs = hn::Add(hn::Set(di, px), lane_xi);
+      const auto covered =
+          hn::And(hn::And(hn::Lt(xs, hn::Set(di, r.x1)), in_rows),
+                  hn::And(hn::And(hn::Gt(hn::BitCast(di, e0), zero), hn::Gt(hn::BitCast(di, e1), zero)),
+                          hn::Gt(hn::BitCast(di, e2), zero)));
+      e0 = hn::Add(e0, step_x0);
+      e1 = hn::Add(e1, step_x1);
+      e2 = hn::Add(e2, step_x2);
+      if (hn::AllFalse(di, covered)) continue;
+      std::uint32_t* depth_at[kRows];
+      std::uint32_t* color_at[kRows];
+      for (int row = 0; row < kRows; ++row) {
+        depth_at[row] = depth_rows[row] + px;
+        color_at[row] = color_rows[row] + px;
+      }
+      const auto fx = hn::ConvertTo(df, xs);
+      const auto depth = toUnorm(df, planeAt(df, setup.z, fx, fy), 16777215.0f);
+      auto pass = hn::RebindMask(d, covered);
+      if (state.depth_test) {
+        const auto old = loadRows<kRows>(d, pass, depth_at);
+        // depth < old, compared as int32 (both are 24-bit).
+        pass = hn::And(pass, hn::RebindMask(d, hn::Lt(hn::BitCast(di, depth), hn::BitCast(di, old))));
+        if (hn::AllFalse(d, pass)) continue;
+        storeRows<kRows>(d, pass, depth, depth_at);
+      }
+      storeRows<kRows>(d, pass, shade(df, setup, state.layout, fx, fy), color_at);
+    }
+    row_e0 = hn::Add(row_e0, step_rows0);
+    row_e1 = hn::Add(row_e1, step_rows1);
+    row_e2 = hn::Add(row_e2, step_rows2);
+  }
+}
+#endif  // FFRASTER_SIMD_KERNEL_TARGET
+
+bool RasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, const PixelRect& r,
+                       const RasterTarget& target) {
+#if FFRASTER_SIMD_KERNEL_TARGET
+  if (state.layout.aovs) return false;
+  const BlockTag d;
+  const int lanes = int(hn::Lanes(d));
+  const bool narrow = r.x1 - r.x0 <= 4;
+  const int rows = r.y1 - r.y0;
+  // The block shape: sixteen lanes as 8 x 2, or 4 x 4 for a narrow rectangle, where the
+  // rectangle fills them; else eight lanes as 8 x 1, or 4 x 2 for a narrow one (dense
+  // meshes' pixel-sized triangles); four lanes as 4 x 1.
+  const bool half = lanes >= 16 && rows <= (narrow ? 2 : 1);
+  const int block_lanes = half ? lanes / 2 : lanes;
+  const int block_rows = block_lanes >= 16 ? (narrow ? 4 : 2) : block_lanes >= 8 && narrow && rows >= 2 ? 2 : 1;
+  const int width = block_lanes / block_rows;
+  // Setup checked the whole bounds (x up to x_max + 7); otherwise this rectangle, x up to
+  // its last block, is checked here.
+  const int x_last = r.x0 + (r.x1 - r.x0 + width - 1) / width * width - 1;
+  if (!(setup.edges_fit_int32 && width <= 8) && !edgesFitInt32(setup.edges, r.x0, x_last, r.y0, r.y1 - 1)) {
+    return false;
+  }
+  std::int32_t start[3];
+  for (int i = 0; i < 3; ++i) {
+    const EdgeFunction& e = setup.edges[i];
+    start[i] = std::int32_t(e.c + e.step_x * r.x0 + e.step_y * r.y0);
+  }
+  if (half) {
+    const hn::Half<BlockTag> dh;
+    if (block_rows == 2) {
+      rasterizeBlocks<2>(dh, setup, state, r, start, target);
+    } else {
+      rasterizeBlocks<1>(dh, setup, state, r, start, target);
+    }
+  } else if (block_rows == 4) {
+    rasterizeBlocks<4>(d, setup, state, r, start, target);
+  } else if (block_rows == 2) {
+    rasterizeBlocks<2>(d, setup, state, r, start, target);
+  } else {
+    rasterizeBlocks<1>(d, setup, state, r, start, target);
+  }
+  return true;
+#else
+  (void)setup, (void)state, (void)r, (void)target;
+  return false;
+#endif
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace ffraster
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace ffraster {
+HWY_EXPORT(RasterizeRectSimd);
+
+namespace raster_detail {
+bool rasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, const PixelRect& rect,
+                       const RasterTarget& target) {
+  return HWY_DYNAMIC_DISPATCH(RasterizeRectSimd)(setup, state, rect, target);
+}
+}  // namespace raster_detail
+}  // namespace ffraster
+#endif  // HWY_ONCE

@@ -1,0 +1,20 @@
+// The rasterizer's SIMD kernel (raster/rasterizer_simd.cpp), for raster/rasterizer.cpp.
+//
+// Contract: rasterizeRectSimd draws the triangle's samples in the non-empty rectangle
+// `rect` (pending clears done) exactly as the portable loop of rasterizer.cpp does, bit
+// for bit, on the best SIMD target this CPU runs (raster/simd_kernels.h), and returns
+// true; it draws nothing and returns false where it does not apply: a target without a
+// fused multiply-add, a draw with AOVs, or edge values that leave int32 in the rectangle.
+#ifndef FFRASTER_RASTER_RASTERIZER_SIMD_H
+#define FFRASTER_RASTER_RASTERIZER_SIMD_H
+
+#include <raster/rasterizer.h>
+
+namespace ffraster::raster_detail {
+
+bool rasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, const PixelRect& rect,
+                       const RasterTarget& target);
+
+}  // namespace ffraster::raster_detail
+
+#endif  // FFRASTER_RASTER_RASTERIZER_SIMD_H
