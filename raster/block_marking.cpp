@@ -1,18 +1,19 @@
 // Block marking (the blocks a range of indices references): see block_marking.h for the
-// contract.
+// contract. The portable loop is markBlocks' tail; the SIMD kernel (Highway, chosen by CPU
+// on targets with a kernel, raster/simd_kernels.h) reads sixteen indices at a time, folds
+// their highest into a vector maximum, and marks one by one only where some block is not
+// one of the two most recently marked, so it leaves the same table and span.
 #include <raster/block_marking.h>
 
-#include <raster/cpu_dispatch.h>
-
-#if FFRASTER_HAVE_AVX2_RASTER
-#include <immintrin.h>
-#endif
+#include <raster/simd_kernels.h>
 
 #include <algorithm>
+#include <cstddef>
 
-namespace ffraster {
-
-namespace {
+// The marker the kernel and the portable loop share (defined once, before the targets).
+#ifndef FFRASTER_RASTER_BLOCK_MARKER
+#define FFRASTER_RASTER_BLOCK_MARKER
+namespace ffraster::marking_detail {
 
 // Marks blocks as referenced (kMarked) where they are below `size`, keeping their span.
 // A grid mesh's triangles reference two rows at a time, so the two most recently marked
@@ -42,43 +43,64 @@ class BlockMarker {
   BlockSpan span_;
 };
 
-#if FFRASTER_HAVE_AVX2_RASTER
-// Sixteen indices at a time: their highest folded into `highest`, and marked one by one
-// only when some block is not one of the two recent ones. Returns the first index left.
-__attribute__((target("avx2"))) std::size_t markBlocksAvx2(const std::uint32_t* indices, std::size_t i,
-                                                           std::size_t end, BlockMarker& marker) {
-  __m256i highest = _mm256_setzero_si256();
-  for (; i + 16 <= end; i += 16) {
-    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(indices + i));
-    const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(indices + i + 8));
-    highest = _mm256_max_epu32(highest, _mm256_max_epu32(a, b));
-    const __m256i r0 = _mm256_set1_epi32(std::int32_t(marker.recentBlock(0)));
-    const __m256i r1 = _mm256_set1_epi32(std::int32_t(marker.recentBlock(1)));
-    const __m256i block_a = _mm256_srli_epi32(a, kVertexBlockBits), block_b = _mm256_srli_epi32(b, kVertexBlockBits);
-    const __m256i in_a = _mm256_or_si256(_mm256_cmpeq_epi32(block_a, r0), _mm256_cmpeq_epi32(block_a, r1));
-    const __m256i in_b = _mm256_or_si256(_mm256_cmpeq_epi32(block_b, r0), _mm256_cmpeq_epi32(block_b, r1));
-    if (_mm256_movemask_epi8(_mm256_and_si256(in_a, in_b)) == -1) continue;
-    for (std::size_t k = i; k < i + 16; ++k) marker.mark(indices[k] >> kVertexBlockBits);
-  }
-  alignas(32) std::uint32_t lanes[8];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), highest);
-  BlockSpan& span = marker.span();
-  for (const std::uint32_t lane : lanes) span.highest_index = std::max(span.highest_index, lane);
-  return i;
-}
-#endif
+}  // namespace ffraster::marking_detail
+#endif  // FFRASTER_RASTER_BLOCK_MARKER
 
-}  // namespace
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "raster/block_marking.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace ffraster {
+namespace HWY_NAMESPACE {
+
+// Indices [i, k) for the returned k (whole chunks of sixteen; i on a target without a
+// kernel): their highest folded into the span, their blocks marked.
+std::size_t MarkBlocksSimd(const std::uint32_t* indices, std::size_t i, std::size_t end,
+                           marking_detail::BlockMarker& marker) {
+#if FFRASTER_SIMD_KERNEL_TARGET
+  namespace hn = hwy::HWY_NAMESPACE;
+  constexpr std::size_t kChunk = 16;
+  const hn::CappedTag<std::uint32_t, kChunk> du;
+  const std::size_t lanes = hn::Lanes(du);
+  auto highest = hn::Zero(du);
+  for (; i + kChunk <= end; i += kChunk) {
+    const auto r0 = hn::Set(du, marker.recentBlock(0)), r1 = hn::Set(du, marker.recentBlock(1));
+    bool all_recent = true;
+    for (std::size_t o = 0; o < kChunk; o += lanes) {
+      const auto index = hn::LoadU(du, indices + i + o);
+      highest = hn::Max(highest, index);
+      const auto block = hn::ShiftRight<kVertexBlockBits>(index);
+      all_recent = all_recent && hn::AllTrue(du, hn::Or(hn::Eq(block, r0), hn::Eq(block, r1)));
+    }
+    if (all_recent) continue;
+    for (std::size_t k = i; k < i + kChunk; ++k) marker.mark(indices[k] >> kVertexBlockBits);
+  }
+  BlockSpan& span = marker.span();
+  span.highest_index = std::max(span.highest_index, hn::GetLane(hn::MaxOfLanes(du, highest)));
+  return i;
+#else
+  (void)indices, (void)end, (void)marker;
+  return i;
+#endif
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace ffraster
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace ffraster {
+HWY_EXPORT(MarkBlocksSimd);
 
 BlockSpan markBlocks(const std::uint32_t* indices, std::size_t begin, std::size_t end,
                      std::uint32_t* block_slot, std::size_t size) {
-  BlockMarker marker(block_slot, size);
-  std::size_t i = begin;
-#if FFRASTER_HAVE_AVX2_RASTER
-  if (cpuHasAvx2()) i = markBlocksAvx2(indices, i, end, marker);
-#endif
+  marking_detail::BlockMarker marker(block_slot, size);
+  std::size_t i = HWY_DYNAMIC_DISPATCH(MarkBlocksSimd)(indices, begin, end, marker);
   for (; i < end; ++i) marker.markIndex(indices[i]);
   return marker.span();
 }
-
 }  // namespace ffraster
+#endif  // HWY_ONCE

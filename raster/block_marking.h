@@ -6,8 +6,8 @@
 // block_slot[b] for every block b = indices[i] >> kVertexBlockBits, i in [begin, end),
 // that is below `size` (relaxed atomic stores: disjoint ranges may be marked in parallel
 // into one table), and returns the lowest and highest block referenced (below `size` or
-// not) and the highest index. It stores nothing else. The AVX2 path reads sixteen indices
-// at a time and marks one by one only where some block is not one of the two most recently
+// not) and the highest index. It stores nothing else. The SIMD kernel (Highway) reads sixteen
+// indices at a time and marks one by one only where some block is not one of the two most recently
 // marked; the table and the span it leaves are the same as the portable loop's.
 #ifndef FFRASTER_RASTER_BLOCK_MARKING_H
 #define FFRASTER_RASTER_BLOCK_MARKING_H

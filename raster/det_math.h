@@ -19,8 +19,8 @@ double detCos(double x);  // defined in det_math_trig.cpp
 float detPowf(float x, float y);  // defined in det_math_pow.cpp
 // The series detPowf is defined by (slower); detPowf returns exactly its bits.
 float detPowfReference(float x, float y);
-// out[k] = detPowf(x[k], y[k]) for k < count, eight at a time on AVX2 + FMA CPUs
-// (det_math_pow_lanes.h), bit for bit the same.
+// out[k] = detPowf(x[k], y[k]) for k < count, on SIMD lanes where the CPU has a kernel
+// (det_math_pow_simd.cpp, Highway), bit for bit the same.
 void detPowfBatch(const float* x, const float* y, std::size_t count, float* out);
 
 }  // namespace ffraster

@@ -21,10 +21,10 @@
 // Far outside the float range (t = y log2 x below -151 or from 129 on) the result is 0
 // or +inf, which the series also gives since its t agrees with the fast one to ~1e-8
 // relative; between 127.5 and 129 the series decides. detPowf therefore returns exactly
-// what detPowfReference returns, for every input. detPowfBatch runs the same steps on
-// eight lanes at a time (det_math_pow_lanes.h) where the CPU has AVX2 and FMA.
+// what detPowfReference returns, for every input. detPowfBatch (det_math_pow_simd.cpp) runs
+// the same steps on lanes with Highway (det_math_pow_lanes.h).
 #include <raster/det_math.h>
-#include <raster/det_math_pow_lanes.h>
+#include <raster/det_math_pow_tables.h>
 
 #include <algorithm>
 #include <cmath>
@@ -207,41 +207,6 @@ float detPowfReference(float x, float y) {
   if (y == kInfinity) return x < 1.0f ? 0.0f : kInfinity;
   if (y == -kInfinity) return x < 1.0f ? kInfinity : 0.0f;
   return powPositiveFinite(x, y);
-}
-
-#if FFRASTER_HAVE_AVX2_VERTEX
-namespace {
-
-FFRASTER_LANES_TARGET void detPowfBatchLanes(const float* x, const float* y, std::size_t count, float* out) {
-  const DetPowTables& tables = detPowTables();
-  constexpr std::size_t kBlock = kMaxLaneGroups * kVertexLanes;
-  LaneBlock<1> xs[kMaxLaneGroups], ys[kMaxLaneGroups], active[kMaxLaneGroups], result[kMaxLaneGroups];
-  for (auto& a : active) _mm256_store_ps(a.c[0], _mm256_castsi256_ps(_mm256_set1_epi32(-1)));
-  std::size_t k = 0;
-  while (count - k >= kVertexLanes) {
-    const int groups = static_cast<int>(std::min(kBlock, count - k) / kVertexLanes);
-    for (int g = 0; g < groups; ++g) {
-      _mm256_store_ps(xs[g].c[0], _mm256_loadu_ps(x + k + g * kVertexLanes));
-      _mm256_store_ps(ys[g].c[0], _mm256_loadu_ps(y + k + g * kVertexLanes));
-    }
-    detPowfLanes(xs, ys, active, groups, result, tables);
-    for (int g = 0; g < groups; ++g) _mm256_storeu_ps(out + k + g * kVertexLanes, _mm256_load_ps(result[g].c[0]));
-    k += static_cast<std::size_t>(groups) * kVertexLanes;
-  }
-  for (; k < count; ++k) out[k] = detPowf(x[k], y[k]);
-}
-
-}  // namespace
-#endif
-
-void detPowfBatch(const float* x, const float* y, std::size_t count, float* out) {
-#if FFRASTER_HAVE_AVX2_VERTEX
-  if (vertexLanesAvailable()) {
-    detPowfBatchLanes(x, y, count, out);
-    return;
-  }
-#endif
-  for (std::size_t k = 0; k < count; ++k) out[k] = detPowf(x[k], y[k]);
 }
 
 }  // namespace ffraster

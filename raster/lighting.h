@@ -9,8 +9,9 @@
 // that face. back() lights with the back material and the negated normal (two-sided).
 // With GL_SINGLE_COLOR the specular term is in `primary` and `secondary` is (0,0,0,0);
 // with GL_SEPARATE_SPECULAR_COLOR it is in `secondary` (alpha 0 there).
-// lightLanes is front()/back() for eight vertices at once (vertex_lanes.h: AVX2 + FMA
-// builds and CPUs only), with front()'s / back()'s bits in every lane.
+// lightLanes is front()/back() for groups of eight vertices (vertex_lanes.h: a Highway
+// kernel, lighting_simd.cpp, on CPUs whose target has one), with front()'s / back()'s bits
+// in every lane.
 #ifndef FFRASTER_RASTER_LIGHTING_H
 #define FFRASTER_RASTER_LIGHTING_H
 
@@ -39,7 +40,7 @@ class VertexLighting {
   void lightLanes(bool back_face, const VertexLanes* groups, int group_count, FaceColorLanes* out) const;
 
  private:
-  friend struct LightingLanes;  // the eight-lane lightFace, in lighting.cpp
+  friend struct LightingLanesAccess;  // what the lanes kernel reads (lighting_simd.cpp)
   // Per-light constants derived once per draw (the helper lighting.cpp defines them).
   struct PreparedLight {
     bool positional = false;

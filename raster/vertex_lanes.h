@@ -1,31 +1,23 @@
 // Vertex lanes: eight vertices at a time, the structure-of-arrays blocks the vertex
-// stage's AVX2 + FMA path passes between its parts (transform, lighting, output).
+// stage's SIMD path passes between its parts (transform, lighting, output).
 //
 // Contract: a block holds the values of eight consecutive vertices, one array of eight
-// floats per component, lane k being vertex k. The eight-lane functions that read and
-// write these blocks (VertexTransform::transformLanes, VertexLighting::lightLanes,
-// detPowfLanes) perform per lane exactly the IEEE operations of the scalar code, in the
-// same order (std::fma as vfmadd, nothing else fused), so every lane has the scalar bits.
-// They exist only when FFRASTER_HAVE_AVX2_VERTEX is 1 and may be called only when
-// vertexLanesAvailable() says the CPU has AVX2 and FMA; otherwise the scalar code runs.
-// The block layouts do not depend on the build flags (headers are shared with scene/).
+// floats per component, lane k being vertex k. The Highway kernels that read and write
+// these blocks (VertexTransform::transformLanes, VertexLighting::lightLanes, detPowfLanes,
+// the vertex stage's output) perform per lane exactly the IEEE operations of the scalar
+// code, in the same order (std::fma as MulAdd, nothing else fused), so every lane has the
+// scalar bits. A target's vector holds four to eight of a block's lanes (NEON four, AVX2
+// eight). They may be called only when vertexLanesAvailable() says the best Highway target
+// of this CPU has these kernels (raster/simd_kernels.h: a target with a fused MulAdd);
+// otherwise the scalar code runs. The block layouts do not depend on the build flags or the
+// target (headers are shared with scene/).
 #ifndef FFRASTER_RASTER_VERTEX_LANES_H
 #define FFRASTER_RASTER_VERTEX_LANES_H
-
-#include <raster/cpu_dispatch.h>
-
-// Same condition as the rasterizer's AVX2 loop (x86-64 GCC/Clang, not FFRASTER_PORTABLE).
-#define FFRASTER_HAVE_AVX2_VERTEX FFRASTER_HAVE_AVX2_RASTER
-
-#if FFRASTER_HAVE_AVX2_VERTEX
-#include <immintrin.h>
-#define FFRASTER_LANES_TARGET __attribute__((target("avx2,fma")))
-#endif
 
 namespace ffraster {
 
 inline constexpr int kVertexLanes = 8;
-// The eight-lane functions that take several groups of lanes take at most this many
+// The lane functions that take several groups of lanes take at most this many
 // (64 vertices: a run of the pipeline's vertex stage).
 inline constexpr int kMaxLaneGroups = 8;
 
@@ -48,7 +40,8 @@ struct FaceColorLanes {
   LaneBlock<4> secondary;
 };
 
-// True when this build has the eight-lane path and the CPU runs it (checked once).
+// True when the Highway target chosen for this CPU has the lane kernels (asked at each
+// call: a test may pin the target).
 bool vertexLanesAvailable();
 
 }  // namespace ffraster

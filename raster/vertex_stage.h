@@ -9,8 +9,8 @@
 // positions() gives exactly the clip coordinates shade() gives for the same indices; the
 // pipeline calls it first to cull, then shade() only for vertices of surviving triangles.
 // FixedFunctionVertexProcessing::processBatch is process() for a run of vertices: eight
-// at a time with AVX2 + FMA where the build and the CPU allow (vertex_lanes.h), else the
-// scalar process() per vertex; both give the same bits.
+// at a time with the Highway lane kernels where the CPU's target has them (vertex_lanes.h),
+// else the scalar process() per vertex; both give the same bits.
 #ifndef FFRASTER_RASTER_VERTEX_STAGE_H
 #define FFRASTER_RASTER_VERTEX_STAGE_H
 

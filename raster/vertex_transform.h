@@ -5,9 +5,10 @@
 // modelview (eye) and by the product projection * modelview (clip), as Mesa's
 // fixed-function program does; normals by the inverse transpose of the modelview's upper
 // 3x3, then rescaled or normalised as the state asks. All in float, no contraction.
-// transformLanes does the same for eight vertices at once (vertex_lanes.h: AVX2 + FMA
-// builds and CPUs only), with the bits of eyePosition, clipPosition and eyeNormal in
-// every lane; clipPositions uses that path by itself where it can.
+// transformLanes does the same for eight vertices at once (vertex_lanes.h: a Highway
+// kernel, vertex_transform_simd.cpp, on CPUs whose target has one), with the bits of
+// eyePosition, clipPosition and eyeNormal in every lane; clipPositions uses the kernel by
+// itself where it can.
 #ifndef FFRASTER_RASTER_VERTEX_TRANSFORM_H
 #define FFRASTER_RASTER_VERTEX_TRANSFORM_H
 

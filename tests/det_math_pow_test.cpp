@@ -5,9 +5,11 @@
 // N.H and of an exponent) detPowf is within one float ulp of float(std::pow(double,
 // double)) everywhere and equal to it in more than 99.9% of cases. The random stream is
 // a fixed-seed mt19937 turned into floats by bit arithmetic, so the cases are the same
-// on every platform. detPowfBatch (eight lanes at a time on AVX2 + FMA CPUs) must give
-// detPowf's bits for every input, including the lanes it hands to the series.
+// on every platform. detPowfBatch (the Highway lanes of det_math_pow_lanes.h, tested on every
+// target compiled in, skipped where this CPU lacks it) must give detPowf's bits for every
+// input, including the lanes it hands to the series.
 #include <raster/det_math.h>
+#include <raster/simd_targets_test_util.h>
 
 #include <gtest/gtest.h>
 
@@ -230,7 +232,10 @@ int batchMismatches(const std::vector<float>& x, const std::vector<float>& y) {
   return mismatches;
 }
 
-TEST(DetPowfBatch, MatchesDetPowfOnRandomLightingInputs) {
+// Once per Highway target compiled in (raster/simd_targets_test_util.h).
+class DetPowfBatchKernel : public PerSimdTarget {};
+
+TEST_P(DetPowfBatchKernel, MatchesDetPowfOnRandomLightingInputs) {
   // Bases in [0, 1] (N.H, spot cosines) and in [0, 8]; exponents in [0, 128], in
   // [-128, 128] and the common shininess values.
   std::mt19937 random(4242u);
@@ -244,7 +249,7 @@ TEST(DetPowfBatch, MatchesDetPowfOnRandomLightingInputs) {
   EXPECT_EQ(batchMismatches(x, y), 0);
 }
 
-TEST(DetPowfBatch, MatchesDetPowfOnExactMidpoints) {
+TEST_P(DetPowfBatchKernel, MatchesDetPowfOnExactMidpoints) {
   // (1 + k 2^-12)^2 = 1 + k 2^-11 + k^2 2^-24 lies exactly halfway between two floats for
   // odd k: the fast path cannot decide these and hands them to the series.
   std::vector<float> x, y;
@@ -273,7 +278,7 @@ TEST(DetPowfBatch, MatchesDetPowfOnExactMidpoints) {
   EXPECT_EQ(batchMismatches(x, y), 0);
 }
 
-TEST(DetPowfBatch, MatchesDetPowfNearTheEndsOfTheFloatRange) {
+TEST_P(DetPowfBatchKernel, MatchesDetPowfNearTheEndsOfTheFloatRange) {
   // x = 2^(t / y) for t around the fast path's range (-125.5, 127.5), the series' 0 / inf
   // thresholds (-152, 129) and the eight-lane shortcuts (-153, 130).
   std::mt19937 random(77u);
@@ -289,7 +294,7 @@ TEST(DetPowfBatch, MatchesDetPowfNearTheEndsOfTheFloatRange) {
   EXPECT_EQ(batchMismatches(x, y), 0);
 }
 
-TEST(DetPowfBatch, MatchesDetPowfOnSpecialAndAdversarialValues) {
+TEST_P(DetPowfBatchKernel, MatchesDetPowfOnSpecialAndAdversarialValues) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
   const float kNaN = std::numeric_limits<float>::quiet_NaN();
   const float values[] = {0.0f, -0.0f, 1.0f, -1.0f, kInf, -kInf, kNaN, -kNaN,
@@ -315,6 +320,8 @@ TEST(DetPowfBatch, MatchesDetPowfOnSpecialAndAdversarialValues) {
   }
   EXPECT_EQ(batchMismatches(x, y), 0);
 }
+
+FFRASTER_INSTANTIATE_PER_SIMD_TARGET(DetPowfBatchKernel);
 
 }  // namespace
 }  // namespace ffraster

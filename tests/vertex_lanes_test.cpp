@@ -1,6 +1,8 @@
-// Tests for the eight-lane vertex path: FixedFunctionVertexProcessing::processBatch and
-// clipPositions (AVX2 + FMA on CPUs that have them) against the scalar process() and
-// clipPosition(), byte for byte.
+// Tests for the vertex lanes: FixedFunctionVertexProcessing::processBatch and
+// clipPositions (the Highway kernels of vertex_transform_simd.cpp, lighting_simd.cpp,
+// det_math_pow_lanes.h and vertex_stage_simd.cpp) against the scalar process() and
+// clipPosition(), byte for byte, once per Highway target compiled in (skipped where this
+// CPU lacks the target or the target has no kernel: raster/simd_targets_test_util.h).
 //
 // Contract: for random pipeline states covering every lighting option (up to 8 lights,
 // directional / positional, spot cones and exponents, attenuation, local viewer,
@@ -10,6 +12,7 @@
 // and every clip position must have exactly the bytes of the scalar path. Batches of
 // many lengths exercise the padded last group. The random stream is a fixed-seed
 // mt19937 turned into floats by bit arithmetic, the same on every platform.
+#include <raster/simd_targets_test_util.h>
 #include <raster/vertex_stage.h>
 
 #include <gtest/gtest.h>
@@ -191,7 +194,11 @@ void expectBatchMatchesScalar(const PipelineState& state, const Vertices& v, boo
   EXPECT_EQ(mismatches, 0);
 }
 
-TEST(VertexLanes, ProcessBatchMatchesScalarForRandomStates) {
+class VertexLanesKernel : public PerSimdTarget {};
+
+TEST_P(VertexLanesKernel, TakesTheLanePath) { EXPECT_TRUE(vertexLanesAvailable()); }
+
+TEST_P(VertexLanesKernel, ProcessBatchMatchesScalarForRandomStates) {
   Random random(20240601u);
   for (int s = 0; s < 400; ++s) {
     SCOPED_TRACE("state " + std::to_string(s));
@@ -200,7 +207,7 @@ TEST(VertexLanes, ProcessBatchMatchesScalarForRandomStates) {
   }
 }
 
-TEST(VertexLanes, ProcessBatchMatchesScalarOnAdversarialVertices) {
+TEST_P(VertexLanesKernel, ProcessBatchMatchesScalarOnAdversarialVertices) {
   Random random(99u);
   for (int s = 0; s < 300; ++s) {
     SCOPED_TRACE("state " + std::to_string(s));
@@ -209,7 +216,7 @@ TEST(VertexLanes, ProcessBatchMatchesScalarOnAdversarialVertices) {
   }
 }
 
-TEST(VertexLanes, ProcessBatchMatchesScalarForTheBenchmarkLight) {
+TEST_P(VertexLanesKernel, ProcessBatchMatchesScalarForTheBenchmarkLight) {
   // The scenes' common case: one positional light, shininess 40, back-face culling.
   Random random(5u);
   PipelineState state;
@@ -223,7 +230,7 @@ TEST(VertexLanes, ProcessBatchMatchesScalarForTheBenchmarkLight) {
   expectBatchMatchesScalar(state, randomVertices(random, state, 200000, false), true);
 }
 
-TEST(VertexLanes, ClipPositionsMatchClipPosition) {
+TEST_P(VertexLanesKernel, ClipPositionsMatchClipPosition) {
   Random random(123u);
   for (int s = 0; s < 200; ++s) {
     const PipelineState state = randomState(random);
@@ -240,6 +247,8 @@ TEST(VertexLanes, ClipPositionsMatchClipPosition) {
     }
   }
 }
+
+FFRASTER_INSTANTIATE_PER_SIMD_TARGET(VertexLanesKernel);
 
 }  // namespace
 }  // namespace ffraster
