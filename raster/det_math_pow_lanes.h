@@ -61,9 +61,15 @@ HWY_INLINE hn::Mask<DF> signBitSet(hn::Vec<DF> v) {
   return hn::RebindMask(DF(), hn::Lt(hn::BitCast(di, v), hn::Zero(di)));
 }
 
-// table[index], one load per lane.
+// table[index], one scalar load per lane: on the development CPU (AMD Zen 4) faster in
+// the vertex stage than a gather instruction, and a shorter dependency chain.
 HWY_INLINE hn::Vec<DD> lookup(const double* table, hn::Vec<DI> index) {
-  return hn::GatherIndex(DD(), table, hn::PromoteTo(DI64(), index));
+  const DD dd;
+  alignas(32) std::int32_t lanes[4];
+  alignas(32) double values[4];
+  hn::Store(index, DI(), lanes);
+  for (std::size_t k = 0; k < hn::Lanes(dd); ++k) values[k] = table[lanes[k]];
+  return hn::Load(dd, values);
 }
 
 // powFast's first half: t = y * log2(x) from the log tables.

@@ -25,7 +25,9 @@ namespace HWY_NAMESPACE {
 // out[k] = detPowf(x[k], y[k]) for k below the returned count (whole blocks of lanes;
 // 0 on a target without a kernel).
 std::size_t DetPowfBatchSimd(const float* x, const float* y, std::size_t count, float* out) {
-#if FFRASTER_SIMD_KERNEL_TARGET
+#if FFRASTER_VERTEX_LANES_VIA_AVX2
+  return N_AVX2::DetPowfBatchSimd(x, y, count, out);
+#elif FFRASTER_SIMD_KERNEL_TARGET
   const DetPowTables& tables = detPowTables();
   constexpr std::size_t kBlock = kMaxLaneGroups * kVertexLanes;
   LaneBlock<1> xs[kMaxLaneGroups], ys[kMaxLaneGroups], active[kMaxLaneGroups], result[kMaxLaneGroups];

@@ -213,7 +213,9 @@ HWY_INLINE void storeColour(const LaneBlock<3>& rgb, float alpha, std::size_t o,
 #endif  // FFRASTER_SIMD_KERNEL_TARGET
 
 void LightLanesSimd(const VertexLighting& lighting, int face, const VertexLanes* in, int groups, FaceColorLanes* out) {
-#if FFRASTER_SIMD_KERNEL_TARGET
+#if FFRASTER_VERTEX_LANES_VIA_AVX2
+  N_AVX2::LightLanesSimd(lighting, face, in, groups, out);
+#elif FFRASTER_SIMD_KERNEL_TARGET
   using namespace lighting_lanes;
   const DetPowTables& tables = detPowTables();
   const std::size_t lanes = hn::Lanes(DF());

@@ -14,6 +14,16 @@
 #ifndef FFRASTER_RASTER_VERTEX_LANES_H
 #define FFRASTER_RASTER_VERTEX_LANES_H
 
+// Inside a lane kernel's per-target code (Highway): whether this target runs the AVX2
+// build of the kernel instead of its own. Blocks of eight lanes fill an AVX2 vector, so
+// AVX-512 adds nothing but moves the kernels' many mask operations into mask registers,
+// which on the development CPU (AMD Zen 4) made the lighting and pow lanes 40-70 % slower
+// (perf samples, 1M vertices). Same operations, same bits; AVX2 must be compiled before
+// (foreach_target.h's order, unless it is the static target).
+#define FFRASTER_VERTEX_LANES_VIA_AVX2                                                     \
+  ((HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL) && (HWY_TARGETS & HWY_AVX2) != 0 && \
+   HWY_STATIC_TARGET != HWY_AVX2)
+
 namespace ffraster {
 
 inline constexpr int kVertexLanes = 8;

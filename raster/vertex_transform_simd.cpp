@@ -39,7 +39,9 @@ HWY_INLINE VF directionRow(const glm::mat3& m, int row, VF x, VF y, VF z) {
 #endif  // FFRASTER_SIMD_KERNEL_TARGET
 
 std::size_t ClipPositionsSimd(const glm::mat4& mvp, const glm::vec3* p, std::size_t count, glm::vec4* clip) {
-#if FFRASTER_SIMD_KERNEL_TARGET
+#if FFRASTER_VERTEX_LANES_VIA_AVX2
+  return N_AVX2::ClipPositionsSimd(mvp, p, count, clip);
+#elif FFRASTER_SIMD_KERNEL_TARGET
   const DF df;
   const std::size_t lanes = hn::Lanes(df);
   std::size_t k = 0;
@@ -58,7 +60,9 @@ std::size_t ClipPositionsSimd(const glm::mat4& mvp, const glm::vec3* p, std::siz
 
 void TransformLanesSimd(const glm::mat4& modelview, const glm::mat4& mvp, const transform_detail::NormalTransform& normal,
                         const glm::vec3* positions, const glm::vec3* normals, VertexLanes& out) {
-#if FFRASTER_SIMD_KERNEL_TARGET
+#if FFRASTER_VERTEX_LANES_VIA_AVX2
+  N_AVX2::TransformLanesSimd(modelview, mvp, normal, positions, normals, out);
+#elif FFRASTER_SIMD_KERNEL_TARGET
   const DF df;
   const std::size_t lanes = hn::Lanes(df);
   for (std::size_t o = 0; o < kVertexLanes; o += lanes) {
