@@ -78,8 +78,12 @@ std::size_t MarkBlocksSimd(const std::uint32_t* indices, std::size_t i, std::siz
     if (all_recent) continue;
     for (std::size_t k = i; k < i + kChunk; ++k) marker.mark(indices[k] >> kVertexBlockBits);
   }
+  // The lanes' maximum one by one (Highway 1.0.3's MaxOfLanes of u32 gave wrong values
+  // under qemu's NEON: BlockMarkingKernel failed there).
+  alignas(64) std::uint32_t lanes_out[kChunk];
+  hn::Store(highest, du, lanes_out);
   BlockSpan& span = marker.span();
-  span.highest_index = std::max(span.highest_index, hn::GetLane(hn::MaxOfLanes(du, highest)));
+  for (std::size_t k = 0; k < lanes; ++k) span.highest_index = std::max(span.highest_index, lanes_out[k]);
   return i;
 #else
   (void)indices, (void)end, (void)marker;
