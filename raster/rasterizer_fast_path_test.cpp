@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -204,6 +205,49 @@ TEST_P(RasterizerKernel, FlatShadingMatchesScalar) {
   Options options;
   options.layout.flat = true;
   expectFastPathMatchesScalar(options, 7);
+}
+
+// A float x near `target` / scale whose product x * scale is exactly `target` (a tie
+// when target is an odd multiple of 0.5), or the nearest one tried.
+float factorGiving(float target, float scale) {
+  float x = target / scale;
+  for (int step = 0; step < 64 && x * scale != target; ++step) {
+    x = std::nextafter(x, x * scale < target ? 2.0f : -2.0f);
+  }
+  return x;
+}
+
+// The 8- and 24-bit conversions where rounding and clamping decide: colours and depths
+// whose scaled value is a tie (n + 0.5: to even), around 2^23 (where the kernel's
+// conversion changes method), 0, 1, beyond [0, 1] and NaN, as flat colours and
+// constant depth planes, against the portable path.
+TEST_P(RasterizerKernel, ConversionTiesAndClampsMatchScalar) {
+  Options options;
+  options.layout.flat = true;
+  options.layout.separate_specular = true;
+  options.min_size = 2.0f;
+  options.max_size = 12.0f;
+  options.count = 2000;
+  std::vector<float> colours = {0.0f, -0.0f, 1.0f, 2.0f, -1.0f, std::nanf(""), 1e-30f, 0.99999994f};
+  for (int n = 0; n < 255; ++n) colours.push_back(factorGiving(float(n) + 0.5f, 255.0f));
+  std::vector<float> depths = {0.0f, 1.0f, 1.5f, -0.5f, std::nanf(""), 0.99999994f};
+  for (const float scaled : {0.5f, 1.5f, 8388606.5f, 8388607.5f, 8388607.0f, 8388608.0f, 8388609.0f,
+                             4194304.5f, 6000000.5f, 16777214.0f}) {
+    depths.push_back(factorGiving(scaled, 16777215.0f));
+  }
+  std::vector<TriangleSetup> setups = randomSetups(options, 15);
+  for (std::size_t i = 0; i < setups.size(); ++i) {
+    TriangleSetup& setup = setups[i];
+    for (int k = 0; k < 8; ++k) {
+      // The specular half adds 0 or a second tie, so sums are exercised too.
+      setup.color[k].a0 = k < 4 ? colours[(i * 4 + std::size_t(k)) % colours.size()]
+                                : (i % 3 == 0 ? 0.0f : colours[(i * 7 + std::size_t(k)) % colours.size()]);
+    }
+    setup.z = AttributePlane{depths[i % depths.size()], 0.0f, 0.0f};
+  }
+  const Framebuffer fast = draw(setups, options, Path::kDispatched);
+  const Framebuffer portable = draw(setups, options, Path::kPortable);
+  expectSameBytes(fast, portable, options);
 }
 
 TEST_P(RasterizerKernel, SeparateSpecularMatchesScalar) {

@@ -73,6 +73,31 @@ HWY_INLINE void storeMasked(D d, hn::Mask<D> mask, hn::Vec<D> v, std::uint32_t* 
 #endif
 }
 
+// The lower and upper halves of a block's mask, for its rows' loads and stores. AVX-512
+// masks are bits in mask registers: shift them (a vector round trip, mask to vector to
+// mask, costs three instructions per half and made the kernel slower than shifts). Other
+// targets' masks are vectors, whose halves are the vector's halves.
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+template <class D>
+HWY_INLINE hn::Mask<hn::Half<D>> lowerHalfOfMask(D d, hn::Mask<D> mask) {
+  const std::uint64_t half_bits = (std::uint64_t{1} << (hn::Lanes(d) / 2)) - 1;
+  return hn::Mask<hn::Half<D>>::FromBits(std::uint64_t(mask.raw) & half_bits);
+}
+template <class D>
+HWY_INLINE hn::Mask<hn::Half<D>> upperHalfOfMask(D d, hn::Mask<D> mask) {
+  return hn::Mask<hn::Half<D>>::FromBits(std::uint64_t(mask.raw) >> (hn::Lanes(d) / 2));
+}
+#else
+template <class D>
+HWY_INLINE hn::Mask<hn::Half<D>> lowerHalfOfMask(D d, hn::Mask<D> mask) {
+  return hn::MaskFromVec(hn::LowerHalf(hn::Half<D>(), hn::VecFromMask(d, mask)));
+}
+template <class D>
+HWY_INLINE hn::Mask<hn::Half<D>> upperHalfOfMask(D d, hn::Mask<D> mask) {
+  return hn::MaskFromVec(hn::UpperHalf(hn::Half<D>(), hn::VecFromMask(d, mask)));
+}
+#endif
+
 // The 32-bit values of a block's rows: row r holds lanes [r * W, (r + 1) * W).
 template <int kRows, class D>
 HWY_INLINE hn::Vec<D> loadRows(D d, hn::Mask<D> mask, std::uint32_t* const* rows) {
@@ -80,9 +105,8 @@ HWY_INLINE hn::Vec<D> loadRows(D d, hn::Mask<D> mask, std::uint32_t* const* rows
     return loadMasked(d, mask, rows[0]);
   } else {
     const hn::Half<D> dh;
-    const hn::Vec<D> on = hn::VecFromMask(d, mask);
-    const auto low = loadRows<kRows / 2>(dh, hn::MaskFromVec(hn::LowerHalf(dh, on)), rows);
-    const auto high = loadRows<kRows / 2>(dh, hn::MaskFromVec(hn::UpperHalf(dh, on)), rows + kRows / 2);
+    const auto low = loadRows<kRows / 2>(dh, lowerHalfOfMask(d, mask), rows);
+    const auto high = loadRows<kRows / 2>(dh, upperHalfOfMask(d, mask), rows + kRows / 2);
     return hn::Combine(d, high, low);
   }
 }
@@ -93,9 +117,8 @@ HWY_INLINE void storeRows(D d, hn::Mask<D> mask, hn::Vec<D> v, std::uint32_t* co
     storeMasked(d, mask, v, rows[0]);
   } else {
     const hn::Half<D> dh;
-    const hn::Vec<D> on = hn::VecFromMask(d, mask);
-    storeRows<kRows / 2>(dh, hn::MaskFromVec(hn::LowerHalf(dh, on)), hn::LowerHalf(dh, v), rows);
-    storeRows<kRows / 2>(dh, hn::MaskFromVec(hn::UpperHalf(dh, on)), hn::UpperHalf(dh, v), rows + kRows / 2);
+    storeRows<kRows / 2>(dh, lowerHalfOfMask(d, mask), hn::LowerHalf(dh, v), rows);
+    storeRows<kRows / 2>(dh, upperHalfOfMask(d, mask), hn::UpperHalf(dh, v), rows + kRows / 2);
   }
 }
 
@@ -105,32 +128,57 @@ HWY_INLINE hn::Vec<DF> planeAt(DF df, const AttributePlane& p, hn::Vec<DF> px, h
   return hn::MulAdd(hn::Set(df, p.dady), py, hn::MulAdd(hn::Set(df, p.dadx), px, hn::Set(df, p.a0)));
 }
 
-// round_half_even(clampUnit(c) * scale), as colorToUnorm8 / depthToUnorm24.
+// clampUnit(c) * scale: an ordered compare and a min that maps NaN to 0.
 template <class DF>
-HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> toUnorm(DF df, hn::Vec<DF> c, float scale) {
-  const hn::RebindToSigned<DF> di;
-  const auto clamped = hn::IfThenElseZero(hn::Gt(c, hn::Zero(df)), hn::Min(c, hn::Set(df, 1.0f)));  // NaN: 0
-  const auto scaled = hn::Mul(clamped, hn::Set(df, scale));
-  return hn::BitCast(hn::RebindToUnsigned<DF>(), hn::ConvertTo(di, hn::Round(scaled)));
+HWY_INLINE hn::Vec<DF> clampedTimes(DF df, hn::Vec<DF> c, float scale) {
+  const auto clamped = hn::IfThenElseZero(hn::Gt(c, hn::Zero(df)), hn::Min(c, hn::Set(df, 1.0f)));
+  return hn::Mul(clamped, hn::Set(df, scale));
 }
 
-// shadeColor's operations: the packed 8-bit RGBA of the block's fragments.
+// nearbyint(x) of an x in [0, 2^23], as the bits of the float sum x + 2^23: the sum lies
+// in [2^23, 2^24], where floats are the integers, so the addition rounds x to an integer
+// exactly as nearbyint does (in every rounding mode, x being >= 0), and the sum's bits
+// are 0x4B000000 + that integer. One addition instead of a round, a conversion and the
+// conversion's overflow fix-up (Highway's ConvertTo), which x's range never needs.
+template <class DF>
+HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> roundedPlus2p23Bits(DF df, hn::Vec<DF> x) {
+  return hn::BitCast(hn::RebindToUnsigned<DF>(), hn::Add(x, hn::Set(df, 8388608.0f)));
+}
+
+// depthToUnorm24: nearbyint(clampUnit(z) * 16777215). Below 2^23 as roundedPlus2p23Bits;
+// from 2^23 on, x is an integer already, and its own bits are 0x4B000000 + (x - 2^23).
+template <class DF>
+HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> depthToUnorm24Lanes(DF df, hn::Vec<DF> z) {
+  const hn::RebindToUnsigned<DF> du;
+  const auto x = clampedTimes(df, z, 16777215.0f);
+  const auto small = hn::Lt(x, hn::Set(df, 8388608.0f));
+  const auto bits = hn::BitCast(du, hn::IfThenElse(small, hn::Add(x, hn::Set(df, 8388608.0f)), x));
+  return hn::Sub(bits, hn::IfThenElse(hn::RebindMask(du, small), hn::Set(du, 0x4B000000u), hn::Set(du, 0x4A800000u)));
+}
+
+// shadeColor's operations: the packed 8-bit RGBA of the block's fragments. Channel k's
+// colorToUnorm8 is roundedPlus2p23Bits(clampUnit(c) * 255) = 0x4B0000nn: shifted left
+// by 8, 16 or 24 bits only nn remains; channel 0 keeps its low byte.
 template <class DF>
 HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> shade(DF df, const TriangleSetup& setup,
                                                    const InterpolationLayout& layout, hn::Vec<DF> fx,
                                                    hn::Vec<DF> fy) {
+  const hn::RebindToUnsigned<DF> du;
   const auto w = hn::Div(hn::Set(df, 1.0f), planeAt(df, setup.one_over_w, fx, fy));
-  auto rgba = hn::Zero(hn::RebindToUnsigned<DF>());
-  for (int k = 0; k < 4; ++k) {
+  auto channel = [&](int k) {
     auto c = layout.flat ? hn::Set(df, setup.color[k].a0) : hn::Mul(planeAt(df, setup.color[k], fx, fy), w);
     if (layout.separate_specular) {
       const auto specular = layout.flat ? hn::Set(df, setup.color[k + 4].a0)
                                         : hn::Mul(planeAt(df, setup.color[k + 4], fx, fy), w);
       c = hn::Add(c, specular);
     }
-    rgba = hn::Or(rgba, hn::ShiftLeftSame(toUnorm(df, c, 255.0f), 8 * k));
-  }
-  return rgba;
+    return roundedPlus2p23Bits(df, clampedTimes(df, c, 255.0f));
+  };
+  const auto red = hn::And(channel(0), hn::Set(du, 0xFFu));
+  const auto green = hn::ShiftLeft<8>(channel(1));
+  const auto blue = hn::ShiftLeft<16>(channel(2));
+  const auto alpha = hn::ShiftLeft<24>(channel(3));
+  return hn::Or(hn::Or(red, green), hn::Or(blue, alpha));
 }
 
 // The rectangle in blocks of kRows rows of Lanes(d) / kRows pixels.
@@ -190,7 +238,7 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Fragmen
         color_at[row] = color_rows[row] + px;
       }
       const auto fx = hn::ConvertTo(df, xs);
-      const auto depth = toUnorm(df, planeAt(df, setup.z, fx, fy), 16777215.0f);
+      const auto depth = depthToUnorm24Lanes(df, planeAt(df, setup.z, fx, fy));
       auto pass = hn::RebindMask(d, covered);
       if (state.depth_test) {
         const auto old = loadRows<kRows>(d, pass, depth_at);
