@@ -16,17 +16,8 @@ packages=(
   python3-dev pybind11-dev python3-pybind11 python3-numpy   # the Python module (python/)
   python3-pytest python3-opengl     # test-only: its pytest suite; bench/pyopengl_osmesa.py
 )
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  sudo_cmd=()
-  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
-  export DEBIAN_FRONTEND=noninteractive
-  "${sudo_cmd[@]}" apt-get update -q
-  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
-fi
+source tools/lib/apt.sh
+install_missing_packages "${packages[@]}"
 
 build_dir=${FFRASTER_BUILD_DIR:-build}
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release ${FFRASTER_CMAKE_ARGS:-}

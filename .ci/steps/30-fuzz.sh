@@ -14,18 +14,7 @@ cd "$(dirname "$0")/../.."
 seconds=${FFRASTER_FUZZ_SECONDS:-60}
 build_dir=${FFRASTER_FUZZ_BUILD_DIR:-build-fuzz}
 
-install_clang_if_missing() {
-  local missing=()
-  for p in clang libclang-rt-14-dev; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
-  done
-  [ ${#missing[@]} -eq 0 ] && return
-  local sudo_cmd=()
-  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
-  export DEBIAN_FRONTEND=noninteractive
-  "${sudo_cmd[@]}" apt-get update -q
-  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
-}
+source tools/lib/apt.sh
 
 # Seeds: the checked-in corpus plus every scene the project ships.
 make_seed_dir() {
@@ -46,7 +35,7 @@ run_fuzzer() {
   return "${PIPESTATUS[0]}"
 }
 
-install_clang_if_missing
+install_missing_packages clang libclang-rt-14-dev
 start=$(date +%s)
 cmake -S . -B "$build_dir" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DFFRASTER_BUILD_FUZZERS=ON -DFFRASTER_SANITIZE=ON -DFFRASTER_BUILD_TESTS=OFF -DFFRASTER_BUILD_ORACLE=OFF

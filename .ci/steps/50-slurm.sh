@@ -19,25 +19,15 @@ if [ -z "${FFRASTER_SLURM_STEP_TIMED:-}" ]; then
   FFRASTER_SLURM_STEP_TIMED=1 exec timeout --kill-after=20 480 bash "$0" "$@"
 fi
 
-install_missing() {
-  local missing=()
-  for p in "$@"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
-  done
-  [ ${#missing[@]} -eq 0 ] && return
-  local sudo_cmd=()
-  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
-  export DEBIAN_FRONTEND=noninteractive
-  "${sudo_cmd[@]}" apt-get update -q
-  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
-}
-install_missing slurm-wlm munge parallel
+source tools/lib/apt.sh
+install_missing_packages slurm-wlm munge parallel
 
 export FFRASTER="$PWD/build/ffraster"
 [ -x "$FFRASTER" ] || { echo "50-slurm: $FFRASTER missing; run tools/setup.sh first" >&2; exit 1; }
 scene="$PWD/tools/farm/turntable.json"
 work=$(mktemp -d /tmp/ffraster-slurm.XXXXXX)
 chmod 0755 "$work"
+mounted=()  # file systems this step mounted, unmounted by stop_daemons
 
 stop_daemons() {
   local status=$?
@@ -54,9 +44,23 @@ stop_daemons() {
     for log in "$work"/*.log "$work"/logs/*; do [ -f "$log" ] && { echo "--- $log"; tail -n 20 "$log"; }; done
   fi
   rm -rf "$work"
+  local i
+  for (( i=${#mounted[@]}-1; i>=0; i-- )); do umount "${mounted[i]}" 2>/dev/null || true; done
   exit "$status"
 }
 trap stop_daemons EXIT
+
+# slurmd reads the cgroup hierarchy at start even with proctrack/linuxproc and task/none;
+# a bare chroot (such as ../shared/tools/fresh-debian-run's) has no /sys. Mount sysfs and
+# cgroup2 there for the step's life when root, and unmount them in stop_daemons.
+mount_if_absent() {  # TYPE DIR PROBE: mount TYPE on DIR unless DIR/PROBE exists
+  [ -e "$2/$3" ] && return 0
+  [ "$(id -u)" -eq 0 ] || return 0
+  if mkdir -p "$2" && mount -t "$1" "$1" "$2"; then mounted+=("$2")
+  else echo "50-slurm: could not mount $1 on $2; slurmd may fail" >&2; fi
+}
+mount_if_absent sysfs /sys kernel
+mount_if_absent cgroup2 /sys/fs/cgroup cgroup.controllers
 trap 'exit 143' TERM
 trap 'exit 130' INT
 
