@@ -4,10 +4,9 @@
 // instructions and without, chosen by CPU at load time (GCC/Clang target_clones). Both
 // clones evaluate the same explicit std::fma calls, which are correctly rounded either way
 // (the instruction, or libm's fmaf), so the bits are the same. FFRASTER_HAVE_AVX2_RASTER
-// enables the hand-written paths chosen at run time by CPU: AVX2 (set-up planes, the
-// vertex stage, block marking) and AVX-512 (the integer half of set-up), which perform the
-// same IEEE and exact integer operations per lane as the scalar code. The rasterizer and
-// culling are Highway kernels instead (raster/simd_kernels.h). Building with
+// enables the hand-written AVX2 / AVX-512 paths chosen at run time by CPU (the vertex
+// stage, block marking), which perform the same IEEE operations per lane as the scalar code. The
+// rasterizer, culling and set-up are Highway kernels instead (raster/simd_kernels.h). Building with
 // FFRASTER_NO_CPU_DISPATCH (CMake option FFRASTER_PORTABLE) keeps only the portable paths,
 // so the determinism matrix can prove they give the same bytes on an FMA/AVX2 machine.
 #ifndef FFRASTER_RASTER_CPU_DISPATCH_H

@@ -1,8 +1,7 @@
 // Triangle setup (GL 2.1 section 3.5.1): see triangle_setup.h for the contract.
 #include <raster/triangle_setup.h>
 
-#include <raster/cpu_dispatch.h>
-#include <raster/simd_avx2.h>
+#include <raster/triangle_setup_simd.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -212,177 +211,6 @@ bool setupFromSnapped(const SetupContext& context, const RasterVertex& v0, const
   return true;
 }
 
-#if FFRASTER_HAVE_AVX2_RASTER
-// Eight lanes of PlaneBuilder::plane: the same IEEE operations in the same order.
-struct PlaneBuilder8 {
-  __m256 x0c, y0c, dx01_ooa, dy01_ooa, dx20_ooa, dy20_ooa, finite;
-};
-
-// From the window positions (x, y, z, w as Lanes4) of the three vertices.
-__attribute__((target("avx2"))) PlaneBuilder8 planeBuilder8(const Lanes4& w0, const Lanes4& w1, const Lanes4& w2) {
-  const __m256 half = _mm256_set1_ps(0.5f);
-  PlaneBuilder8 b;
-  b.x0c = _mm256_sub_ps(w0.v[0], half);
-  b.y0c = _mm256_sub_ps(w0.v[1], half);
-  const __m256 dx01 = _mm256_sub_ps(w0.v[0], w1.v[0]), dy01 = _mm256_sub_ps(w0.v[1], w1.v[1]);
-  const __m256 dx20 = _mm256_sub_ps(w2.v[0], w0.v[0]), dy20 = _mm256_sub_ps(w2.v[1], w0.v[1]);
-  const __m256 one_over_area = _mm256_div_ps(
-      _mm256_set1_ps(1.0f), _mm256_sub_ps(_mm256_mul_ps(dx01, dy20), _mm256_mul_ps(dy01, dx20)));
-  const __m256 magnitude = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), one_over_area);
-  b.finite = _mm256_cmp_ps(magnitude, _mm256_set1_ps(3.40282347e38f), _CMP_LE_OQ);  // not inf or NaN
-  b.dx01_ooa = _mm256_mul_ps(dx01, one_over_area);
-  b.dy01_ooa = _mm256_mul_ps(dy01, one_over_area);
-  b.dx20_ooa = _mm256_mul_ps(dx20, one_over_area);
-  b.dy20_ooa = _mm256_mul_ps(dy20, one_over_area);
-  return b;
-}
-
-// One plane for eight triangles, stored as a0, dadx, dady rows of eight.
-__attribute__((target("avx2"))) void plane8(const PlaneBuilder8& b, __m256 a0, __m256 a1, __m256 a2,
-                                            float (&row)[3][8]) {
-  const __m256 da01 = _mm256_sub_ps(a0, a1), da20 = _mm256_sub_ps(a2, a0);
-  const __m256 dadx = _mm256_sub_ps(_mm256_mul_ps(da01, b.dy20_ooa), _mm256_mul_ps(da20, b.dy01_ooa));
-  const __m256 dady = _mm256_sub_ps(_mm256_mul_ps(da20, b.dx01_ooa), _mm256_mul_ps(da01, b.dx20_ooa));
-  const __m256 c = _mm256_sub_ps(a0, _mm256_add_ps(_mm256_mul_ps(dadx, b.x0c), _mm256_mul_ps(dady, b.y0c)));
-  // A degenerate triangle's plane is {a0, 0, 0}.
-  _mm256_storeu_ps(row[0], _mm256_blendv_ps(a0, c, b.finite));
-  _mm256_storeu_ps(row[1], _mm256_and_ps(dadx, b.finite));
-  _mm256_storeu_ps(row[2], _mm256_and_ps(dady, b.finite));
-}
-
-// setupPlanes for eight triangles of the common layout (smooth, one face colour, primary
-// only, no AOVs), the triangles' vertices already in set-up order.
-__attribute__((target("avx2"))) void setupPlanes8(const RasterVertex* const (*v)[3], unsigned accepted,
-                                                  TriangleSetup* const* out) {
-  Lanes4 window[3], color[3];
-  for (int i = 0; i < 3; ++i) {
-    const float* w[8];
-    const float* c[8];
-    for (int lane = 0; lane < 8; ++lane) {
-      w[lane] = &v[lane][i]->window.x;
-      c[lane] = &v[lane][i]->varyings[varying::kFrontPrimary];
-    }
-    window[i] = transpose8x4(w);
-    color[i] = transpose8x4(c);
-  }
-  const PlaneBuilder8 builder = planeBuilder8(window[0], window[1], window[2]);
-  float planes[6][3][8];
-  const __m256 w[3] = {window[0].v[3], window[1].v[3], window[2].v[3]};  // 1 / w_clip
-  plane8(builder, window[0].v[2], window[1].v[2], window[2].v[2], planes[0]);
-  plane8(builder, w[0], w[1], w[2], planes[1]);
-  for (int k = 0; k < 4; ++k) {  // perspective: the planes of colour / w_clip
-    plane8(builder, _mm256_mul_ps(color[0].v[k], w[0]), _mm256_mul_ps(color[1].v[k], w[1]),
-           _mm256_mul_ps(color[2].v[k], w[2]), planes[2 + k]);
-  }
-  for (int lane = 0; lane < 8; ++lane) {
-    if (!(accepted >> lane & 1)) continue;
-    TriangleSetup& o = *out[lane];
-    AttributePlane* targets[6] = {&o.z, &o.one_over_w, &o.color[0], &o.color[1], &o.color[2], &o.color[3]};
-    for (int p = 0; p < 6; ++p) *targets[p] = {planes[p][0][lane], planes[p][1][lane], planes[p][2][lane]};
-  }
-}
-
-// setupPositions for eight triangles in 64-bit lanes (AVX-512): the same exact integer
-// operations (the snapped coordinates and their differences fit 32 bits, so vpmuldq's
-// 32 x 32 -> 64-bit products are makeEdge's and the area's). Bit k of the result is
-// setupPositions' return value for triangle k, whose vertices `v[k]` are reordered as it
-// reorders them. A lane with an invalid coordinate takes setupPositions itself, and one
-// whose extents are not small takes edgesFitInt32 for its flag.
-FFRASTER_AVX512_WARNINGS_OFF
-struct Lanes64 {
-  alignas(64) std::int64_t lane[8];
-};
-
-FFRASTER_TARGET_AVX512 inline __m512i load64(const Lanes64& l) { return _mm512_load_si512(l.lane); }
-FFRASTER_TARGET_AVX512 inline void store64(Lanes64& l, __m512i v) { _mm512_store_si512(l.lane, v); }
-
-FFRASTER_TARGET_AVX512 unsigned setupPositions8(const SetupContext& context, const SetupInput* in,
-                                                const RasterVertex* (*v)[3], TriangleSetup* const* out) {
-  Lanes64 coordinate[3][2];
-  for (int lane = 0; lane < 8; ++lane) {
-    for (int k = 0; k < 3; ++k) {
-      coordinate[k][0].lane[lane] = in[lane].s[k].x;
-      coordinate[k][1].lane[lane] = in[lane].s[k].y;
-    }
-  }
-  __m512i x[3], y[3];
-  __mmask8 invalid = 0;
-  const __m512i invalid_fixed = _mm512_set1_epi64(kInvalidFixed);
-  for (int k = 0; k < 3; ++k) {
-    x[k] = load64(coordinate[k][0]);
-    y[k] = load64(coordinate[k][1]);
-    invalid |= _mm512_cmpeq_epi64_mask(x[k], invalid_fixed) | _mm512_cmpeq_epi64_mask(y[k], invalid_fixed);
-  }
-  const __m512i zero = _mm512_setzero_si512();
-  const __m512i area = _mm512_sub_epi64(_mm512_mul_epi32(_mm512_sub_epi64(x[0], x[1]), _mm512_sub_epi64(y[2], y[0])),
-                                        _mm512_mul_epi32(_mm512_sub_epi64(x[2], x[0]), _mm512_sub_epi64(y[0], y[1])));
-  const __mmask8 counter_clockwise = _mm512_cmpgt_epi64_mask(area, zero);
-  const __mmask8 front = context.raster.front_face == FrontFace::kCcw ? counter_clockwise : __mmask8(~counter_clockwise);
-  __mmask8 kept = _mm512_cmpneq_epi64_mask(area, zero);
-  switch (context.raster.cull_mode) {
-    case CullMode::kNone: break;
-    case CullMode::kBack: kept &= front; break;
-    case CullMode::kFront: kept &= __mmask8(~front); break;
-    case CullMode::kFrontAndBack: kept = 0; break;
-  }
-  // Positive area: swap vertices 0 and 1 where it is negative.
-  const __mmask8 swap = __mmask8(~counter_clockwise);
-  const __m512i x0 = _mm512_mask_blend_epi64(swap, x[0], x[1]), x1 = _mm512_mask_blend_epi64(swap, x[1], x[0]);
-  const __m512i y0 = _mm512_mask_blend_epi64(swap, y[0], y[1]), y1 = _mm512_mask_blend_epi64(swap, y[1], y[0]);
-  const __m512i qx[3] = {x0, x1, x[2]}, qy[3] = {y0, y1, y[2]};
-  const __m512i min_x = _mm512_min_epi64(_mm512_min_epi64(x0, x1), x[2]);
-  const __m512i max_x = _mm512_max_epi64(_mm512_max_epi64(x0, x1), x[2]);
-  const __m512i min_y = _mm512_min_epi64(_mm512_min_epi64(y0, y1), y[2]);
-  const __m512i max_y = _mm512_max_epi64(_mm512_max_epi64(y0, y1), y[2]);
-  const __m512i round_up = _mm512_set1_epi64(kSubpixelOne - 1);
-  const __m512i x_min = _mm512_max_epi64(_mm512_srai_epi64(_mm512_add_epi64(min_x, round_up), kSubpixelBits), zero);
-  const __m512i y_min = _mm512_max_epi64(_mm512_srai_epi64(_mm512_add_epi64(min_y, round_up), kSubpixelBits), zero);
-  const __m512i x_max = _mm512_min_epi64(_mm512_srai_epi64(max_x, kSubpixelBits), _mm512_set1_epi64(context.width - 1));
-  const __m512i y_max = _mm512_min_epi64(_mm512_srai_epi64(max_y, kSubpixelBits), _mm512_set1_epi64(context.height - 1));
-  kept &= _mm512_cmple_epi64_mask(x_min, x_max) & _mm512_cmple_epi64_mask(y_min, y_max);
-  const __m512i small_limit = _mm512_set1_epi64(std::int64_t(1) << 14);
-  const __mmask8 small = _mm512_cmplt_epi64_mask(_mm512_sub_epi64(max_x, min_x), small_limit) &
-                         _mm512_cmplt_epi64_mask(_mm512_sub_epi64(max_y, min_y), small_limit);
-  Lanes64 c[3], step_x[3], step_y[3], bounds[4];
-  for (int i = 0; i < 3; ++i) {  // makeEdge(q[i], q[i + 1])
-    const int j = (i + 1) % 3;
-    const __m512i dcdx = _mm512_sub_epi64(qy[i], qy[j]);
-    const __m512i dcdy = _mm512_sub_epi64(qx[i], qx[j]);
-    const __m512i value = _mm512_sub_epi64(_mm512_mul_epi32(dcdx, qx[i]), _mm512_mul_epi32(dcdy, qy[i]));
-    const __mmask8 owned = _mm512_cmplt_epi64_mask(dcdx, zero) |
-                           (_mm512_cmpeq_epi64_mask(dcdx, zero) & _mm512_cmplt_epi64_mask(dcdy, zero));
-    store64(c[i], _mm512_mask_add_epi64(value, owned, value, _mm512_set1_epi64(1)));
-    store64(step_x[i], _mm512_slli_epi64(_mm512_sub_epi64(zero, dcdx), kSubpixelBits));
-    store64(step_y[i], _mm512_slli_epi64(dcdy, kSubpixelBits));
-  }
-  store64(bounds[0], x_min);
-  store64(bounds[1], y_min);
-  store64(bounds[2], x_max);
-  store64(bounds[3], y_max);
-  unsigned accepted = 0;
-  for (int lane = 0; lane < 8; ++lane) {
-    if (invalid >> lane & 1) {
-      FixedPoint p[3] = {{in[lane].s[0].x, in[lane].s[0].y}, {in[lane].s[1].x, in[lane].s[1].y},
-                         {in[lane].s[2].x, in[lane].s[2].y}};
-      if (setupPositions(context, p, v[lane], *out[lane])) accepted |= 1u << lane;
-      continue;
-    }
-    if (!(kept >> lane & 1)) continue;
-    accepted |= 1u << lane;
-    if (swap >> lane & 1) std::swap(v[lane][0], v[lane][1]);
-    TriangleSetup& o = *out[lane];
-    for (int i = 0; i < 3; ++i) o.edges[i] = {c[i].lane[lane], step_x[i].lane[lane], step_y[i].lane[lane]};
-    o.x_min = int(bounds[0].lane[lane]);
-    o.y_min = int(bounds[1].lane[lane]);
-    o.x_max = int(bounds[2].lane[lane]);
-    o.y_max = int(bounds[3].lane[lane]);
-    o.front_facing = front >> lane & 1;
-    o.edges_fit_int32 = (small >> lane & 1) || edgesFitInt32(o.edges, o.x_min, o.x_max + 7, o.y_min, o.y_max);
-  }
-  return accepted;
-}
-FFRASTER_AVX512_WARNINGS_ON
-#endif
 
 }  // namespace
 
@@ -414,27 +242,12 @@ bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const Ra
 unsigned setupTriangles(const SetupContext& context, const SetupInput* in, int count,
                         TriangleSetup* const* out) {
   unsigned accepted = 0;
-#if FFRASTER_HAVE_AVX2_RASTER
   const InterpolationLayout& layout = context.layout;
   const bool common_layout = !layout.flat && !layout.aovs && !layout.two_sided && !layout.separate_specular;
-  if (count == 8 && common_layout && cpuHasAvx2()) {
-    const RasterVertex* ordered[8][3];
-    for (int lane = 0; lane < 8; ++lane) {
-      for (int i = 0; i < 3; ++i) ordered[lane][i] = in[lane].v[i];
-    }
-    if (cpuHasAvx512()) {
-      accepted = setupPositions8(context, in, ordered, out);
-    } else {
-      for (int lane = 0; lane < 8; ++lane) {
-        const SetupInput& t = in[lane];
-        FixedPoint p[3] = {{t.s[0].x, t.s[0].y}, {t.s[1].x, t.s[1].y}, {t.s[2].x, t.s[2].y}};
-        if (setupPositions(context, p, ordered[lane], *out[lane])) accepted |= 1u << lane;
-      }
-    }
-    setupPlanes8(ordered, accepted, out);
+  if (count == triangle_detail::kSetupGroup && common_layout &&
+      triangle_detail::setupTrianglesSimd(context, in, out, &accepted)) {
     return accepted;
   }
-#endif
   for (int k = 0; k < count; ++k) {
     const SetupInput& t = in[k];
     if (setupTriangle(context, *t.v[0], *t.v[1], *t.v[2], *t.v[2], t.s[0], t.s[1], t.s[2], *out[k])) {

@@ -145,10 +145,11 @@ struct SetupInput {
 
 // setupTriangle(context, *v[0], *v[1], *v[2], *v[2], s[0], s[1], s[2], *out[k]) for each of
 // `count` (at most 8) triangles; bit k of the result is its return value. Eight triangles
-// of the common layout (smooth, one face colour, no separate specular, no AOVs) have their
-// planes set up together on AVX2 CPUs, and on AVX-512 CPUs their integer half too, in
-// 64-bit lanes (exact: snapped coordinates are bounded by 2^29, so their differences fit
-// the 32-bit operands of vpmuldq), with the same operations per lane.
+// of the common layout (smooth, one face colour, no separate specular, no AOVs) are set up
+// together by the SIMD kernel where the CPU has one (raster/triangle_setup_simd.h): the
+// integer half in 64-bit lanes (exact: snapped coordinates are bounded by 2^29, so their
+// differences fit 32-bit operands), the planes in float lanes, with the same operations
+// per lane.
 unsigned setupTriangles(const SetupContext& context, const SetupInput* in, int count,
                         TriangleSetup* const* out);
 

@@ -2,7 +2,9 @@
 // rule (samples on left and bottom edges belong to the triangle; shared edges are owned
 // exactly once).
 #include <raster/rasterizer.h>
+#include <raster/simd_targets_test_util.h>
 #include <raster/triangle_setup.h>
+#include <raster/triangle_setup_simd.h>
 
 #include <gtest/gtest.h>
 
@@ -163,8 +165,11 @@ void expectSameSetup(const TriangleSetup& a, const TriangleSetup& b, int lane) {
 // positions whose snapped area is not zero) or with NaN / huge attributes, small ones and
 // ones far beyond the viewport (edges past int32) up to the snapping limit, a few with a
 // position that does not snap (NaN, 1e30), under every cull mode and front face: the
-// batch of eight gives exactly what setupTriangle gives one by one.
-TEST(TriangleSetup, EightAtATimeGivesWhatOneAtATimeGives) {
+// batch of eight gives exactly what setupTriangle gives one by one. Once per Highway
+// target: the SIMD kernel (which must take the batch there) against the portable code.
+class SetupKernel : public PerSimdTarget {};
+
+TEST_P(SetupKernel, EightAtATimeGivesWhatOneAtATimeGives) {
   std::mt19937 random(3);
   std::uniform_real_distribution<float> value(-0.5f, 1.5f), one_over_w(0.05f, 3.0f);
   const float awkward[] = {NAN, INFINITY, 1e-40f, 3e38f, 0.0f};
@@ -207,7 +212,9 @@ TEST(TriangleSetup, EightAtATimeGivesWhatOneAtATimeGives) {
         out[t] = &batch[t];
         expected[t] = setupTriangle(context, *in[t].v[0], *in[t].v[1], *in[t].v[2], *in[t].v[2], single[t]);
       }
-      const unsigned accepted = setupTriangles(context, in, 8, out);
+      unsigned accepted = 0;
+      ASSERT_TRUE(triangle_detail::setupTrianglesSimd(context, in, out, &accepted));
+      EXPECT_EQ(setupTriangles(context, in, 8, out), accepted);
       for (int t = 0; t < 8; ++t) {
         ASSERT_EQ(bool(accepted >> t & 1), expected[t]) << t;
         if (expected[t]) expectSameSetup(batch[t], single[t], t);
@@ -215,6 +222,8 @@ TEST(TriangleSetup, EightAtATimeGivesWhatOneAtATimeGives) {
     }
   }
 }
+
+FFRASTER_INSTANTIATE_PER_SIMD_TARGET(SetupKernel);
 
 }  // namespace
 }  // namespace ffraster

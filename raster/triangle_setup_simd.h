@@ -1,0 +1,27 @@
+// Triangle set-up's SIMD kernel (raster/triangle_setup_simd.cpp), for
+// raster/triangle_setup.cpp.
+//
+// Contract: setupTrianglesSimd sets up eight triangles of the common layout (smooth, one
+// face colour, primary only, no AOVs), given as setupTriangles takes them, exactly as
+// setupTriangle sets up each, bit for bit, on the best SIMD target this CPU runs
+// (raster/simd_kernels.h): the integer half (validity, area, facing, culling, vertex
+// order, bounds, edge functions, the int32 flag) in 64-bit lanes, the planes (z, 1 / w,
+// colour / w) in float lanes. Bit k of *accepted is setupTriangle's return value for
+// triangle k, and *out[k] is filled where it is set (as setupTriangle fills it for the
+// common layout). It returns false and writes nothing where the CPU has no SIMD kernel
+// target; the caller then runs the portable code.
+#ifndef FFRASTER_RASTER_TRIANGLE_SETUP_SIMD_H
+#define FFRASTER_RASTER_TRIANGLE_SETUP_SIMD_H
+
+#include <raster/triangle_setup.h>
+
+namespace ffraster::triangle_detail {
+
+inline constexpr int kSetupGroup = 8;  // triangles per setupTrianglesSimd call
+
+bool setupTrianglesSimd(const SetupContext& context, const SetupInput* in, TriangleSetup* const* out,
+                        unsigned* accepted);
+
+}  // namespace ffraster::triangle_detail
+
+#endif  // FFRASTER_RASTER_TRIANGLE_SETUP_SIMD_H
