@@ -8,11 +8,13 @@
 #   - conformance scenes (no goldens): the x86 build's own render with the same driver;
 #   - every scene: the depth buffer equals the x86 render's too.
 # The driver is tools/raw/render_raw.cpp (raw RGBA8 / uint32 depth, compared with cmp). It
-# prints what the emulated CPU offers (NEON, SVE with its vector length, SVE2) and, when
-# Highway is installed, the target Highway's dynamic dispatch picks there, so the log says
-# which code path each CPU model ran; the step itself does not care which kernels the core
-# has. Then the core's GoogleTest subset (tests/core) runs under qemu on each CPU model of
-# FFRASTER_ARM64_TEST_CPUS.
+# prints what the emulated CPU offers (NEON, SVE with its vector length, SVE2) and the
+# target Highway's dynamic dispatch picks there (NEON, SVE2, SVE2_128 and SVE on the four
+# models below), so the log says which SIMD kernels each CPU model ran. Then the core's
+# GoogleTest subset (tests/core, with every per-target kernel test: Targets/*) runs under
+# qemu on each CPU model of FFRASTER_ARM64_TEST_CPUS, and the per-target kernel tests alone
+# on each of FFRASTER_ARM64_KERNEL_TEST_CPUS, so every target picked above has its kernels
+# held to the portable path bit for bit (a target the model lacks reports a skip).
 #
 # CPU models (qemu 7.2 linux-user; note that its default CPU is `max`, not a NEON-only one):
 #   cortex-a72                          ARMv8.0: NEON only
@@ -21,6 +23,7 @@
 #   a64fx                               NEON and SVE (no SVE2), 512-bit vectors
 # Environment: FFRASTER_ARM64_DIR (default build-arm64), FFRASTER_ARM64_CPUS,
 # FFRASTER_ARM64_TEST_CPUS (default "cortex-a72 max"; empty skips the unit tests),
+# FFRASTER_ARM64_KERNEL_TEST_CPUS (default "max,sve-default-vector-length=16 a64fx"),
 # FFRASTER_BUILD_DIR (the native build, default build: tools/setup.sh built it).
 # It fails when it should: built with -ffp-contract=fast instead of off (GCC then fuses
 # multiply-adds on aarch64), 35 of 36 scenes differ on cortex-a72 (depth in 35, colour in
@@ -33,6 +36,7 @@ work=${FFRASTER_ARM64_DIR:-$root/build-arm64}
 native=${FFRASTER_BUILD_DIR:-$root/build}
 cpus=(${FFRASTER_ARM64_CPUS:-cortex-a72 max max,sve-default-vector-length=16 a64fx})
 test_cpus=(${FFRASTER_ARM64_TEST_CPUS-cortex-a72 max})
+kernel_test_cpus=(${FFRASTER_ARM64_KERNEL_TEST_CPUS-max,sve-default-vector-length=16 a64fx})
 threads=2
 start=$SECONDS
 
@@ -60,7 +64,7 @@ build_cross() {
     -DFFRASTER_CORE_ONLY=ON -DCMAKE_BUILD_TYPE=Release >"$work/configure.log" ||
     { cat "$work/configure.log"; exit 2; }
   local targets=(ffraster_render_raw)
-  [ ${#test_cpus[@]} -eq 0 ] || targets+=(ffraster_core_tests)
+  [ $((${#test_cpus[@]} + ${#kernel_test_cpus[@]})) -eq 0 ] || targets+=(ffraster_core_tests)
   cmake --build "$work" -j "$(nproc)" --target "${targets[@]}" >"$work/build.log" 2>&1 ||
     { tail -40 "$work/build.log"; exit 2; }
   ! command -v file >/dev/null || file -b "$work/tools/raw/ffraster_render_raw" | sed "s/^/    /"
@@ -140,6 +144,16 @@ check_cpu() {
   [ "$mismatches" -eq 0 ]
 }
 
+# The core tests matching a filter on one CPU model; the log is kept in $work.
+run_core_tests() {
+  local cpu=$1 log=$work/$2.${1//[,=]/_}.log filter=$3 status=0 cpu_start=$SECONDS
+  timeout 1200 qemu-aarch64-static -cpu "$cpu" "$work/tests/core/ffraster_core_tests" --gtest_brief=1 \
+    --gtest_filter="$filter" >"$log" 2>&1 || { tail -40 "$log"; status=1; }
+  grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$log" | sed "s/^/    /"
+  echo "    ($((SECONDS - cpu_start)) s)"
+  return $status
+}
+
 main() {
   install_cross_packages
   mkdir -p "$work"
@@ -157,17 +171,17 @@ main() {
   done
   for cpu in "${test_cpus[@]}"; do
     echo "--- core unit tests (tests/core) under qemu -cpu $cpu"
-    cpu_start=$SECONDS
-    timeout 1200 qemu-aarch64-static -cpu "$cpu" "$work/tests/core/ffraster_core_tests" --gtest_brief=1 \
-      >"$work/core-tests.${cpu//[,=]/_}.log" 2>&1 || { tail -40 "$work/core-tests.${cpu//[,=]/_}.log"; failed=1; }
-    grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$work/core-tests.${cpu//[,=]/_}.log" | sed "s/^/    /"
-    echo "    ($((SECONDS - cpu_start)) s)"
+    run_core_tests "$cpu" core-tests '*' || failed=1
+  done
+  for cpu in "${kernel_test_cpus[@]}"; do
+    echo "--- per-target kernel tests (tests/core, Targets/*) under qemu -cpu $cpu"
+    run_core_tests "$cpu" kernel-tests 'Targets/*' || failed=1
   done
   if [ "$failed" -ne 0 ]; then
     echo "40-arm64: FAIL ($((SECONDS - start)) s)"
     exit 1
   fi
-  echo "40-arm64: PASS: ${#scenes[@]} scenes x ${#cpus[@]} CPU models (${cpus[*]}) equal x86 byte for byte; core tests on ${test_cpus[*]:-none} ($((SECONDS - start)) s)"
+  echo "40-arm64: PASS: ${#scenes[@]} scenes x ${#cpus[@]} CPU models (${cpus[*]}) equal x86 byte for byte; core tests on ${test_cpus[*]:-none}; kernel tests on ${kernel_test_cpus[*]:-none} ($((SECONDS - start)) s)"
 }
 
 main "$@"
