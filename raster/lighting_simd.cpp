@@ -91,10 +91,10 @@ HWY_INLINE VF clampExponent(VF e) {
   return hn::IfThenElse(hn::Gt(low, splat(-kMaxLitExponent)), low, splat(-kMaxLitExponent));
 }
 // c = a * b + c per component (lighting.cpp's mad with a per-draw vector b).
-HWY_INLINE void mad(VF a, const glm::vec3& b, float* c0, float* c1, float* c2) {
-  store(hn::MulAdd(a, splat(b.x), load(c0)), c0);
-  store(hn::MulAdd(a, splat(b.y), load(c1)), c1);
-  store(hn::MulAdd(a, splat(b.z), load(c2)), c2);
+HWY_INLINE void mad(VF a, const glm::vec3& b, VF& c0, VF& c1, VF& c2) {
+  c0 = hn::MulAdd(a, splat(b.x), c0);
+  c1 = hn::MulAdd(a, splat(b.y), c1);
+  c2 = hn::MulAdd(a, splat(b.z), c2);
 }
 
 // Per-group values one light's passes hand to each other.
@@ -178,7 +178,9 @@ HWY_INLINE void accumulateLanes(const VertexLighting& lighting, const PreparedLi
   VF ambient = splat(1.0f);
   VF diffuse = hn::IfThenElseZero(lit, n_dot_l);
   VF specular = hn::IfThenElseZero(lit, degenerate ? splat(1.0f) : load(s.power[g].c[0] + o));
-  float* c0[3] = {s.col0[g].c[0] + o, s.col0[g].c[1] + o, s.col0[g].c[2] + o};
+  // The colour sums in registers for this light's terms.
+  LaneBlock<3>& sum0 = s.col0[g];
+  VF r0 = load(sum0.c[0] + o), g0 = load(sum0.c[1] + o), b0 = load(sum0.c[2] + o);
   if (attenuated) {
     VF att = light.spot ? hn::Mul(load(s.inside[g].c[0] + o), load(s.spot_power[g].c[0] + o)) : splat(1.0f);
     if (light.distance_attenuated) {
@@ -188,19 +190,27 @@ HWY_INLINE void accumulateLanes(const VertexLighting& lighting, const PreparedLi
     ambient = hn::Mul(ambient, att);
     diffuse = hn::Mul(diffuse, att);
     specular = hn::Mul(specular, att);
-    mad(ambient, light.ambient_product[face], c0[0], c0[1], c0[2]);
+    mad(ambient, light.ambient_product[face], r0, g0, b0);
   } else {
     const glm::vec3& a = light.ambient_product[face];
-    store(hn::Add(splat(a.x), load(c0[0])), c0[0]);
-    store(hn::Add(splat(a.y), load(c0[1])), c0[1]);
-    store(hn::Add(splat(a.z), load(c0[2])), c0[2]);
+    r0 = hn::Add(splat(a.x), r0);
+    g0 = hn::Add(splat(a.y), g0);
+    b0 = hn::Add(splat(a.z), b0);
   }
-  mad(diffuse, light.diffuse_product[face], c0[0], c0[1], c0[2]);
+  mad(diffuse, light.diffuse_product[face], r0, g0, b0);
   if (Access::separateSpecular(lighting)) {
-    mad(specular, light.specular_product[face], s.col1[g].c[0] + o, s.col1[g].c[1] + o, s.col1[g].c[2] + o);
+    LaneBlock<3>& sum1 = s.col1[g];
+    VF r1 = load(sum1.c[0] + o), g1 = load(sum1.c[1] + o), b1 = load(sum1.c[2] + o);
+    mad(specular, light.specular_product[face], r1, g1, b1);
+    store(r1, sum1.c[0] + o);
+    store(g1, sum1.c[1] + o);
+    store(b1, sum1.c[2] + o);
   } else {
-    mad(specular, light.specular_product[face], c0[0], c0[1], c0[2]);
+    mad(specular, light.specular_product[face], r0, g0, b0);
   }
+  store(r0, sum0.c[0] + o);
+  store(g0, sum0.c[1] + o);
+  store(b0, sum0.c[2] + o);
 }
 
 // clampUnit of rgb and alpha into one rgba block.
