@@ -54,6 +54,9 @@ HWY_INLINE hn::Vec<D> loadMasked(D d, hn::Mask<D> mask, const std::uint32_t* p) 
   hn::Store(hn::VecFromMask(d, mask), d, on);
   for (std::size_t i = 0; i < hn::Lanes(d); ++i) lanes[i] = on[i] ? p[i] : 0u;
   return hn::Load(d, lanes);
+#elif HWY_TARGET & (HWY_SVE | HWY_SVE2 | HWY_SVE_256 | HWY_SVE2_128)
+  // An SVE mask spans the whole register (a half or capped tag's upper lanes too).
+  return hn::MaskedLoad(hn::And(mask, hn::FirstN(d, hn::Lanes(d))), d, p);
 #else
   return hn::MaskedLoad(mask, d, p);
 #endif
@@ -68,6 +71,8 @@ HWY_INLINE void storeMasked(D d, hn::Mask<D> mask, hn::Vec<D> v, std::uint32_t* 
   for (std::size_t i = 0; i < hn::Lanes(d); ++i) {
     if (on[i]) p[i] = lanes[i];
   }
+#elif HWY_TARGET & (HWY_SVE | HWY_SVE2 | HWY_SVE_256 | HWY_SVE2_128)
+  hn::BlendedStore(v, hn::And(mask, hn::FirstN(d, hn::Lanes(d))), d, p);
 #else
   hn::BlendedStore(v, mask, d, p);
 #endif
