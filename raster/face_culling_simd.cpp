@@ -22,6 +22,7 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 
 #include <hwy/highway.h>
+#include <raster/simd_mask_ops.h>
 
 HWY_BEFORE_NAMESPACE();
 namespace ffraster {
@@ -114,12 +115,13 @@ HWY_INLINE hn::Mask<D> coversSample(D d, const GroupPositions& p, hn::Mask<D> sw
   const auto zero = hn::Zero(d);
   auto covered = hn::FirstN(d, 0);
   for (int dy = 0; dy < 4; ++dy) {
-    const auto row_ok = hn::And(candidates, hn::Gt(rows, hn::Set(d, dy)));
+    const auto row_ok = both(candidates, hn::Gt(rows, hn::Set(d, dy)));
     if (hn::AllFalse(d, row_ok)) break;
     auto v0 = row0, v1 = row1, v2 = row2;
     for (int dx = 0; dx < 4; ++dx) {
-      const auto inside = hn::And(hn::And(row_ok, hn::Gt(columns, hn::Set(d, dx))),
-                                  hn::And(hn::And(hn::Gt(v0, zero), hn::Gt(v1, zero)), hn::Gt(v2, zero)));
+      const auto inside =
+          both(both(both(both(row_ok, hn::Gt(columns, hn::Set(d, dx))), hn::Gt(v0, zero)), hn::Gt(v1, zero)),
+               hn::Gt(v2, zero));
       covered = hn::Or(covered, inside);
       v0 = hn::Add(v0, step_x0);
       v1 = hn::Add(v1, step_x1);
@@ -152,8 +154,8 @@ HWY_INLINE std::uint64_t survivors(D d, const SetupContext& context, const CullI
   const auto min_y = hn::Min(y0, hn::Min(y1, y2)), max_y = hn::Max(y0, hn::Max(y1, y2));
   const auto extent_limit = hn::Set(d, (1 << 14) - 1);
   const auto unflagged = hn::Gt(min_x, hn::Set(d, kFlagged + 255));
-  const auto small = hn::And(unflagged, hn::And(hn::Not(hn::Gt(hn::Sub(max_x, min_x), extent_limit)),
-                                                hn::Not(hn::Gt(hn::Sub(max_y, min_y), extent_limit))));
+  const auto small = both(both(unflagged, hn::Not(hn::Gt(hn::Sub(max_x, min_x), extent_limit))),
+                          hn::Not(hn::Gt(hn::Sub(max_y, min_y), extent_limit)));
   // Snapped area in 32 bits (|factors| < 2^14), its sign and facing.
   const auto area = hn::Sub(hn::Mul(hn::Sub(x0, x1), hn::Sub(y2, y0)), hn::Mul(hn::Sub(x2, x0), hn::Sub(y0, y1)));
   const auto counter_clockwise = hn::Gt(area, zero);
@@ -161,7 +163,7 @@ HWY_INLINE std::uint64_t survivors(D d, const SetupContext& context, const CullI
   auto kept = hn::Not(hn::Eq(area, zero));
   switch (context.raster.cull_mode) {
     case CullMode::kNone: break;
-    case CullMode::kBack: kept = hn::And(kept, front); break;
+    case CullMode::kBack: kept = both(kept, front); break;
     case CullMode::kFront: kept = hn::AndNot(front, kept); break;
     case CullMode::kFrontAndBack: kept = hn::FirstN(d, 0); break;
   }
@@ -173,7 +175,7 @@ HWY_INLINE std::uint64_t survivors(D d, const SetupContext& context, const CullI
   const auto by1 = hn::Min(hn::ShiftRight<kSubpixelBits>(max_y), hn::Set(d, context.height - 1));
   const auto one = hn::Set(d, 1);
   const auto columns = hn::Add(hn::Sub(bx1, bx0), one), rows = hn::Add(hn::Sub(by1, by0), one);
-  kept = hn::And(kept, hn::And(hn::Gt(columns, zero), hn::Gt(rows, zero)));
+  kept = both(both(kept, hn::Gt(columns, zero)), hn::Gt(rows, zero));
   const auto many_samples = hn::Gt(hn::Mul(columns, rows), hn::Set(d, 16));
   const auto four = hn::Set(d, 4);
   const auto within_4x4 = hn::AndNot(hn::Or(hn::Gt(columns, four), hn::Gt(rows, four)), kept);

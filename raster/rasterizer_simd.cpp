@@ -24,6 +24,7 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 
 #include <hwy/highway.h>
+#include <raster/simd_mask_ops.h>
 
 HWY_BEFORE_NAMESPACE();
 namespace ffraster {
@@ -224,9 +225,9 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Fragmen
     for (int px = r.x0; px < r.x1; px += width) {
       const auto xs = hn::Add(hn::Set(di, px), lane_xi);
       const auto covered =
-          hn::And(hn::And(hn::Lt(xs, hn::Set(di, r.x1)), in_rows),
-                  hn::And(hn::And(hn::Gt(hn::BitCast(di, e0), zero), hn::Gt(hn::BitCast(di, e1), zero)),
-                          hn::Gt(hn::BitCast(di, e2), zero)));
+          both(both(both(both(in_rows, hn::Lt(xs, hn::Set(di, r.x1))), hn::Gt(hn::BitCast(di, e0), zero)),
+                    hn::Gt(hn::BitCast(di, e1), zero)),
+               hn::Gt(hn::BitCast(di, e2), zero));
       e0 = hn::Add(e0, step_x0);
       e1 = hn::Add(e1, step_x1);
       e2 = hn::Add(e2, step_x2);
@@ -243,7 +244,7 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Fragmen
       if (state.depth_test) {
         const auto old = loadRows<kRows>(d, pass, depth_at);
         // depth < old, compared as int32 (both are 24-bit).
-        pass = hn::And(pass, hn::RebindMask(d, hn::Lt(hn::BitCast(di, depth), hn::BitCast(di, old))));
+        pass = both(pass, hn::RebindMask(d, hn::Lt(hn::BitCast(di, depth), hn::BitCast(di, old))));
         if (hn::AllFalse(d, pass)) continue;
         storeRows<kRows>(d, pass, depth, depth_at);
       }
