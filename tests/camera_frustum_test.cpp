@@ -6,6 +6,8 @@
 #include <scene/scene_file.h>
 #include <scene/scene_setup.h>
 
+#include <tests/scene_error_messages.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,15 +15,6 @@
 
 namespace ffraster {
 namespace {
-
-std::string errorOf(const std::string& text) {
-  try {
-    parseScene(text);
-  } catch (const SceneError& error) {
-    return error.what();
-  }
-  return "(no error)";
-}
 
 TEST(CameraFrustum, AbsentByDefaultAndReadWhenGiven) {
   EXPECT_FALSE(parseScene("{}").camera.frustum.has_value());
@@ -31,17 +24,17 @@ TEST(CameraFrustum, AbsentByDefaultAndReadWhenGiven) {
 }
 
 TEST(CameraFrustum, RefusedWithOrthoWithFovyAndWhenEmpty) {
-  EXPECT_EQ(errorOf(R"({"camera": {"projection": "ortho", "frustum": [-1, 1, -1, 1]}})"),
+  EXPECT_EQ(sceneErrorOf(R"({"camera": {"projection": "ortho", "frustum": [-1, 1, -1, 1]}})"),
             R"(camera.frustum: only a "perspective" camera has a frustum (this one is "ortho"; use camera.ortho))");
-  EXPECT_EQ(errorOf(R"({"camera": {"fovy": 40, "frustum": [-1, 1, -1, 1]}})"),
+  EXPECT_EQ(sceneErrorOf(R"({"camera": {"fovy": 40, "frustum": [-1, 1, -1, 1]}})"),
             "camera.fovy: must be omitted when camera.frustum is given (the frustum sets the view)");
-  EXPECT_EQ(errorOf(R"({"camera": {"frustum": [1, 1, -1, 1]}})"),
+  EXPECT_EQ(sceneErrorOf(R"({"camera": {"frustum": [1, 1, -1, 1]}})"),
             "camera.frustum: left equals right or bottom equals top, so the box is empty");
-  EXPECT_EQ(errorOf(R"({"camera": {"frustum": [-1, 1, 2, 2]}})"),
+  EXPECT_EQ(sceneErrorOf(R"({"camera": {"frustum": [-1, 1, 2, 2]}})"),
             "camera.frustum: left equals right or bottom equals top, so the box is empty");
-  EXPECT_EQ(errorOf(R"({"camera": {"frustum": [-3e38, 3e38, -1, 1]}})"),
+  EXPECT_EQ(sceneErrorOf(R"({"camera": {"frustum": [-3e38, 3e38, -1, 1]}})"),
             "camera.frustum: right - left or top - bottom is not a finite float");
-  EXPECT_EQ(errorOf(R"({"camera": {"frustum": [-1, 1, -1]}})"),
+  EXPECT_EQ(sceneErrorOf(R"({"camera": {"frustum": [-1, 1, -1]}})"),
             "camera.frustum: expected an array of 4 numbers, got 3");
 }
 

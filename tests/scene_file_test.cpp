@@ -4,6 +4,8 @@
 // Contract under test: scene/scene_file.h and docs/scene-format.md, version 1.
 #include <scene/scene_file.h>
 
+#include <tests/scene_error_messages.h>
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -16,25 +18,6 @@
 
 namespace ffraster {
 namespace {
-
-// The message parseScene throws for `text`, or "(no error)".
-std::string errorOf(const std::string& text) {
-  try {
-    parseScene(text);
-  } catch (const SceneError& error) {
-    return error.what();
-  }
-  return "(no error)";
-}
-
-std::string errorOfFile(const std::string& path) {
-  try {
-    loadSceneFile(path);
-  } catch (const SceneError& error) {
-    return error.what();
-  }
-  return "(no error)";
-}
 
 bool startsWith(const std::string& text, const std::string& prefix) {
   return text.compare(0, prefix.size(), prefix) == 0;
@@ -298,7 +281,7 @@ struct ErrorCase {
 };
 
 void expectErrors(const std::vector<ErrorCase>& cases) {
-  for (const ErrorCase& c : cases) EXPECT_EQ(errorOf(c.text), c.message) << c.text;
+  for (const ErrorCase& c : cases) EXPECT_EQ(sceneErrorOf(c.text), c.message) << c.text;
 }
 
 TEST(SceneFileErrors, MessagesInTheFormatDocsStyle) {
@@ -499,13 +482,13 @@ TEST(SceneFileErrors, VersionAndTopLevel) {
 // Byte positions count from 1 and name the byte at which the error was found; the end of a
 // 21-byte text is byte 22.
 TEST(SceneFileErrors, NotJsonReportsTheBytePosition) {
-  const std::string truncated = errorOf(R"({"image": {"width": 3)");
+  const std::string truncated = sceneErrorOf(R"({"image": {"width": 3)");
   EXPECT_TRUE(startsWith(truncated, "scene: not valid JSON at byte 22: ")) << truncated;
-  const std::string garbage = errorOf("{\"image\": nope}");
+  const std::string garbage = sceneErrorOf("{\"image\": nope}");
   EXPECT_TRUE(startsWith(garbage, "scene: not valid JSON at byte 12: ")) << garbage;
-  const std::string trailing = errorOf("{} {}");
+  const std::string trailing = sceneErrorOf("{} {}");
   EXPECT_TRUE(startsWith(trailing, "scene: not valid JSON at byte 4: ")) << trailing;
-  const std::string comment = errorOf("{} // comment");
+  const std::string comment = sceneErrorOf("{} // comment");
   EXPECT_TRUE(startsWith(comment, "scene: not valid JSON at byte ")) << comment;
 }
 
@@ -522,7 +505,7 @@ TEST(SceneFileErrors, MoreThanEightLightsRefused) {
   std::string nine = R"({"lights": [{})";
   for (int i = 1; i < 9; ++i) nine += ", {}";
   nine += "]}";
-  EXPECT_EQ(errorOf(nine), "lights: expected an array of at most 8 lights, got 9");
+  EXPECT_EQ(sceneErrorOf(nine), "lights: expected an array of at most 8 lights, got 9");
   std::string eight = R"({"lights": [{})";
   for (int i = 1; i < 8; ++i) eight += ", {}";
   eight += "]}";
@@ -540,7 +523,7 @@ TEST(SceneFileNumbers, FloatOverflowIsRefusedNamingTheField) {
        "image.clear_color[3]: 3.402823669209385e+38 is not a finite float"},
   });
   // Beyond a double's range the JSON itself cannot be read.
-  const std::string huge = errorOf(R"({"camera": {"fovy": 1e400}})");
+  const std::string huge = sceneErrorOf(R"({"camera": {"fovy": 1e400}})");
   EXPECT_TRUE(startsWith(huge, "scene: not valid JSON at byte ")) << huge;
   // The largest float is fine where the range allows it, and so is a number just above it
   // that rounds down to it; a little further it rounds to infinity, as IEEE 754 rounds.
@@ -548,7 +531,7 @@ TEST(SceneFileNumbers, FloatOverflowIsRefusedNamingTheField) {
             std::numeric_limits<float>::max());
   EXPECT_EQ(parseScene(R"({"camera": {"far": 3.4028235e38}})").camera.far_plane,
             std::numeric_limits<float>::max());
-  EXPECT_EQ(errorOf(R"({"camera": {"far": 3.4028236e38}})"),
+  EXPECT_EQ(sceneErrorOf(R"({"camera": {"far": 3.4028236e38}})"),
             "camera.far: 3.4028236e+38 is not a finite float");
 }
 
@@ -563,7 +546,7 @@ TEST(SceneFileNumbers, NegativeZeroAcceptedWhereTheRangeAllows) {
   EXPECT_EQ(scene.objects.front().bumps.height, 0.0f);
   EXPECT_TRUE(std::signbit(scene.objects.front().bumps.height));
   // ... but not where zero itself is outside the range.
-  EXPECT_EQ(errorOf(R"({"camera": {"near": -0.0}})"),
+  EXPECT_EQ(sceneErrorOf(R"({"camera": {"near": -0.0}})"),
             "camera.near: -0 is not > 0 (a perspective projection needs 0 < near < far)");
 }
 
@@ -577,24 +560,24 @@ TEST(SceneFileNumbers, FloatFieldsAcceptIntegers) {
 
 TEST(SceneFileHostile, DeepNestingRefusedWithoutCrashing) {
   const std::string arrays(100000, '[');
-  EXPECT_EQ(errorOf(arrays), "scene: the JSON is nested deeper than 64 levels");
+  EXPECT_EQ(sceneErrorOf(arrays), "scene: the JSON is nested deeper than 64 levels");
   std::string objects;
   for (int i = 0; i < 100000; ++i) objects += "{\"a\":";
-  EXPECT_EQ(errorOf(objects), "scene: the JSON is nested deeper than 64 levels");
+  EXPECT_EQ(sceneErrorOf(objects), "scene: the JSON is nested deeper than 64 levels");
   std::string balanced = std::string(65, '[') + std::string(65, ']');
-  EXPECT_EQ(errorOf(balanced), "scene: the JSON is nested deeper than 64 levels");
+  EXPECT_EQ(sceneErrorOf(balanced), "scene: the JSON is nested deeper than 64 levels");
 }
 
 TEST(SceneFileHostile, NestingUpToTheLimitIsOnlyAFormatError) {
   // 64 levels: valid JSON structure, refused by the format (the top level is an array).
   const std::string nested = std::string(64, '[') + std::string(64, ']');
-  EXPECT_EQ(errorOf(nested),
+  EXPECT_EQ(sceneErrorOf(nested),
             "scene: expected a JSON object at the top level, got an array of 1 element");
 }
 
 TEST(SceneFileHostile, LongKeysAreShortenedInMessages) {
   const std::string key(1000, 'k');
-  const std::string message = errorOf("{\"" + key + "\": 1}");
+  const std::string message = sceneErrorOf("{\"" + key + "\": 1}");
   EXPECT_EQ(message, std::string(64, 'k') + "...: unknown key");
 }
 
@@ -663,12 +646,12 @@ TEST(SceneFileLoad, ReadsAFile) {
 TEST(SceneFileLoad, ErrorsNameTheFile) {
   const TempDir dir;
   const std::string missing = dir.path() + "/missing.json";
-  EXPECT_EQ(errorOfFile(missing), missing + ": no such file");
-  EXPECT_EQ(errorOfFile(dir.path()), dir.path() + ": is a directory, not a scene file");
+  EXPECT_EQ(sceneFileErrorOf(missing), missing + ": no such file");
+  EXPECT_EQ(sceneFileErrorOf(dir.path()), dir.path() + ": is a directory, not a scene file");
   const std::string empty = dir.write("empty.json", "");
-  EXPECT_EQ(errorOfFile(empty), empty + ": the file is empty");
+  EXPECT_EQ(sceneFileErrorOf(empty), empty + ": the file is empty");
   const std::string bad = dir.write("bad.json", R"({"image": {"width": 0}})");
-  EXPECT_EQ(errorOfFile(bad), "image.width: 0 is not in [1, 16384]");
+  EXPECT_EQ(sceneFileErrorOf(bad), "image.width: 0 is not in [1, 16384]");
 }
 
 }  // namespace

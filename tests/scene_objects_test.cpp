@@ -4,21 +4,14 @@
 #include <scene/scene_file.h>
 #include <scene/surface.h>
 
+#include <tests/scene_error_messages.h>
+
 #include <gtest/gtest.h>
 
 #include <string>
 
 namespace ffraster {
 namespace {
-
-std::string errorOf(const std::string& text) {
-  try {
-    parseScene(text);
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(SceneObjects, NamesAndMaterialsDefault) {
   const Scene scene = parseScene(R"({"material": {"diffuse": [1, 0, 0, 1]},
@@ -41,20 +34,20 @@ TEST(SceneObjects, NamesAndMaterialsDefault) {
 }
 
 TEST(SceneObjects, ErrorsNameTheJsonPath) {
-  EXPECT_EQ(errorOf(R"({"object": {}, "objects": [{}]})"),
+  EXPECT_EQ(sceneErrorOf(R"({"object": {}, "objects": [{}]})"),
             R"(objects: a scene has either "object" or "objects", never both)");
-  EXPECT_EQ(errorOf(R"({"objects": []})"), "objects: expected an array of 1 to 4096 objects, got 0");
-  EXPECT_EQ(errorOf(R"({"objects": [{}, {"shape": "mesh", "file": "a.ply", "segments": [3, 3]}]})"),
+  EXPECT_EQ(sceneErrorOf(R"({"objects": []})"), "objects: expected an array of 1 to 4096 objects, got 0");
+  EXPECT_EQ(sceneErrorOf(R"({"objects": [{}, {"shape": "mesh", "file": "a.ply", "segments": [3, 3]}]})"),
             "objects[1].segments: only a torus or a plane has this field, not a mesh");
-  EXPECT_EQ(errorOf(R"({"objects": [{"shape": "mesh", "file": "a.ply", "bumps": {}}]})"),
+  EXPECT_EQ(sceneErrorOf(R"({"objects": [{"shape": "mesh", "file": "a.ply", "bumps": {}}]})"),
             "objects[0].bumps: only a torus or a plane has this field, not a mesh");
-  EXPECT_EQ(errorOf(R"({"objects": [{"shape": "mesh", "file": "a.ply", "evaluate": "mesh"}]})"),
+  EXPECT_EQ(sceneErrorOf(R"({"objects": [{"shape": "mesh", "file": "a.ply", "evaluate": "mesh"}]})"),
             "objects[0].evaluate: only a torus or a plane has this field, not a mesh");
-  EXPECT_EQ(errorOf(R"({"objects": [{"shape": "mesh"}]})"),
+  EXPECT_EQ(sceneErrorOf(R"({"objects": [{"shape": "mesh"}]})"),
             R"(objects[0]: a mesh needs "file", the path of its model file)");
-  EXPECT_EQ(errorOf(R"({"objects": [{"file": "a.ply"}]})"), "objects[0].file: only a mesh has this field, not a torus");
-  EXPECT_EQ(errorOf(R"({"object": {"material": {}}})").rfind("object.material: ", 0), 0u);
-  EXPECT_EQ(errorOf(R"({"objects": [{"shape": "mesh", "file": "a.ply", "normals": "tbn"}]})"),
+  EXPECT_EQ(sceneErrorOf(R"({"objects": [{"file": "a.ply"}]})"), "objects[0].file: only a mesh has this field, not a torus");
+  EXPECT_EQ(sceneErrorOf(R"({"object": {"material": {}}})").rfind("object.material: ", 0), 0u);
+  EXPECT_EQ(sceneErrorOf(R"({"objects": [{"shape": "mesh", "file": "a.ply", "normals": "tbn"}]})"),
             R"(objects[0].normals: "tbn" is not "file" or "mesh")");
 }
 
