@@ -43,4 +43,10 @@ if(FFRASTER_BUILD_TESTS)
   set_tests_properties(python_pytest PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;FFRASTER_BUILD_DIR=${PROJECT_BINARY_DIR};FFRASTER_TOOL=$<TARGET_FILE:ffraster>"
     TIMEOUT 900)
+  # The README's Python commands as written, in a temporary copy of the clone (readme_example.py).
+  add_test(NAME python_readme_example
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/readme_example.py
+                   --readme ${PROJECT_SOURCE_DIR}/README.md --build ${PROJECT_BINARY_DIR})
+  set_tests_properties(python_readme_example PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python" TIMEOUT 600)
 endif()

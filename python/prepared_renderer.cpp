@@ -5,8 +5,22 @@ namespace ffraster::python {
 
 PreparedRenderer::PreparedRenderer(const Scene& scene, const MeshReader& read_mesh, bool aovs, int threads)
     : aovs_(aovs) {
-  runWithThreads(threads, [&] { prepared_ = std::make_unique<PreparedScene>(scene, read_mesh); });
-  ++mesh_builds_;
+  MeshReader counted;
+  if (read_mesh) {
+    counted = [this, &read_mesh](const SurfaceObject& object) {
+      ++mesh_reads_;
+      return read_mesh(object);
+    };
+  }
+  runWithThreads(threads, [&] { prepared_ = std::make_unique<PreparedScene>(scene, counted); });
+}
+
+std::vector<std::uintptr_t> PreparedRenderer::geometryAddresses() const {
+  std::vector<std::uintptr_t> addresses;
+  for (std::size_t i = 0; i < prepared_->objectCount(); ++i) {
+    addresses.push_back(reinterpret_cast<std::uintptr_t>(prepared_->geometry(i).indices.data()));
+  }
+  return addresses;
 }
 
 std::shared_ptr<RenderFrame> PreparedRenderer::takeFrame() {

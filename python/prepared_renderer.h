@@ -2,7 +2,8 @@
 // with the camera the caller gives (the loop "move the camera, render" of data generation).
 //
 // Contract: a PreparedScene (scene/render.h) builds or reads every object's arrays once, at
-// construction; render() draws them under the given camera into a framebuffer from a small
+// construction (meshReads() counts the mesh reader's calls, geometryAddresses() says where
+// the arrays are, so a test sees that no render rebuilds them); render() draws them under the given camera into a framebuffer from a small
 // pool: a pooled frame is reused when no result holds it any more, so a loop that keeps one
 // result at a time alternates between two framebuffers and allocates nothing. Same bytes as
 // renderScene on the scene with that camera. render() may be called from several threads
@@ -14,6 +15,7 @@
 #include <scene/render.h>
 #include <scene/scene.h>
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -31,15 +33,16 @@ class PreparedRenderer {
   PreparedRenderer(const Scene& scene, const MeshReader& read_mesh, bool aovs, int threads);
   RenderResult render(const Camera& camera, int threads);
 
-  std::uint64_t meshBuilds() const { return mesh_builds_; }
+  std::uint64_t meshReads() const { return mesh_reads_; }
   std::uint64_t framebuffersAllocated() const;
+  std::vector<std::uintptr_t> geometryAddresses() const;  // each object's index array
 
  private:
   std::shared_ptr<RenderFrame> takeFrame();
 
   std::unique_ptr<PreparedScene> prepared_;
   bool aovs_;
-  std::uint64_t mesh_builds_ = 0;
+  std::atomic<std::uint64_t> mesh_reads_{0};
   mutable std::mutex pool_mutex_;
   std::vector<std::shared_ptr<RenderFrame>> pool_;
 };

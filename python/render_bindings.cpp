@@ -2,10 +2,11 @@
 // cameras) and the result, whose arrays are numpy views of the memory the result owns.
 //
 // Every array's base is the Python result object, so the framebuffer lives as long as any
-// array of it; arrays are read-only (they are the render, not a scratch buffer). color,
-// zbuffer, normal, position and uv view the Framebuffer's own planes (no copy; rows top
-// first, as the framebuffer stores them); depth, depth_window and coverage view planes the
-// result computes once, on first access. Drawing and those computations release the GIL.
+// array of it; arrays are read-only (they are the render, not a scratch buffer). One table,
+// kPlanes, says for each array where its memory is: color, zbuffer, normal, position, uv,
+// object_id and primitive_id view the Framebuffer's own planes (no copy; rows top first, as
+// the framebuffer stores them); depth, depth_window and coverage view planes the result
+// computes once, on first access. Drawing and those computations release the GIL.
 #include <python/bindings.h>
 #include <python/prepared_renderer.h>
 #include <python/render_frame.h>
@@ -32,42 +33,103 @@ void checkThreads(int threads) {
   if (threads < 0) throw py::value_error("threads: " + std::to_string(threads) + " is not >= 0 (0: all cores)");
 }
 
-// A read-only (height, width[, channels]) view of `data`, kept alive by `owner`.
+// Where one plane of a result lives: its first element, numpy's element type and how many
+// elements a pixel has. Every plane is (height, width[, channels]), row-major, rows top first.
+struct PlaneMemory {
+  const void* data;
+  py::dtype dtype;
+  py::ssize_t channels;
+};
+
 template <typename T>
-py::array planeView(const py::object& owner, const RenderFrame& frame, const T* data, std::size_t channels) {
-  const py::ssize_t width = frame.framebuffer.width(), height = frame.framebuffer.height();
-  const py::ssize_t item = sizeof(T);
-  std::vector<py::ssize_t> shape{height, width}, strides{width * item * py::ssize_t(channels), item * py::ssize_t(channels)};
-  if (channels > 1) {
-    shape.push_back(py::ssize_t(channels));
-    strides.push_back(item);
-  }
-  py::array array(py::dtype::of<T>(), shape, strides, data, owner);
-  py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-  return array;
+PlaneMemory scalars(const std::vector<T>& plane, py::ssize_t channels = 1) {
+  return {plane.data(), py::dtype::of<T>(), channels};
 }
 
-const RenderFrame& framebufferWithAovs(const RenderResult& result, const char* plane) {
-  if (!result.frame->framebuffer.hasAovs()) {
-    throw py::value_error(std::string("RenderResult.") + plane +
+template <glm::length_t N>
+PlaneMemory vectors(const std::vector<glm::vec<N, float>>& plane) {
+  static_assert(sizeof(glm::vec<N, float>) == N * sizeof(float), "glm vectors must be packed");
+  return {&plane[0].x, py::dtype::of<float>(), N};
+}
+
+// One array of RenderResult: its name, whether it needs aovs=True, whether RenderFrame
+// computes it on first access (ensureDerived) rather than the framebuffer holding it, and
+// where it is once it exists.
+struct Plane {
+  const char* name;
+  bool needs_aovs;
+  bool derived;
+  PlaneMemory (*memory)(const RenderFrame& frame);
+  const char* doc;
+};
+
+const Plane kPlanes[] = {
+    {"color", false, false, [](const RenderFrame& f) { return scalars(f.framebuffer.color(), 4); },
+     "(H, W, 4) uint8 RGBA, the 8-bit colour buffer itself (no copy)"},
+    {"zbuffer", false, false, [](const RenderFrame& f) { return scalars(f.framebuffer.depth()); },
+     "(H, W) uint32: the 24-bit depth buffer itself (no copy), 2^24 - 1 where nothing was drawn"},
+    {"depth_window", false, true, [](const RenderFrame& f) { return scalars(f.depth_window); },
+     "(H, W) float32: window depth in [0, 1] as the depth test saw it (zbuffer / (2^24 - 1)); 1 on the background"},
+    {"depth", true, true, [](const RenderFrame& f) { return scalars(f.depth); },
+     "(H, W) float32: positive eye-space depth (-P.z, the distance along the view axis) in scene units, +inf on "
+     "the background. Needs aovs=True."},
+    {"coverage", true, true,
+     [](const RenderFrame& f) { return PlaneMemory{f.coverage.data(), py::dtype::of<bool>(), 1}; },
+     "(H, W) bool: True where the surface was drawn. Needs aovs=True."},
+    {"normal", true, false, [](const RenderFrame& f) { return vectors(f.framebuffer.aovs().eye_normal); },
+     "(H, W, 3) float32: the unit normal used for lighting, in GL eye space (x right, y up, +z towards the "
+     "camera); 0 on the background. A view of the framebuffer (no copy). Needs aovs=True."},
+    {"position", true, false, [](const RenderFrame& f) { return vectors(f.framebuffer.aovs().eye_position); },
+     "(H, W, 3) float32: eye-space position (camera at 0 looking down -z), scene units; 0 on the background. "
+     "A view of the framebuffer (no copy). Needs aovs=True."},
+    {"uv", true, false, [](const RenderFrame& f) { return vectors(f.framebuffer.aovs().uv); },
+     "(H, W, 2) float32: the surface parameters (u, v); 0 on the background. A view of the framebuffer "
+     "(no copy). Needs aovs=True."},
+    {"object_id", true, false, [](const RenderFrame& f) { return scalars(f.framebuffer.aovs().object_id); },
+     "(H, W) uint32: which object covers the pixel, i + 1 for scene.objects[i]; 0 on the background. "
+     "A view of the framebuffer (no copy). Needs aovs=True."},
+    {"primitive_id", true, false, [](const RenderFrame& f) { return scalars(f.framebuffer.aovs().primitive_id); },
+     "(H, W) uint32: the index of the covering triangle in its object's triangle list (for a numpy Mesh, "
+     "the row of `indices`); 0 on the background, so tell the background by object_id == 0. A view of the "
+     "framebuffer (no copy). Needs aovs=True."},
+};
+
+const Plane& planeNamed(const std::string& name) {
+  for (const Plane& plane : kPlanes) {
+    if (name == plane.name) return plane;
+  }
+  throw py::value_error("RenderResult: no plane named " + name);
+}
+
+// The plane's memory in `result`'s frame, computing derived planes first (GIL released).
+PlaneMemory memoryOf(const RenderResult& result, const Plane& plane) {
+  RenderFrame& frame = *result.frame;
+  if (plane.needs_aovs && !frame.framebuffer.hasAovs()) {
+    throw py::value_error(std::string("RenderResult.") + plane.name +
                           ": this render has no AOV planes; render with aovs=True");
   }
-  return *result.frame;
+  if (plane.derived) {
+    py::gil_scoped_release release;
+    frame.ensureDerived();
+  }
+  return plane.memory(frame);
 }
 
-RenderFrame& derived(const RenderResult& result) {
-  py::gil_scoped_release release;
-  result.frame->ensureDerived();
-  return *result.frame;
-}
-
-// The view of one AOV plane (glm vectors are tightly packed floats).
-template <typename Vec>
-py::array aovView(const py::object& self, const char* plane, const std::vector<Vec>& (*select)(const AovBuffers&)) {
+// A read-only numpy view of the plane whose base is the Python result `self`, so the frame
+// lives as long as any array of it.
+py::array planeView(const py::object& self, const Plane& plane) {
   const RenderResult& result = self.cast<const RenderResult&>();
-  const RenderFrame& frame = framebufferWithAovs(result, plane);
-  static_assert(sizeof(Vec) == sizeof(float) * Vec::length(), "glm vectors must be packed");
-  return planeView(self, frame, &select(frame.framebuffer.aovs())[0].x, Vec::length());
+  const PlaneMemory memory = memoryOf(result, plane);
+  const py::ssize_t width = result.frame->framebuffer.width(), height = result.frame->framebuffer.height();
+  const py::ssize_t element = memory.dtype.itemsize(), pixel = element * memory.channels;
+  std::vector<py::ssize_t> shape{height, width}, strides{width * pixel, pixel};
+  if (memory.channels > 1) {
+    shape.push_back(memory.channels);
+    strides.push_back(element);
+  }
+  py::array array(memory.dtype, shape, strides, memory.data, self);
+  py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return array;
 }
 
 using FileMeshReader = Mesh (*)(const SurfaceObject&);
@@ -101,89 +163,23 @@ RenderResult renderOnce(const Scene& scene, int threads, bool aovs, std::map<std
   return RenderResult{std::move(frame), scene};
 }
 
-const char* const kDepthDoc =
-    "(H, W) float32: positive eye-space depth (-P.z, the distance along the view axis) in "
-    "scene units, +inf on the background. Needs aovs=True.";
-
 void bindResult(py::module_& m) {
-  py::class_<RenderResult>(m, "RenderResult",
-                           "One render. Every array is a read-only numpy view of memory this object owns; "
-                           "row 0 is the top row of the image.")
-      .def_property_readonly("width", [](const RenderResult& r) { return r.frame->framebuffer.width(); })
+  py::class_<RenderResult> result(m, "RenderResult",
+                                  "One render. Every array is a read-only numpy view of memory this object owns; "
+                                  "row 0 is the top row of the image.");
+  result.def_property_readonly("width", [](const RenderResult& r) { return r.frame->framebuffer.width(); })
       .def_property_readonly("height", [](const RenderResult& r) { return r.frame->framebuffer.height(); })
       .def_property_readonly("has_aovs", [](const RenderResult& r) { return r.frame->framebuffer.hasAovs(); })
       .def_property_readonly("scene_json", [](const RenderResult& r) { return sceneToJson(r.scene); },
-                             "The scene as drawn, canonical JSON")
-      .def_property_readonly(
-          "color",
-          [](const py::object& self) {
-            const RenderResult& r = self.cast<const RenderResult&>();
-            return planeView(self, *r.frame, r.frame->framebuffer.color().data(), 4);
-          },
-          "(H, W, 4) uint8 RGBA, the 8-bit colour buffer itself (no copy)")
-      .def_property_readonly(
-          "zbuffer",
-          [](const py::object& self) {
-            const RenderResult& r = self.cast<const RenderResult&>();
-            return planeView(self, *r.frame, r.frame->framebuffer.depth().data(), 1);
-          },
-          "(H, W) uint32: the 24-bit depth buffer itself (no copy), 2^24 - 1 where nothing was drawn")
-      .def_property_readonly(
-          "depth_window",
-          [](const py::object& self) {
-            const RenderFrame& frame = derived(self.cast<const RenderResult&>());
-            return planeView(self, frame, frame.depth_window.data(), 1);
-          },
-          "(H, W) float32: window depth in [0, 1] as the depth test saw it (zbuffer / (2^24 - 1)); 1 on the background")
-      .def_property_readonly(
-          "depth",
-          [](const py::object& self) {
-            const RenderResult& r = self.cast<const RenderResult&>();
-            framebufferWithAovs(r, "depth");
-            const RenderFrame& frame = derived(r);
-            return planeView(self, frame, frame.depth.data(), 1);
-          },
-          kDepthDoc)
-      .def_property_readonly(
-          "coverage",
-          [](const py::object& self) {
-            const RenderResult& r = self.cast<const RenderResult&>();
-            framebufferWithAovs(r, "coverage");
-            const RenderFrame& frame = derived(r);
-            return planeView(self, frame, frame.coverage.data(), 1).attr("view")("bool");
-          },
-          "(H, W) bool: True where the surface was drawn. Needs aovs=True.")
-      .def_property_readonly(
-          "normal",
-          [](const py::object& self) {
-            return aovView<glm::vec3>(self, "normal", [](const AovBuffers& a) -> const std::vector<glm::vec3>& { return a.eye_normal; });
-          },
-          "(H, W, 3) float32: the unit normal used for lighting, in GL eye space (x right, y up, "
-          "+z towards the camera); 0 on the background. A view of the framebuffer (no copy). Needs aovs=True.")
-      .def_property_readonly(
-          "position",
-          [](const py::object& self) {
-            return aovView<glm::vec3>(self, "position", [](const AovBuffers& a) -> const std::vector<glm::vec3>& { return a.eye_position; });
-          },
-          "(H, W, 3) float32: eye-space position (camera at 0 looking down -z), scene units; 0 on the background. "
-          "A view of the framebuffer (no copy). Needs aovs=True.")
-      .def_property_readonly(
-          "uv",
-          [](const py::object& self) {
-            return aovView<glm::vec2>(self, "uv", [](const AovBuffers& a) -> const std::vector<glm::vec2>& { return a.uv; });
-          },
-          "(H, W, 2) float32: the surface parameters (u, v); 0 on the background. A view of the framebuffer "
-          "(no copy). Needs aovs=True.")
-      .def("_color_address", [](const RenderResult& r) {
-        return reinterpret_cast<std::uintptr_t>(r.frame->framebuffer.color().data());
-      })
-      .def("_aov_address", [](const RenderResult& r, const std::string& plane) {
-        const AovBuffers& a = r.frame->framebuffer.aovs();
-        const void* data = plane == "normal" ? static_cast<const void*>(a.eye_normal.data())
-                           : plane == "position" ? static_cast<const void*>(a.eye_position.data())
-                                                 : static_cast<const void*>(a.uv.data());
-        return reinterpret_cast<std::uintptr_t>(data);
-      });
+                             "The scene as drawn, canonical JSON");
+  for (const Plane& plane : kPlanes) {
+    result.def_property_readonly(
+        plane.name, [&plane](const py::object& self) { return planeView(self, plane); }, plane.doc);
+  }
+  // For the tests: where a plane's memory is, to compare with an array's data pointer.
+  result.def("_address", [](const RenderResult& r, const std::string& name) {
+    return reinterpret_cast<std::uintptr_t>(memoryOf(r, planeNamed(name)).data);
+  });
 }
 
 void bindRenderer(py::module_& m) {
@@ -205,8 +201,9 @@ void bindRenderer(py::module_& m) {
             return renderer.render(camera_from.camera, threads);
           },
           py::arg("camera_from"), py::arg("threads") = 0)
-      .def_property_readonly("mesh_builds", &PreparedRenderer::meshBuilds)
-      .def_property_readonly("framebuffers_allocated", &PreparedRenderer::framebuffersAllocated);
+      .def_property_readonly("mesh_reads", &PreparedRenderer::meshReads)
+      .def_property_readonly("framebuffers_allocated", &PreparedRenderer::framebuffersAllocated)
+      .def("_geometry_addresses", &PreparedRenderer::geometryAddresses);
 }
 
 }  // namespace

@@ -76,11 +76,15 @@ class Renderer:
         return self._native.render(self._scene._native, self.threads if threads is None else threads)
 
     @property
-    def mesh_builds(self):
-        return self._native.mesh_builds
+    def mesh_reads(self):
+        """How many times a mesh (numpy or model file) was read into the renderer: once per mesh
+        object, at construction; renders never read or rebuild geometry."""
+        return self._native.mesh_reads
 
     @property
     def framebuffers_allocated(self):
+        """How many framebuffers the renderer has made: 1 when no result outlives the next
+        render, 2 for a loop that keeps the previous result while rendering the next."""
         return self._native.framebuffers_allocated
 
 

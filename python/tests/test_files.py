@@ -1,5 +1,6 @@
 """Files through the tool's writers, and what importing the module loads."""
 
+import glob
 import os
 import subprocess
 import sys
@@ -57,18 +58,32 @@ def loaded_libraries(code):
     return result.stdout
 
 
+HEAVY_LIBRARIES = ("libOpenImageIO", "libOpenEXR", "libassimp")
+
+
+def test_import_maps_no_image_or_model_library():
+    maps = loaded_libraries("import ffraster")
+    assert "_core" in maps
+    for library in HEAVY_LIBRARIES + ("_io.",):
+        assert library not in maps, library
+
+
 def test_import_and_render_load_no_image_library(tmp_path):
     scene = os.path.join(os.path.dirname(__file__), "..", "..", "reference", "04_torus_smooth.json")
     maps = loaded_libraries(f"""
         import ffraster
         r = ffraster.render(ffraster.Scene.from_file({scene!r}), aovs=True)
-        r.depth, r.normal
+        r.depth, r.normal, r.object_id
     """)
     assert "_core" in maps
-    assert "libOpenImageIO" not in maps and "libOpenEXR" not in maps and "_io." not in maps
-    # The check can fail: writing a file loads them.
+    for library in HEAVY_LIBRARIES + ("_io.",):
+        assert library not in maps, library
+    # The check can fail: writing a file loads the writers, reading a model the importer.
     maps = loaded_libraries(f"""
         import ffraster
         ffraster.render(ffraster.Scene.from_file({scene!r})).write_png({str(tmp_path / 'a.png')!r})
     """)
-    assert "_io." in maps
+    assert "_io." in maps and "libOpenEXR" in maps and "libassimp" in maps  # _io links both
+    # OpenImageIO is loaded later still (only for formats other than PNG and EXR): its name at
+    # least is the one installed.
+    assert glob.glob("/usr/lib/*/libOpenImageIO.so*")

@@ -16,7 +16,8 @@ def test_arrays_shapes_and_dtypes(small_scene):
     expected = {"color": ((h, w, 4), np.uint8), "zbuffer": ((h, w), np.uint32),
                 "depth_window": ((h, w), np.float32), "depth": ((h, w), np.float32),
                 "normal": ((h, w, 3), np.float32), "position": ((h, w, 3), np.float32),
-                "uv": ((h, w, 2), np.float32), "coverage": ((h, w), np.bool_)}
+                "uv": ((h, w, 2), np.float32), "coverage": ((h, w), np.bool_),
+                "object_id": ((h, w), np.uint32), "primitive_id": ((h, w), np.uint32)}
     for name, (shape, dtype) in expected.items():
         array = getattr(r, name)
         assert array.shape == shape and array.dtype == dtype, name
@@ -43,12 +44,10 @@ def test_depth_is_positive_eye_depth_in_scene_units(small_scene):
 def test_views_are_zero_copy_and_keep_the_result_alive(small_scene):
     r = ffraster.render(small_scene, aovs=True)
     color = r.color
-    assert color.base is r
-    assert color.__array_interface__["data"][0] == r._color_address()
-    for plane in ("normal", "position", "uv"):
+    for plane in ("color", "zbuffer", "normal", "position", "uv", "object_id", "primitive_id"):
         array = getattr(r, plane)
-        assert array.base is r
-        assert array.__array_interface__["data"][0] == r._aov_address(plane), plane
+        assert array.base is r, plane
+        assert array.__array_interface__["data"][0] == r._address(plane), plane  # the framebuffer's plane
     assert np.shares_memory(r.color, r.color)
     assert np.shares_memory(r.depth, r.depth)  # computed once, then the same memory
     assert r.color.__array_interface__["data"][0] == color.__array_interface__["data"][0]
@@ -60,7 +59,7 @@ def test_views_are_zero_copy_and_keep_the_result_alive(small_scene):
 def test_planes_that_need_aovs_say_so(small_scene):
     r = ffraster.render(small_scene)
     assert r.color.shape == (120, 160, 4) and r.depth_window.shape == (120, 160)
-    for plane in ("depth", "normal", "position", "uv", "coverage"):
+    for plane in ("depth", "normal", "position", "uv", "coverage", "object_id", "primitive_id"):
         with pytest.raises(ValueError, match="aovs=True"):
             getattr(r, plane)
 
@@ -69,7 +68,7 @@ def test_threads_do_not_change_the_bytes(small_scene):
     one = ffraster.render(small_scene, threads=1, aovs=True)
     for threads in (2, 3, 0):
         other = ffraster.render(small_scene, threads=threads, aovs=True)
-        for plane in ("color", "zbuffer", "normal", "position", "uv"):
+        for plane in ("color", "zbuffer", "normal", "position", "uv", "object_id", "primitive_id"):
             assert np.array_equal(getattr(one, plane), getattr(other, plane)), (threads, plane)
     with pytest.raises(ValueError, match="threads"):
         ffraster.render(small_scene, threads=-1)

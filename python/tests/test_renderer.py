@@ -12,20 +12,55 @@ def orbit(renderer, k):
     renderer.camera.eye = [4 * np.sin(angle), -4 * np.cos(angle), 2]
 
 
-def test_a_camera_loop_reuses_mesh_and_framebuffers():
+def torus_and_numpy_mesh():
+    """Reference scene 6 (a built-in torus) plus a numpy mesh (a tetrahedron), 200 x 150."""
     scene = ffraster.Scene.from_file(REPO / "reference" / "06_torus_tbn.json")
     scene.image.update(width=200, height=150)
-    renderer = ffraster.Renderer(scene, aovs=True)
-    checked = {0, 37, 99}
+    positions = np.array([[0, 0, 1.2], [0.5, 0, 0.6], [-0.25, 0.43, 0.6], [-0.25, -0.43, 0.6]], np.float32)
+    indices = np.array([[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]], np.uint32)
+    scene.add_mesh(ffraster.Mesh(positions, indices), name="tetrahedron")
+    return scene
+
+
+def test_a_camera_loop_prepares_the_meshes_once():
+    renderer = ffraster.Renderer(torus_and_numpy_mesh(), aovs=True)
+    assert renderer.mesh_reads == 1  # the numpy mesh, read once at construction
+    geometry = renderer._native._geometry_addresses()
+    assert len(geometry) == 2
     for k in range(100):
         orbit(renderer, k)
         result = renderer.render()
-        if k in checked:  # the same bytes as a fresh render of that scene
+        if k in (0, 37, 99):  # the same bytes as a fresh render of that scene
             fresh = ffraster.render(renderer.scene, aovs=True)
-            assert np.array_equal(result.color, fresh.color)
-            assert np.array_equal(result.depth, fresh.depth)
-    assert renderer.mesh_builds == 1
-    assert renderer.framebuffers_allocated <= 2
+            for plane in ("color", "depth", "object_id", "primitive_id"):
+                assert np.array_equal(getattr(result, plane), getattr(fresh, plane)), (k, plane)
+    assert renderer.mesh_reads == 1
+    assert renderer._native._geometry_addresses() == geometry
+
+
+def test_a_kept_renderer_draws_into_the_same_framebuffer():
+    """A loop that drops each result before the next render: one framebuffer, always the same
+    memory; a loop that keeps the previous result while rendering the next: two, alternating."""
+    renderer = ffraster.Renderer(torus_and_numpy_mesh(), aovs=True)
+    addresses = set()
+    for k in range(100):
+        orbit(renderer, k)
+        result = renderer.render()
+        addresses.add((result._address("color"), result._address("zbuffer"), result._address("normal"),
+                       result._address("object_id")))
+        del result
+    assert len(addresses) == 1
+    assert renderer.framebuffers_allocated == 1
+    previous = None
+    for k in range(100):
+        orbit(renderer, k)
+        result = renderer.render()  # `previous` still holds the last frame
+        assert previous is None or result._address("color") != previous._address("color")
+        addresses.add((result._address("color"), result._address("zbuffer"), result._address("normal"),
+                       result._address("object_id")))
+        previous = result
+    assert len(addresses) == 2
+    assert renderer.framebuffers_allocated == 2
 
 
 def test_a_held_result_is_never_overwritten():
