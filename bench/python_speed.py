@@ -13,7 +13,8 @@ after one warm-up, against `ffraster bench --frames N` (its median frame). Each 
 both, in alternating order, and the minima of the rounds' medians are compared, because the
 machine is shared. The load average before and after is printed with the figures.
 
-Prints a Markdown table for docs/python.md (with --json, one JSON line instead).
+Prints a Markdown table for docs/python.md (with --json, one JSON line instead); with
+--update docs/python.md, also puts it between that file's python-speed markers.
 """
 
 import argparse
@@ -63,20 +64,27 @@ def timed_import():
 
 
 def python_frame_ms(scene_path, frames, threads):
+    """(median frame, median frame with a camera edit before it) from Python, in ms."""
     program = f"""
 import statistics, time, ffraster
 renderer = ffraster.Renderer(ffraster.Scene.from_file({str(scene_path)!r}), threads={threads})
 renderer.render()
-times = []
-for _ in range({frames}):
-    start = time.perf_counter()
-    renderer.render()
-    times.append((time.perf_counter() - start) * 1e3)
-print(statistics.median(times))
+eye = list(renderer.camera.eye)
+def median_ms(edit):
+    times = []
+    for _ in range({frames}):
+        start = time.perf_counter()
+        if edit:
+            renderer.camera.eye = eye  # the same camera: the edit's cost, the same pixels
+        renderer.render()
+        times.append((time.perf_counter() - start) * 1e3)
+    return statistics.median(times)
+print(median_ms(False), median_ms(True))
 """
     out = subprocess.run([sys.executable, "-c", program], check=True, env=environment(), capture_output=True,
                          text=True)
-    return float(out.stdout)
+    plain, edited = out.stdout.split()
+    return float(plain), float(edited)
 
 
 def tool_frame_ms(tool, scene_path, frames, threads):
@@ -89,14 +97,19 @@ def measure(args):
     load_before = os.getloadavg()
     imports, mapped = [], set()
     bare, whole = [], []
-    python_ms, tool_ms = [], []
+    python_ms, edited_ms, tool_ms = [], [], []
     for k in range(args.rounds):
         ms, heavy = timed_import()
         imports.append(ms)
         mapped.update(heavy)
         bare.append(wall_ms([sys.executable, "-c", "pass"]))
         whole.append(wall_ms([sys.executable, "-c", "import ffraster"]))
-        frame_runs = [lambda: python_ms.append(python_frame_ms(args.scene, args.frames, args.threads)),
+        def python_run():
+            plain, edited = python_frame_ms(args.scene, args.frames, args.threads)
+            python_ms.append(plain)
+            edited_ms.append(edited)
+
+        frame_runs = [python_run,
                       lambda: tool_ms.append(tool_frame_ms(args.tool, args.scene, args.frames, args.threads))]
         for run in frame_runs if k % 2 == 0 else reversed(frame_runs):  # alternate who goes first
             run()
@@ -112,6 +125,7 @@ def measure(args):
         "mapped_after_import": sorted(mapped),
         "python_frame_ms_min": round(min(python_ms), 2), "tool_frame_ms_min": round(min(tool_ms), 2),
         "python_over_tool": round(min(python_ms) / min(tool_ms), 4),
+        "python_camera_edit_frame_ms_min": round(min(edited_ms), 2),
         "python_frame_ms_rounds": [round(x, 2) for x in python_ms],
         "tool_frame_ms_rounds": [round(x, 2) for x in tool_ms],
     }
@@ -136,6 +150,8 @@ def table(r):
         f"| ≤ tool + {(FRAME_TARGET_RATIO - 1) * 100:.0f} % | {r['python_frame_ms_min']} ms |",
         f"| the same frame, `ffraster bench --frames {r['frames']}` | — | {r['tool_frame_ms_min']} ms |",
         f"| Python / tool | ≤ {FRAME_TARGET_RATIO} | {ratio:.3f} ({verdict(ratio <= FRAME_TARGET_RATIO)}) |",
+        f"| the Python frame with a camera edit before it (`renderer.camera.eye = ...`) | — "
+        f"| {r['python_camera_edit_frame_ms_min']} ms |",
         "",
         f"`bench/python_speed.py` at {r['commit']}: {r['rounds']} rounds alternating Python and the tool, "
         f"{r['frames']} frames each after a warm-up, {r['threads']} threads, {r['cpus']} CPUs ({r['cpu']}); "
@@ -146,6 +162,24 @@ def table(r):
     return "\n".join(lines)
 
 
+BEGIN, END = "<!-- python-speed:begin -->", "<!-- python-speed:end -->"
+
+
+def check_markers(text, path):
+    if text.count(BEGIN) != 1 or text.count(END) != 1 or text.index(BEGIN) > text.index(END):
+        sys.exit(f"python_speed: {path}: expected one {BEGIN} ... {END} pair")
+
+
+def update_document(path, new_table):
+    text = path.read_text()
+    check_markers(text, path)
+    before, rest = text.split(BEGIN)
+    after = rest.split(END)[1]
+    temporary = path.with_name(path.name + ".tmp")
+    temporary.write_text(f"{before}{BEGIN}\n{new_table}\n{END}{after}")
+    temporary.replace(path)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--rounds", type=int, default=7)
@@ -154,9 +188,14 @@ def main():
     parser.add_argument("--scene", default=str(REPO / "bench" / "hd_262k.json"))
     parser.add_argument("--tool", default=str(REPO / "build" / "ffraster"))
     parser.add_argument("--json", action="store_true", help="one JSON line instead of the table")
+    parser.add_argument("--update", type=pathlib.Path, help="replace the table between the python-speed markers")
     args = parser.parse_args()
+    if args.update:
+        check_markers(args.update.read_text(), args.update)  # before measuring, not after
     result = measure(args)
     print(json.dumps(result) if args.json else table(result))
+    if args.update:
+        update_document(args.update, table(result))
 
 
 if __name__ == "__main__":
