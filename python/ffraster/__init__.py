@@ -32,7 +32,9 @@ def render(scene, threads=0, aovs=False):
 
     threads: worker threads, 0 for all cores; the bytes do not depend on it.
     aovs: also fill the geometric planes (normal, position, uv, and from them depth and
-    coverage). color, zbuffer and depth_window are always there.
+    coverage) and the ID planes (object_id: i + 1 for scene.objects[i], primitive_id: the
+    triangle's index in its object; both 0 on the background). color, zbuffer and
+    depth_window are always there.
 
     result.depth is positive eye-space depth in scene units (the distance along the view
     axis, -z in GL eye space), +inf on the background. The GIL is released while drawing.
