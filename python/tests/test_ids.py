@@ -45,12 +45,19 @@ def test_ids_name_the_object_and_the_triangle_under_each_pixel():
     """Three numpy meshes hiding one another: at every covered pixel, the eye-space position
     lies in the triangle primitive_id of object object_id - 1 (whose vertices the test knows)."""
     meshes = [uv_sphere([0, 0, 0], 1.0), uv_sphere([0.7, -1.3, 0.2], 0.45), floor_grid(-1.0, 3.0, 9)]
-    scene = ffraster.Scene()
-    for k, (positions, indices) in enumerate(meshes):
-        scene.add_mesh(ffraster.Mesh(positions, indices), name=f"mesh{k}", replace=(k == 0))
-    scene.image.update(width=160, height=120)
-    scene.camera.update(eye=[0.5, -5, 2], center=[0, 0, -0.2], up=[0, 0, 1])
+
+    def scene_of(chosen):
+        scene = ffraster.Scene()
+        for k, (positions, indices) in enumerate(chosen):
+            scene.add_mesh(ffraster.Mesh(positions, indices), name=f"mesh{k}", replace=(k == 0))
+        scene.image.update(width=160, height=120)
+        scene.camera.update(eye=[0.5, -5, 2], center=[0, 0, -0.2], up=[0, 0, 1])
+        return scene
+
+    scene = scene_of(meshes)
     r = ffraster.render(scene, aovs=True)
+    big_sphere_alone = ffraster.render(scene_of(meshes[:1]), aovs=True)
+    assert np.count_nonzero((big_sphere_alone.object_id == 1) & (r.object_id == 2)) > 100  # really hidden
 
     covered = r.object_id != 0
     assert np.array_equal(covered, r.coverage)
