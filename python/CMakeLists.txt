@@ -47,6 +47,5 @@ if(FFRASTER_BUILD_TESTS)
   add_test(NAME python_readme_example
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/readme_example.py
                    --readme ${PROJECT_SOURCE_DIR}/README.md --build ${PROJECT_BINARY_DIR})
-  set_tests_properties(python_readme_example PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python" TIMEOUT 600)
+  set_tests_properties(python_readme_example PROPERTIES TIMEOUT 600)
 endif()

@@ -58,8 +58,9 @@ def clean_environment():
             if name != "PYTHONPATH" and not name.startswith("FFRASTER_")}
 
 
-def check_outputs(directory):
-    import ffraster  # from this process's PYTHONPATH: only to decode the PNGs
+def check_outputs(directory, build):
+    sys.path.insert(0, str(build / "python"))
+    import ffraster  # the build's, only to decode the PNGs
 
     made = {p.name for p in directory.iterdir() if not p.is_symlink()}
     if not EXPECTED_FILES <= made:
@@ -94,7 +95,7 @@ def main():
                                  env=clean_environment(), timeout=600)
             if run.returncode != 0:
                 fail(f"the README's commands exited with status {run.returncode}")
-        check_outputs(directory)
+        check_outputs(directory, args.build.resolve())
 
 
 if __name__ == "__main__":
