@@ -26,9 +26,11 @@
 # FFRASTER_ARM64_KERNEL_TEST_CPUS (default "max,sve-default-vector-length=16 a64fx"),
 # FFRASTER_BUILD_DIR (the native build, default build: tools/setup.sh built it).
 # It fails when it should: built with -ffp-contract=fast instead of off (GCC then fuses
-# multiply-adds on aarch64), 35 of 36 scenes differ on cortex-a72 (depth in 35, colour in
-# 20). Measured on the shared 2-core machine at load ~10: 7 min 28 s with the cross build already
-# done (renders 40-51 s per CPU model, unit tests 65-73 s per model; 1 min 43 s CPU in all).
+# multiply-adds on aarch64), 35 of 36 scenes differed on cortex-a72 (measured when every
+# aarch64 CPU ran the portable code); with the Highway kernels it caught a wrong NEON
+# reduction in block marking and 512-bit SVE masked stores past a row in the rasterizer.
+# Measured on the shared 2-core machine at load ~5: 7 min 14 s with an incremental cross
+# build (renders 26-34 s per CPU model, unit tests 51-73 s per model).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$PWD
