@@ -51,10 +51,20 @@ class FrameHandOver {
     ready_.pop_front();
     return frame;
   }
-  void written() {
+  // The frame's files are in place; its framebuffer is kept for a later frame to draw into.
+  void written(Framebuffer framebuffer) {
     std::lock_guard<std::mutex> lock(mutex_);
+    spares_.push_back(std::move(framebuffer));
     --in_flight_;
     room_.notify_one();
+  }
+  // A framebuffer a written frame left, if any.
+  std::optional<Framebuffer> takeSpare() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (spares_.empty()) return std::nullopt;
+    Framebuffer framebuffer = std::move(spares_.back());
+    spares_.pop_back();
+    return framebuffer;
   }
   void close() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -65,6 +75,7 @@ class FrameHandOver {
     std::lock_guard<std::mutex> lock(mutex_);
     aborted_ = true;
     ready_.clear();
+    spares_.clear();
     room_.notify_all();
   }
 
@@ -72,6 +83,7 @@ class FrameHandOver {
   std::mutex mutex_;
   std::condition_variable room_, arrived_;
   std::deque<DrawnFrame> ready_;
+  std::vector<Framebuffer> spares_;  // at most `capacity`: one per frame in flight
   int capacity_;
   int in_flight_ = 0;
   bool closed_ = false;
@@ -96,12 +108,23 @@ class FrameDrawer {
  public:
   FrameDrawer(const RenderPlan& plan, int threads) : plan_(plan) { options_.threads = threads; }
 
-  Framebuffer draw(const FramePlan& frame) {
+  // Draws into `spare` (a written frame's framebuffer) when it has the frame's size and
+  // planes: cleared, it is the framebuffer render() would make, and its pages are already
+  // faulted in (an HD frame with AOVs has 100 MB of them).
+  Framebuffer draw(const FramePlan& frame, std::optional<Framebuffer> spare) {
     const ScenePlan& scene = plan_.scenes[frame.scene];
     if (frame.scene != current_scene_) {
       current_scene_ = frame.scene;
       if (!scene.mesh_path.empty()) writePly(scene.mesh_path, scene.prepared->worldGeometry());
     }
+    const ImageSettings& image = scene.prepared->scene().image;
+    if (spare && spare->width() == image.width && spare->height() == image.height &&
+        spare->hasAovs() == frame.write_aovs) {
+      spare->clear(image.clear_color);
+      scene.prepared->draw(frame.camera, *spare, options_.threads);
+      return std::move(*spare);
+    }
+    spare.reset();  // freed before its replacement is made: no more framebuffers than frames in flight
     options_.aovs = frame.write_aovs;
     return scene.prepared->render(frame.camera, options_);
   }
@@ -134,8 +157,8 @@ void renderPlannedFrames(const RenderPlan& plan, const FramePipelineOptions& opt
     try {
       while (std::optional<DrawnFrame> frame = hand_over.take()) {
         writeFrame(*frame, options);
-        frame.reset();  // free the framebuffer before the drawer may start another
-        hand_over.written();
+        hand_over.written(std::move(frame->framebuffer));
+        frame.reset();
         progress.frameDone();
       }
     } catch (...) {
@@ -148,7 +171,7 @@ void renderPlannedFrames(const RenderPlan& plan, const FramePipelineOptions& opt
     FrameDrawer drawer(plan, options.threads);
     for (const FramePlan& frame : plan.frames) {
       if (!hand_over.reserve()) break;
-      Framebuffer framebuffer = drawer.draw(frame);
+      Framebuffer framebuffer = drawer.draw(frame, hand_over.takeSpare());
       hand_over.push(DrawnFrame{&frame, frameScene(plan, frame), std::move(framebuffer)});
     }
   } catch (...) {

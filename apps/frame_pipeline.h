@@ -6,7 +6,8 @@
 // then AOVs, each carrying its stamp, frame_stamp.h) strictly in plan order and reports
 // each frame to `progress` once its files are in place. At most `frames_in_flight`
 // framebuffers exist at once (drawn or drawing, not yet written), so memory does not grow
-// with the number of frames. Each scene's arrays were prepared once, while planning
+// with the number of frames; a written frame's framebuffer is cleared and drawn into again
+// by a later frame of the same size and planes (its pages stay faulted in). Each scene's arrays were prepared once, while planning
 // (render_plan.h); only the camera changes between frames. A scene's PLY (world geometry)
 // is written when its first frame is drawn, or first thing when none of its frames is. The bytes written are those of rendering each frame alone,
 // for any thread count. The first exception, from drawing or writing, stops the pipeline:

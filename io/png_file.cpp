@@ -2,6 +2,7 @@
 #include <io/png_file.h>
 
 #include <io/file_writer.h>
+#include <raster/huge_pages.h>
 
 #include <png.h>
 #include <tbb/parallel_for.h>
@@ -127,17 +128,18 @@ void filterBestRow(const std::uint8_t* row, const std::uint8_t* above, std::size
   }
 }
 
-// Not value-initialised: every byte is written, and zeroing 8 MB is a measurable part of a frame.
-using ByteBuffer = std::unique_ptr<std::uint8_t[]>;
+// Not value-initialised: every byte is written, and zeroing 8 MB is a measurable part of a
+// frame. Huge-page backed, and reused from frame to frame (raster/huge_pages.h).
+using ByteBuffer = HugePageVector<std::uint8_t>;
 
 ByteBuffer filterImage(int width, int height, const std::uint8_t* rgba, bool none_only) {
   const std::size_t row_bytes = std::size_t(width) * kBytesPerPixel;
-  ByteBuffer filtered(new std::uint8_t[std::size_t(height) * (row_bytes + 1)]);
+  ByteBuffer filtered(std::size_t(height) * (row_bytes + 1));
   const std::vector<std::uint8_t> zeros(row_bytes, 0);
   tbb::parallel_for(0, height, [&](int y) {
     thread_local std::vector<std::uint8_t> scratch;
     const std::uint8_t* above = y > 0 ? rgba + (y - 1) * row_bytes : zeros.data();
-    filterBestRow(rgba + y * row_bytes, above, row_bytes, none_only, filtered.get() + y * (row_bytes + 1), scratch);
+    filterBestRow(rgba + y * row_bytes, above, row_bytes, none_only, filtered.data() + y * (row_bytes + 1), scratch);
   });
   return filtered;
 }
@@ -151,24 +153,49 @@ struct DeflatedBand {
   std::size_t input_size = 0;
 };
 
+// A raw deflate stream at `level`, kept by each thread and reset for every band: zlib's
+// 270 KB of state are allocated (and their pages faulted in) once per thread, not per band.
+// deflateReset leaves a stream exactly as deflateInit2 made it.
+class ThreadDeflater {
+ public:
+  ~ThreadDeflater() {
+    if (level_ >= 0) deflateEnd(&z_);
+  }
+  z_stream& stream(int level) {
+    if (level_ == level) {
+      if (deflateReset(&z_) != Z_OK) throw std::runtime_error("PNG: deflateReset failed");
+      return z_;
+    }
+    if (level_ >= 0) deflateEnd(&z_);
+    level_ = -1;
+    z_ = z_stream{};
+    if (deflateInit2(&z_, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::bad_alloc();
+    level_ = level;
+    return z_;
+  }
+
+ private:
+  z_stream z_{};
+  int level_ = -1;
+};
+
 DeflatedBand deflateBand(const std::uint8_t* start, std::size_t size, const std::uint8_t* stream_start,
                          int level, bool last) {
-  z_stream z{};
-  if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::bad_alloc();
+  thread_local ThreadDeflater deflater;
+  z_stream& z = deflater.stream(level);
   // Primed with the window before the band, so splitting costs almost nothing in size.
   const std::size_t dictionary = std::min<std::size_t>(32768, std::size_t(start - stream_start));
   if (dictionary > 0) deflateSetDictionary(&z, start - dictionary, uInt(dictionary));
   DeflatedBand band;
   const std::size_t capacity = deflateBound(&z, uLong(size)) + 16;
-  band.bytes.reset(new std::uint8_t[capacity]);
+  band.bytes.resize(capacity);
   z.next_in = const_cast<Bytef*>(start);
   z.avail_in = uInt(size);
-  z.next_out = band.bytes.get();
+  z.next_out = band.bytes.data();
   z.avail_out = uInt(capacity);
   const int result = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
   const bool complete = last ? result == Z_STREAM_END : (result == Z_OK && z.avail_in == 0);
   band.size = capacity - z.avail_out;
-  deflateEnd(&z);
   if (!complete) throw std::runtime_error("PNG: deflate did not finish a band");
   band.adler = adler32(adler32(0L, Z_NULL, 0), start, uInt(size));
   band.input_size = size;
@@ -192,8 +219,8 @@ void appendImageData(std::string& out, int width, int height, const std::uint8_t
   std::vector<DeflatedBand> deflated(static_cast<std::size_t>(bands));
   tbb::parallel_for(0, bands, [&](int b) {
     const int first = b * kPngBandRows, last = std::min(height, first + kPngBandRows);
-    deflated[b] = deflateBand(filtered.get() + first * row_bytes, std::size_t(last - first) * row_bytes,
-                              filtered.get(), level, b == bands - 1);
+    deflated[b] = deflateBand(filtered.data() + first * row_bytes, std::size_t(last - first) * row_bytes,
+                              filtered.data(), level, b == bands - 1);
   });
   std::size_t total = 2 + 4;
   for (const DeflatedBand& band : deflated) total += band.size;
@@ -201,7 +228,7 @@ void appendImageData(std::string& out, int width, int height, const std::uint8_t
   out += zlibHeader(level);
   uLong adler = adler32(0L, Z_NULL, 0);
   for (const DeflatedBand& band : deflated) {
-    out.append(reinterpret_cast<const char*>(band.bytes.get()), band.size);
+    out.append(reinterpret_cast<const char*>(band.bytes.data()), band.size);
     adler = adler32_combine(adler, band.adler, z_off_t(band.input_size));
   }
   putBigEndian32(out, std::uint32_t(adler));

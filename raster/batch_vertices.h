@@ -19,6 +19,7 @@
 
 #include <raster/block_marking.h>
 #include <raster/face_culling.h>
+#include <raster/huge_pages.h>
 #include <raster/raster_vertex.h>
 #include <raster/triangle_setup.h>
 #include <raster/vertex_stage.h>
@@ -35,9 +36,10 @@ namespace ffraster {
 // (block_slot is all kNoSlot between batches once used_blocks' entries are reset, which
 // transform() does first).
 struct BatchVertexBuffers {
-  std::vector<RasterVertex> vertices;     // the batch's shaded blocks, by slot
-  std::vector<CullVertex> cull_vertices;  // the same vertices' positions, by slot
-  std::vector<std::uint8_t> needed;       // by slot: the vertex needs its attributes
+  // Huge-page backed (raster/huge_pages.h): a batch's vertices take megabytes.
+  HugePageVector<RasterVertex> vertices;     // the batch's shaded blocks, by slot
+  HugePageVector<CullVertex> cull_vertices;  // the same vertices' positions, by slot
+  HugePageVector<std::uint8_t> needed;       // by slot: the vertex needs its attributes
   std::vector<std::uint32_t> block_slot;  // per vertex block: its slot, or kNoSlot
   std::vector<std::uint32_t> used_blocks; // the batch's blocks, by slot
   std::vector<BlockSpan> range_spans;     // per marking range of indices

@@ -13,6 +13,8 @@ void clearBins(ChunkBins& chunk, const TileGrid& grid) {
   }
   chunk.touched_tiles.clear();
   chunk.tile_lists.resize(grid.count());
+  // Room for every survivor (and a group of eight past it) at once, not grown by doubling.
+  chunk.setups.reserve(chunk.survivors.size() + 8);
 }
 
 void rasterizeBinnedTiles(const ChunkSet& chunks, const TileGrid& grid, const FragmentState& fragment,

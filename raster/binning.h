@@ -13,6 +13,7 @@
 #define FFRASTER_RASTER_BINNING_H
 
 #include <raster/framebuffer.h>
+#include <raster/huge_pages.h>
 #include <raster/rasterizer.h>
 #include <raster/triangle_setup.h>
 
@@ -27,8 +28,9 @@ inline constexpr std::size_t kChunkTriangles = 1 << 10;  // setup/binning unit, 
 // What setup produced for one chunk of triangles, binned to tiles in primitive order.
 struct ChunkBins {
   // setups[0, setup_count) are this batch's; entries beyond are capacity kept for reuse
-  // (set-up happens in place: no copy, no zero-initialisation per triangle).
-  std::vector<TriangleSetup> setups;
+  // (set-up happens in place: no copy, no zero-initialisation per triangle). Huge-page
+  // backed (raster/huge_pages.h): a frame's set-ups take tens of megabytes.
+  HugePageVector<TriangleSetup> setups;
   std::size_t setup_count = 0;
   std::vector<std::vector<std::uint32_t>> tile_lists;  // per tile: indices into setups
   std::vector<std::uint32_t> touched_tiles;  // the tiles whose list is not empty
@@ -61,7 +63,8 @@ struct TileGrid {
   }
 };
 
-// Empties a chunk's bins for a new batch on `grid` (keeping their capacity).
+// Empties a chunk's bins for a new batch on `grid` (keeping their capacity) and makes room
+// for the set-ups of its survivors.
 void clearBins(ChunkBins& chunk, const TileGrid& grid);
 
 // Appends the set-up at chunk.setup_count to the lists of the tiles its bounds touch.

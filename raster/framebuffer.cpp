@@ -2,6 +2,7 @@
 #include <raster/framebuffer.h>
 
 #include <raster/fragment_output.h>
+#include <raster/huge_pages.h>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -16,11 +17,26 @@
 
 namespace ffraster {
 
+namespace {
+
+// `count` copies of `value`, in storage advised for huge pages before its first touch (an HD
+// plane is 8-24 MB: 2-6 thousand page faults otherwise).
+template <typename T>
+void assignPlane(std::vector<T>& plane, std::size_t count, const T& value) {
+  std::vector<T> fresh;
+  fresh.reserve(count);
+  adviseHugePages(fresh.data(), count * sizeof(T));
+  fresh.assign(count, value);
+  plane.swap(fresh);
+}
+
+}  // namespace
+
 Framebuffer::Framebuffer(int width, int height) : width_(width), height_(height) {
   if (width < 1 || height < 1) throw std::invalid_argument("framebuffer size must be positive");
   const std::size_t pixels = std::size_t(width) * std::size_t(height);
-  color_.assign(pixels * 4, 0);
-  depth_.assign(pixels, kDepthMax);
+  assignPlane(color_, pixels * 4, std::uint8_t(0));
+  assignPlane(depth_, pixels, kDepthMax);
   pending_.tiles.assign(std::size_t(tileColumns()) * tileRows(), 0);
 }
 
@@ -137,11 +153,11 @@ void Framebuffer::enableAovs() {
   if (has_aovs_) return;
   // Zero-filled: the same as what a pending clear would write into them.
   const std::size_t pixels = std::size_t(width_) * std::size_t(height_);
-  aovs_.eye_normal.assign(pixels, glm::vec3(0.0f));
-  aovs_.eye_position.assign(pixels, glm::vec3(0.0f));
-  aovs_.uv.assign(pixels, glm::vec2(0.0f));
-  aovs_.object_id.assign(pixels, 0u);
-  aovs_.primitive_id.assign(pixels, 0u);
+  assignPlane(aovs_.eye_normal, pixels, glm::vec3(0.0f));
+  assignPlane(aovs_.eye_position, pixels, glm::vec3(0.0f));
+  assignPlane(aovs_.uv, pixels, glm::vec2(0.0f));
+  assignPlane(aovs_.object_id, pixels, 0u);
+  assignPlane(aovs_.primitive_id, pixels, 0u);
   has_aovs_ = true;
 }
 
