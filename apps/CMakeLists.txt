@@ -4,7 +4,7 @@
 add_library(ffraster_cli STATIC frame_sequence.cpp progress.cpp render_budget.cpp image_compare.cpp
   render_plan.cpp frame_stamp.cpp frame_pipeline.cpp)
 target_include_directories(ffraster_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(ffraster_cli PUBLIC ffraster_io ffraster_scene PRIVATE OpenSSL::Crypto)
+target_link_libraries(ffraster_cli PUBLIC ffraster_io ffraster_scene PRIVATE PkgConfig::NETTLE)
 
 file(GLOB FFRASTER_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/ffraster_main.cpp)

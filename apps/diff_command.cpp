@@ -19,9 +19,11 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace ffraster {
@@ -118,11 +120,32 @@ int exitStatus(CompareVerdict verdict) {
   return verdict == CompareVerdict::kDifferentSize ? int(CompareVerdict::kFailure) : int(verdict);
 }
 
+// Both images decode at once, one on a second thread (a PNG is one zlib stream: its decode
+// runs on one core). Should both fail, a's error is the one reported, as when read in turn.
+void readBoth(const DiffArguments& args, Rgba8Image& a, Rgba8Image& b) {
+  std::exception_ptr b_error;
+  std::thread second([&] {
+    try {
+      b = readImage(args.b);
+    } catch (...) {
+      b_error = std::current_exception();
+    }
+  });
+  std::exception_ptr a_error;
+  try {
+    a = readImage(args.a);
+  } catch (...) {
+    a_error = std::current_exception();
+  }
+  second.join();
+  if (a_error) std::rethrow_exception(a_error);
+  if (b_error) std::rethrow_exception(b_error);
+}
+
 int runDiff(const DiffArguments& args) {
   Rgba8Image a, b;
   try {
-    a = readImage(args.a);
-    b = readImage(args.b);
+    readBoth(args, a, b);
   } catch (const ImageFileError& e) {
     return fail(kExitFileError, e.what());
   } catch (const IoError& e) {

@@ -3,7 +3,8 @@
 // stale.
 //
 // Contract: a stamp is "sha256:" followed by the 64 lower-case hex digits of the SHA-256
-// (OpenSSL's libcrypto) of a text that names the kind of file and everything its bytes
+// (GNU Nettle's, a library small enough to cost nothing at start-up, unlike OpenSSL's
+// libcrypto) of a text that names the kind of file and everything its bytes
 // depend on:
 //   beauty: "ffraster-beauty-v1\n" + sceneToJson(frame scene)
 //   AOVs:   "ffraster-aovs-v1\n" + sceneToJson(frame scene) + "\nnormal_space=eye|world

@@ -18,6 +18,9 @@ target_include_directories(ffraster_oiio PRIVATE $<BUILD_INTERFACE:${PROJECT_SOU
 target_link_libraries(ffraster_oiio PRIVATE glm::glm ffraster_fp_flags OpenImageIO::OpenImageIO)
 set_target_properties(ffraster_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
   CXX_VISIBILITY_PRESET hidden)
-# Model files (io/mesh_file.cpp) through Debian's libassimp-dev.
+# Model files (io/mesh_file.cpp) through Debian's libassimp-dev: its headers at build time,
+# the library opened with dlopen by its soname when a model file is read (not linked, so
+# that runs reading no model do not pay its loading).
 find_package(assimp REQUIRED)
-target_link_libraries(ffraster_io PRIVATE assimp::assimp)
+target_include_directories(ffraster_io PRIVATE $<TARGET_PROPERTY:assimp::assimp,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_definitions(ffraster_io PRIVATE FFRASTER_ASSIMP_LIBRARY="$<TARGET_SONAME_FILE_NAME:assimp::assimp>")

@@ -4,6 +4,7 @@
 #include <io/cryptomatte.h>
 #include <io/file_writer.h>
 #include <io/image_file.h>
+#include <raster/huge_pages.h>
 #include <scene/scene_file.h>
 #include <scene/scene_setup.h>
 
@@ -53,12 +54,19 @@ struct CryptoPixel {
   float r, g, b, a;
 };
 
+// Huge-page backed and reused from frame to frame (raster/huge_pages.h): an HD frame's
+// planes are 100 MB, 25 thousand page faults of 4 KiB.
 struct ComputedPlanes {
-  std::vector<DerivedPixel> derived;
-  std::vector<HalfPixel> halves;  // empty unless AovType::kHalf
+  HugePageVector<DerivedPixel> derived;
+  HugePageVector<HalfPixel> halves;  // empty unless AovType::kHalf
   CryptomatteLayer crypto_layer;
-  std::vector<CryptoPixel> crypto;
+  HugePageVector<CryptoPixel> crypto;  // empty unless the CryptoObject channels are written
 };
+
+bool wanted(const AovFileOptions& options, const std::string& group) {
+  return options.channels.empty() ||
+         std::find(options.channels.begin(), options.channels.end(), group) != options.channels.end();
+}
 
 // id.object is the index in the scene's objects + 1; 0 (the background) has no ID.
 CryptoPixel cryptoPixel(std::uint32_t object_id, const CryptomatteLayer& layer) {
@@ -106,10 +114,12 @@ ComputedPlanes computePlanes(const Scene& scene, const Framebuffer& framebuffer,
   ComputedPlanes planes;
   planes.derived.resize(pixels);
   if (options.type == AovType::kHalf) planes.halves.resize(pixels);
-  std::vector<std::string> names;
-  for (const SurfaceObject& object : scene.objects) names.push_back(object.name);
-  planes.crypto_layer = cryptoObjectLayer(names);
-  planes.crypto.resize(pixels);
+  if (wanted(options, kCryptoObjectLayer)) {
+    std::vector<std::string> names;
+    for (const SurfaceObject& object : scene.objects) names.push_back(object.name);
+    planes.crypto_layer = cryptoObjectLayer(names);
+    planes.crypto.resize(pixels);
+  }
   const glm::dmat3 normal_transform = normalTransform(scene, options.normal_space);
   // Resolve any pending clear once, before the rows run in parallel.
   (void)framebuffer.color();
@@ -117,7 +127,7 @@ ComputedPlanes computePlanes(const Scene& scene, const Framebuffer& framebuffer,
     for (std::size_t i = std::size_t(y) * width, end = i + width; i < end; ++i) {
       planes.derived[i] = derivePixel(i, framebuffer, normal_transform, options.depth_background);
       if (!planes.halves.empty()) planes.halves[i] = halfPixel(planes.derived[i], framebuffer.aovs().uv[i]);
-      planes.crypto[i] = cryptoPixel(framebuffer.aovs().object_id[i], planes.crypto_layer);
+      if (!planes.crypto.empty()) planes.crypto[i] = cryptoPixel(framebuffer.aovs().object_id[i], planes.crypto_layer);
     }
   });
   return planes;
@@ -148,8 +158,7 @@ std::vector<ChannelGroup> channelGroups(const Framebuffer& framebuffer, const Co
   const float* uv = &framebuffer.aovs().uv.data()->x;
   const std::uint32_t* object_id = framebuffer.aovs().object_id.data();
   const std::uint32_t* primitive_id = framebuffer.aovs().primitive_id.data();
-  const CryptoPixel* c = planes.crypto.data();
-  const std::size_t cs = sizeof(CryptoPixel), us = sizeof(std::uint32_t);
+  const std::size_t us = sizeof(std::uint32_t);
   const std::string crypto = std::string(kCryptoObjectLayer) + "00.";
   ChannelGroup normal{"N", {{"N.X", Imf::FLOAT, &d->nx, ds}, {"N.Y", Imf::FLOAT, &d->ny, ds}, {"N.Z", Imf::FLOAT, &d->nz, ds}}};
   ChannelGroup surface{"uv", {{"uv.U", Imf::FLOAT, uv, v2}, {"uv.V", Imf::FLOAT, uv + 1, v2}}};
@@ -158,7 +167,7 @@ std::vector<ChannelGroup> channelGroups(const Framebuffer& framebuffer, const Co
     normal.channels = {{"N.X", Imf::HALF, &h->nx, hs}, {"N.Y", Imf::HALF, &h->ny, hs}, {"N.Z", Imf::HALF, &h->nz, hs}};
     surface.channels = {{"uv.U", Imf::HALF, &h->u, hs}, {"uv.V", Imf::HALF, &h->v, hs}};
   }
-  return {
+  std::vector<ChannelGroup> groups = {
       {"R", {{"R", Imf::FLOAT, &d->r, ds}}},
       {"G", {{"G", Imf::FLOAT, &d->g, ds}}},
       {"B", {{"B", Imf::FLOAT, &d->b, ds}}},
@@ -169,14 +178,14 @@ std::vector<ChannelGroup> channelGroups(const Framebuffer& framebuffer, const Co
       {"P", {{"P.X", Imf::FLOAT, p, v3}, {"P.Y", Imf::FLOAT, p + 1, v3}, {"P.Z", Imf::FLOAT, p + 2, v3}}},
       surface,
       {"id", {{"id.object", Imf::UINT, object_id, us}, {"id.primitive", Imf::UINT, primitive_id, us}}},
-      {kCryptoObjectLayer, {{crypto + "R", Imf::FLOAT, &c->r, cs}, {crypto + "G", Imf::FLOAT, &c->g, cs},
-                            {crypto + "B", Imf::FLOAT, &c->b, cs}, {crypto + "A", Imf::FLOAT, &c->a, cs}}},
   };
-}
-
-bool wanted(const AovFileOptions& options, const std::string& group) {
-  return options.channels.empty() ||
-         std::find(options.channels.begin(), options.channels.end(), group) != options.channels.end();
+  if (!planes.crypto.empty()) {  // computed only when asked for
+    const CryptoPixel* c = planes.crypto.data();
+    const std::size_t cs = sizeof(CryptoPixel);
+    groups.push_back({kCryptoObjectLayer, {{crypto + "R", Imf::FLOAT, &c->r, cs}, {crypto + "G", Imf::FLOAT, &c->g, cs},
+                                           {crypto + "B", Imf::FLOAT, &c->b, cs}, {crypto + "A", Imf::FLOAT, &c->a, cs}}});
+  }
+  return groups;
 }
 
 std::vector<ExrChannel> selectedChannels(const Framebuffer& framebuffer, const ComputedPlanes& planes,

@@ -1,16 +1,23 @@
 // Mesh files: see mesh_file.h for the contract.
 #include <io/mesh_file.h>
 
-#include <assimp/Importer.hpp>
+#include <assimp/cimport.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <dlfcn.h>
 #include <glm/glm.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <mutex>
 #include <vector>
+
+#ifndef FFRASTER_ASSIMP_LIBRARY
+#define FFRASTER_ASSIMP_LIBRARY "libassimp.so.5"
+#endif
 
 namespace ffraster {
 
@@ -46,6 +53,45 @@ void checkFile(const std::string& path, std::uint64_t max_bytes) {
                      std::to_string(max_bytes) + " bytes; raise it with --max-memory");
   }
   if (!std::ifstream(path, std::ios::binary)) refuse(path, "cannot be opened for reading");
+}
+
+// Assimp's C API, opened with dlopen the first time a model file is read: mapped at start-up,
+// Assimp and its draco and minizip cost every run ~7 ms of loading and relocation, and
+// most runs read no model. The library is the one the build found (FFRASTER_ASSIMP_LIBRARY,
+// its soname); the headers give the structures, which need none of its code.
+struct AssimpLibrary {
+  decltype(&aiImportFile) import_file = nullptr;
+  decltype(&aiReleaseImport) release_import = nullptr;
+  decltype(&aiGetErrorString) error_string = nullptr;
+};
+
+template <typename Function>
+void bind(void* handle, const char* name, Function& function) {
+  function = reinterpret_cast<Function>(::dlsym(handle, name));
+}
+
+const AssimpLibrary& assimpLibrary(const std::string& path) {
+  static std::once_flag once;
+  static AssimpLibrary library;
+  static std::string failure;
+  std::call_once(once, [] {
+    void* handle = ::dlopen(FFRASTER_ASSIMP_LIBRARY, RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      const char* reason = ::dlerror();
+      failure = reason ? reason : "cannot open";
+      return;
+    }
+    bind(handle, "aiImportFile", library.import_file);
+    bind(handle, "aiReleaseImport", library.release_import);
+    bind(handle, "aiGetErrorString", library.error_string);
+    if (!library.import_file || !library.release_import || !library.error_string) {
+      failure = "it lacks Assimp's C API (aiImportFile, aiReleaseImport, aiGetErrorString)";
+    }  // kept open for the rest of the process
+  });
+  if (!failure.empty()) {
+    refuse(path, "model files are read by Assimp (" FFRASTER_ASSIMP_LIBRARY "), which could not be loaded: " + failure);
+  }
+  return library;
 }
 
 // One mesh of the file under its node's accumulated transform.
@@ -176,9 +222,13 @@ Mesh readMeshFile(const std::string& path, std::uint64_t max_bytes) {
   checkFile(path, max_bytes);
   Mesh mesh;
   {
-    Assimp::Importer importer;  // owns the imported copy; freed at the end of this block
-    const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_ValidateDataStructure);
-    if (!scene) refuse(path, std::string("not a mesh Assimp can read: ") + importer.GetErrorString());
+    const AssimpLibrary& assimp = assimpLibrary(path);
+    // Assimp's imported copy, freed at the end of this block.
+    const auto release = [&assimp](const aiScene* imported) { assimp.release_import(imported); };
+    const std::unique_ptr<const aiScene, decltype(release)> imported(
+        assimp.import_file(path.c_str(), aiProcess_Triangulate | aiProcess_ValidateDataStructure), release);
+    const aiScene* scene = imported.get();
+    if (!scene) refuse(path, std::string("not a mesh Assimp can read: ") + assimp.error_string());
     if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) refuse(path, "the file is incomplete (Assimp read no complete scene)");
     if (scene->mNumMeshes == 0) refuse(path, "contains no mesh");
     const std::vector<MeshInstance> instances = meshInstances(*scene);

@@ -293,7 +293,10 @@ bool decodePng(std::FILE* file, PngContents& contents, PngReadError& error) {
   Rgba8Image& image = contents.image;
   image.width = int(png_get_image_width(png, info));
   image.height = int(png_get_image_height(png, info));
-  image.pixels.resize(std::size_t(image.width) * image.height * 4);
+  const std::size_t bytes = std::size_t(image.width) * image.height * 4;
+  image.pixels.reserve(bytes);
+  adviseHugePages(image.pixels.data(), bytes);  // an HD image: 2 thousand page faults otherwise
+  image.pixels.resize(bytes);
   rows.resize(std::size_t(image.height));
   for (int y = 0; y < image.height; ++y) rows[y] = image.pixels.data() + std::size_t(y) * image.width * 4;
   png_read_image(png, rows.data());

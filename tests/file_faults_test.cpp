@@ -208,10 +208,13 @@ void interruptSequence(int signal_number) {
   const Child child = startTool(directory, {"render", "scene.json", "-q", "--frames", "1-400", "--orbit", "360",
                                             "-o", "f.####.png", "--aovs", "f.####.exr", "--exr-compression", "none"});
   ASSERT_TRUE(waitForFile(directory / "f.0002.exr", std::chrono::seconds(120)));
-  // A PNG and EXR render never maps OpenImageIO's library chain.
+  // A PNG and EXR render never maps OpenImageIO's library chain, nor Assimp (no model file
+  // is read) nor OpenSSL's libcrypto (the stamps' SHA-256 is Nettle's).
   const std::string maps = mapsOf(child.pid);
   EXPECT_TRUE(contains(maps, "libOpenEXR"));
   EXPECT_FALSE(contains(maps, "libOpenImageIO"));
+  EXPECT_FALSE(contains(maps, "libassimp"));
+  EXPECT_FALSE(contains(maps, "libcrypto"));
   ::kill(child.pid, signal_number);
   const ToolRun run = waitFor(child);
   EXPECT_EQ(run.status, 128 + signal_number) << run.error_output;
@@ -238,6 +241,23 @@ TEST(FileFaults, OpenImageIoIsLoadedOnlyForItsFormats) {
   ::kill(child.pid, SIGTERM);
   EXPECT_EQ(waitFor(child).status, 128 + SIGTERM);
   EXPECT_FALSE(hasTemporary(directory));
+}
+
+TEST(FileFaults, AssimpIsLoadedOnlyWhenAModelFileIsRead) {
+  // The same kind of process maps it once a scene reads a model: the check above is not vacuous.
+  const fs::path directory = freshDirectory("model");
+  std::ofstream(directory / "triangle.ply") << "ply\nformat ascii 1.0\nelement vertex 3\n"
+                                               "property float x\nproperty float y\nproperty float z\n"
+                                               "element face 1\nproperty list uchar int vertex_indices\n"
+                                               "end_header\n-1 -1 0\n1 -1 0\n0 1 0\n3 0 1 2\n";
+  std::ofstream(directory / "model.json")
+      << R"({"version": 1, "image": {"width": 320, "height": 240}, "camera": {"eye": [0, -3, 1]},
+            "objects": [{"shape": "mesh", "file": ")" << (directory / "triangle.ply").string() << R"("}]})";
+  const Child child = startTool(directory, {"render", "model.json", "-q", "--frames", "1-400", "-o", "f.####.png"});
+  ASSERT_TRUE(waitForFile(directory / "f.0002.png", std::chrono::seconds(120)));
+  EXPECT_TRUE(contains(mapsOf(child.pid), "libassimp"));
+  ::kill(child.pid, SIGTERM);
+  EXPECT_EQ(waitFor(child).status, 128 + SIGTERM);
 }
 
 }  // namespace
