@@ -245,6 +245,13 @@ void addCameraAttributes(Imf::Header& header, const Scene& scene) {
   header.insert("ffraster/scene", Imf::StringAttribute(sceneToJson(scene)));
 }
 
+// zlib's level for ZIP and ZIPS (and DWA's lossless zip stage). Not an attribute: it changes
+// how well the blocks deflate, never a value (every channel and attribute compared exactly
+// with level 4's files). OpenEXR 3.1's default is 4. An HD frame with every AOV (20
+// channels, 166 MB), on one core: level 6 1454 ms, 32.15 MB; 4 1296 ms, 32.23 MB;
+// 3 1062 ms, 32.90 MB; 1 1043 ms, 33.17 MB. Level 3 costs 18 % less than 4 for 2 % more bytes.
+constexpr int kExrZipLevel = 3;
+
 Imf::Compression toImf(ExrCompression compression) {
   static const Imf::Compression table[] = {
       Imf::NO_COMPRESSION, Imf::RLE_COMPRESSION,   Imf::ZIPS_COMPRESSION, Imf::ZIP_COMPRESSION,
@@ -286,6 +293,7 @@ void writeExr(const std::string& path, const Scene& scene, int width, int height
               ExrCompression compression, const FileMetadata& metadata) {
   Imf::Header header(width, height);  // display window = data window, increasing y
   header.compression() = toImf(compression);
+  header.zipCompressionLevel() = kExrZipLevel;
   addCameraAttributes(header, scene);
   for (const auto& [key, value] : metadata) header.insert(key, Imf::StringAttribute(value));
   for (const auto& [key, value] : attributes) header.insert(key, Imf::StringAttribute(value));
