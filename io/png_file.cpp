@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace ffraster {
@@ -101,13 +102,23 @@ void filterRow(int type, const std::uint8_t* row, const std::uint8_t* above, std
 }
 
 // libpng's heuristic: the filtered row whose bytes, read as signed, sum smallest in magnitude.
+// Summed in 32 bits over stretches of 2^24 bytes (of at most 128 each: no overflow), which
+// the compiler vectorises wider than a 64-bit sum.
 std::uint64_t filteredCost(const std::uint8_t* bytes, std::size_t n) {
-  std::uint64_t sum = 0;
-  for (std::size_t i = 0; i < n; ++i) sum += bytes[i] < 128 ? bytes[i] : 256 - bytes[i];
-  return sum;
+  constexpr std::size_t kStretch = std::size_t{1} << 24;
+  std::uint64_t total = 0;
+  for (std::size_t start = 0; start < n; start += kStretch) {
+    const std::size_t end = std::min(n, start + kStretch);
+    std::uint32_t sum = 0;
+    for (std::size_t i = start; i < end; ++i) sum += bytes[i] < 128 ? bytes[i] : 256u - bytes[i];
+    total += sum;
+  }
+  return total;
 }
 
-// One filtered row: the filter byte, then the bytes.
+// One filtered row: the filter byte, then the bytes. Each filter is tried into a candidate
+// buffer, which becomes the best one when it costs less (the first of equal costs wins):
+// one copy a row, not one per improvement.
 void filterBestRow(const std::uint8_t* row, const std::uint8_t* above, std::size_t n, bool none_only,
                    std::uint8_t* out, std::vector<std::uint8_t>& scratch) {
   if (none_only) {
@@ -115,17 +126,20 @@ void filterBestRow(const std::uint8_t* row, const std::uint8_t* above, std::size
     std::memcpy(out + 1, row, n);
     return;
   }
-  scratch.resize(n);
+  scratch.resize(2 * n);
+  std::uint8_t* best = scratch.data();
+  std::uint8_t* candidate = scratch.data() + n;
   std::uint64_t best_cost = ~std::uint64_t(0);
   for (int type = 0; type < 5; ++type) {
-    filterRow(type, row, above, n, scratch.data());
-    const std::uint64_t cost = filteredCost(scratch.data(), n);
+    filterRow(type, row, above, n, candidate);
+    const std::uint64_t cost = filteredCost(candidate, n);
     if (cost < best_cost) {
       best_cost = cost;
       out[0] = std::uint8_t(type);
-      std::memcpy(out + 1, scratch.data(), n);
+      std::swap(best, candidate);
     }
   }
+  std::memcpy(out + 1, best, n);
 }
 
 // Not value-initialised: every byte is written, and zeroing 8 MB is a measurable part of a
