@@ -4,7 +4,9 @@
 Contract: runs each command of the table below with the tool under test (and, with
 --baseline, with an older build of the tool in the same run, alternating command by
 command so both see the same machine load), --runs times each, and reports the median wall
-time and the peak resident memory of the process (wait4's ru_maxrss). Every run writes
+time, the median CPU time (user + system, wait4's rusage: less sensitive than wall time to
+other work on the machine) and the peak resident memory (ru_maxrss). The load average
+before and after is stated with the table. Every run writes
 into a fresh scratch directory, so no run reads a file an earlier one cached in the
 process. The outputs of the two tools are compared pixel for pixel with `ffraster diff`
 (the pixels must not change). With --write FILE the table replaces the text between
@@ -61,7 +63,7 @@ def run_once(tool, arguments, scratch, fixtures):
     # `diff` of two different images exits 1 (warn) or 2 (fail) as idiff does.
     if code != 0 and not (arguments[0] == "diff" and code in (1, 2)):
         sys.exit(f"end_to_end: {' '.join(argv)} exited {code}: {stderr.strip()}")
-    return elapsed, usage.ru_maxrss  # seconds, KiB
+    return elapsed, usage.ru_maxrss, usage.ru_utime + usage.ru_stime  # seconds, KiB, seconds
 
 
 def make_fixtures(tool, directory):
@@ -117,10 +119,11 @@ def measure(tools, runs):
 
 
 def summarize(samples):
-    return statistics.median(s[0] for s in samples), max(s[1] for s in samples)
+    return (statistics.median(s[0] for s in samples), max(s[1] for s in samples),
+            statistics.median(s[2] for s in samples))
 
 
-def format_table(rows, tools, runs):
+def format_table(rows, tools, runs, loads):
     cpu = platform.machine()
     for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
         if line.startswith("model name"):
@@ -128,22 +131,23 @@ def format_table(rows, tools, runs):
             break
     lines = [f"Measured {time.strftime('%Y-%m-%d')} on {cpu}, {os.cpu_count()} hardware threads, "
              f"median of {runs} runs, process start to file on disk; peak RSS is the largest "
-             "of the runs. Regenerate: `bench/end_to_end.py --tool build/ffraster "
-             "--baseline-commit <before> --write docs/benchmarks.md`.", ""]
+             "of the runs; CPU is the median user + system time. Load average (1 min) "
+             f"{loads[0]:.2f} before, {loads[1]:.2f} after. Regenerate: `bench/end_to_end.py "
+             "--tool build/ffraster --baseline-commit <before> --write docs/benchmarks.md`.", ""]
     if len(tools) == 2:
-        lines += ["| what the user runs | target | before | now | × faster | RSS before → now | same pixels |",
-                  "|---|---|---:|---:|---:|---:|:-:|"]
+        lines += ["| what the user runs | target | before | now | × faster | CPU before → now | RSS before → now | same pixels |",
+                  "|---|---|---:|---:|---:|---:|---:|:-:|"]
     else:
-        lines += ["| what the user runs | target | now | RSS |", "|---|---|---:|---:|"]
+        lines += ["| what the user runs | target | now | CPU | RSS |", "|---|---|---:|---:|---:|"]
     for label, target, results, identical in rows:
-        new_ms, new_rss = results[tools[0]]
+        new_ms, new_rss, new_cpu = results[tools[0]]
         if len(tools) == 2:
-            old_ms, old_rss = results[tools[1]]
+            old_ms, old_rss, old_cpu = results[tools[1]]
             same = "–" if identical is None else ("yes" if identical else "**NO**")
             lines.append(f"| {label} | {target} | {ms(old_ms)} | {ms(new_ms)} | {old_ms / new_ms:.1f} | "
-                         f"{old_rss // 1024} → {new_rss // 1024} MiB | {same} |")
+                         f"{ms(old_cpu)} → {ms(new_cpu)} | {old_rss // 1024} → {new_rss // 1024} MiB | {same} |")
         else:
-            lines.append(f"| {label} | {target} | {ms(new_ms)} | {new_rss // 1024} MiB |")
+            lines.append(f"| {label} | {target} | {ms(new_ms)} | {ms(new_cpu)} | {new_rss // 1024} MiB |")
     return "\n".join(lines)
 
 
@@ -187,7 +191,9 @@ def main():
     baseline = args.baseline or (build_baseline(args.baseline_commit) if args.baseline_commit else None)
     if baseline:
         tools.append(os.path.abspath(baseline))
-    table = format_table(measure(tools, args.runs), tools, args.runs)
+    load_before = os.getloadavg()[0]
+    rows = measure(tools, args.runs)
+    table = format_table(rows, tools, args.runs, (load_before, os.getloadavg()[0]))
     print(table)
     if args.write:
         write_table(args.write, table)
