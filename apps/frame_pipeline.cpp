@@ -27,7 +27,7 @@ struct DrawnFrame {
 // frame is drawn and released once it is written, so at most `capacity` frames exist.
 class FrameHandOver {
  public:
-  explicit FrameHandOver(int capacity) : capacity_(capacity) {}
+  explicit FrameHandOver(int capacity) : capacity_(capacity) { spares_.reserve(std::size_t(capacity)); }
 
   // Waits for a free slot; false once the writer has given up.
   bool reserve() {

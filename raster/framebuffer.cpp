@@ -10,12 +10,16 @@
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
 namespace ffraster {
+
+static_assert(std::is_nothrow_move_constructible_v<Framebuffer>,
+              "containers of framebuffers must move them, not copy 16 MB when they grow");
 
 namespace {
 

@@ -22,6 +22,7 @@
 #include <atomic>
 #include <cstdint>
 #include <mutex>
+#include <utility>
 #include <vector>
 
 namespace ffraster {
@@ -93,16 +94,24 @@ class Framebuffer {
   static std::uint64_t bytesNeeded(int width, int height, bool with_aovs);
 
  private:
-  // Which tiles still wait for the recorded clear. Copyable (a copy gets its own mutex).
+  // Which tiles still wait for the recorded clear. Copyable and movable (a copy gets its own
+  // mutex); the moves do not throw, so a framebuffer moves (never copies) when a container
+  // of them grows.
   struct PendingClears {
     std::vector<std::uint8_t> tiles;  // per tile, row-major: 1 while pending
     std::atomic<bool> any{false};
     std::mutex resolving;  // serialises concurrent resolveClears() of const readers
     PendingClears() = default;
     PendingClears(const PendingClears& other) : tiles(other.tiles), any(other.any.load()) {}
+    PendingClears(PendingClears&& other) noexcept : tiles(std::move(other.tiles)), any(other.any.exchange(false)) {}
     PendingClears& operator=(const PendingClears& other) {
       tiles = other.tiles;
       any = other.any.load();
+      return *this;
+    }
+    PendingClears& operator=(PendingClears&& other) noexcept {
+      tiles = std::move(other.tiles);
+      any = other.any.exchange(false);
       return *this;
     }
   };
