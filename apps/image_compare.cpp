@@ -1,9 +1,12 @@
 // Image comparison: see image_compare.h for the contract.
 #include <apps/image_compare.h>
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <sstream>
+#include <vector>
 
 namespace ffraster {
 
@@ -27,17 +30,19 @@ bool exceedsPercent(std::uint64_t count, double percent, std::uint64_t pixels) {
   return double(count) > percent / 100.0 * double(pixels);
 }
 
-}  // namespace
-
-ImageDifference compareImages(const Rgba8Image& a, const Rgba8Image& b, int threshold) {
+// The counts of pixels [begin, end), with the sum of their channel differences.
+struct PartDifference {
   ImageDifference d;
-  if (a.width != b.width || a.height != b.height) {
-    d.same_size = false;
-    return d;
-  }
-  d.pixels = std::uint64_t(a.width) * std::uint64_t(a.height);
   std::uint64_t sum = 0;
-  for (std::uint64_t i = 0; i < d.pixels; ++i) {
+};
+
+PartDifference comparePixels(const Rgba8Image& a, const Rgba8Image& b, int threshold, std::uint64_t begin,
+                             std::uint64_t end) {
+  PartDifference part;
+  ImageDifference& d = part.d;
+  d.pixels = end - begin;
+  std::uint64_t& sum = part.sum;
+  for (std::uint64_t i = begin; i < end; ++i) {
     int pixel_max = 0;
     for (int c = 0; c < 4; ++c) {
       const int diff = channelDifference(a, b, i, c);
@@ -52,6 +57,40 @@ ImageDifference compareImages(const Rgba8Image& a, const Rgba8Image& b, int thre
       d.max_x = int(i % std::uint64_t(a.width));
       d.max_y = int(i / std::uint64_t(a.width));
       d.max_channel = largestChannel(a, b, i);
+    }
+  }
+  return part;
+}
+
+}  // namespace
+
+// Fixed stretches of pixels compared in parallel and merged in order, so the first pixel
+// with the largest difference is the one a single pass finds, for any thread count.
+ImageDifference compareImages(const Rgba8Image& a, const Rgba8Image& b, int threshold) {
+  ImageDifference d;
+  if (a.width != b.width || a.height != b.height) {
+    d.same_size = false;
+    return d;
+  }
+  const std::uint64_t pixels = std::uint64_t(a.width) * std::uint64_t(a.height);
+  constexpr std::uint64_t kStretch = std::uint64_t{1} << 16;
+  std::vector<PartDifference> parts(std::size_t((pixels + kStretch - 1) / kStretch));
+  tbb::parallel_for(std::size_t(0), parts.size(), [&](std::size_t k) {
+    parts[k] = comparePixels(a, b, threshold, k * kStretch, std::min(pixels, (k + 1) * kStretch));
+  });
+  std::uint64_t sum = 0;
+  for (const PartDifference& whole_part : parts) {
+    const ImageDifference& part = whole_part.d;
+    d.pixels += part.pixels;
+    d.differing_pixels += part.differing_pixels;
+    d.pixels_above_threshold += part.pixels_above_threshold;
+    for (std::size_t k = 0; k < d.histogram.size(); ++k) d.histogram[k] += part.histogram[k];
+    sum += whole_part.sum;
+    if (part.max_difference > d.max_difference) {
+      d.max_difference = part.max_difference;
+      d.max_x = part.max_x;
+      d.max_y = part.max_y;
+      d.max_channel = part.max_channel;
     }
   }
   d.mean_difference = d.pixels ? double(sum) / double(d.pixels * 4) : 0.0;
