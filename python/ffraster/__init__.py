@@ -32,7 +32,9 @@ def render(scene, threads=0, aovs=False):
 
     threads: worker threads, 0 for all cores; the bytes do not depend on it.
     aovs: also fill the geometric planes (normal, position, uv, and from them depth and
-    coverage). color, zbuffer and depth_window are always there.
+    coverage) and the ID planes (object_id: i + 1 for scene.objects[i], primitive_id: the
+    triangle's index in its object; both 0 on the background). color, zbuffer and
+    depth_window are always there.
 
     result.depth is positive eye-space depth in scene units (the distance along the view
     axis, -z in GL eye space), +inf on the background. The GIL is released while drawing.
@@ -76,11 +78,15 @@ class Renderer:
         return self._native.render(self._scene._native, self.threads if threads is None else threads)
 
     @property
-    def mesh_builds(self):
-        return self._native.mesh_builds
+    def mesh_reads(self):
+        """How many times a mesh (numpy or model file) was read into the renderer: once per mesh
+        object, at construction; renders never read or rebuild geometry."""
+        return self._native.mesh_reads
 
     @property
     def framebuffers_allocated(self):
+        """How many framebuffers the renderer has made: 1 when no result outlives the next
+        render, 2 for a loop that keeps the previous result while rendering the next."""
         return self._native.framebuffers_allocated
 
 
