@@ -78,12 +78,13 @@ def test_import_and_render_load_no_image_library(tmp_path):
     assert "_core" in maps
     for library in HEAVY_LIBRARIES + ("_io.",):
         assert library not in maps, library
-    # The check can fail: writing a file loads the writers, reading a model the importer.
+    # The check can fail: writing a file loads the writers.
     maps = loaded_libraries(f"""
         import ffraster
         ffraster.render(ffraster.Scene.from_file({scene!r})).write_png({str(tmp_path / 'a.png')!r})
     """)
-    assert "_io." in maps and "libOpenEXR" in maps and "libassimp" in maps  # _io links both
+    assert "_io." in maps and "libOpenEXR" in maps  # _io links OpenEXR
+    assert "libassimp" not in maps  # opened by io/mesh_file.cpp only when a model file is read
     # OpenImageIO is loaded later still (only for formats other than PNG and EXR): its name at
     # least is the one installed.
     assert glob.glob("/usr/lib/*/libOpenImageIO.so*")
