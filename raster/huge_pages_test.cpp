@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/mman.h>
+
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -36,14 +38,28 @@ bool advisedForHugePages(const void* address) {
   return flags.find(" hg") != std::string::npos;
 }
 
+// Whether this system shows the advice in smaps at all: a mapping advised here directly.
+// (qemu-user, which the ARM64 CI step runs the core tests under, ignores madvise.)
+bool systemShowsHugePageAdvice() {
+  constexpr std::size_t kBytes = 4 * kMiB;
+  void* control = ::mmap(nullptr, kBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (control == MAP_FAILED) return false;
+  const bool shown = ::madvise(control, kBytes, MADV_HUGEPAGE) == 0 && advisedForHugePages(control);
+  ::munmap(control, kBytes);
+  return shown;
+}
+
 TEST(HugePages, LargeBlocksAreAlignedAndAdvised) {
   if (!usesHugePagePool(kPooledBytes)) GTEST_SKIP() << "no MADV_HUGEPAGE on this system";
+  const bool check_advice = systemShowsHugePageAdvice();
   for (std::size_t bytes : {kPooledBytes, 300 * std::size_t{1024}, 3 * kMiB, 9 * kMiB + 5}) {
     void* block = allocateHugePageBlock(bytes);
     ASSERT_NE(block, nullptr);
     const std::size_t alignment = bytes < 2 * kMiB ? kPooledBytes : 2 * kMiB;
     EXPECT_EQ(reinterpret_cast<std::uintptr_t>(block) % alignment, 0u) << bytes;
-    EXPECT_TRUE(advisedForHugePages(block)) << bytes << ": " << vmFlagsAt(block);
+    if (check_advice) {
+      EXPECT_TRUE(advisedForHugePages(block)) << bytes << ": " << vmFlagsAt(block);
+    }
     freeHugePageBlock(block, bytes);
   }
 }
