@@ -2,6 +2,7 @@
 #include <io/png_file.h>
 
 #include <io/file_writer.h>
+#include <raster/huge_pages.h>
 
 #include <png.h>
 #include <tbb/parallel_for.h>
@@ -14,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace ffraster {
@@ -100,13 +102,23 @@ void filterRow(int type, const std::uint8_t* row, const std::uint8_t* above, std
 }
 
 // libpng's heuristic: the filtered row whose bytes, read as signed, sum smallest in magnitude.
+// Summed in 32 bits over stretches of 2^24 bytes (of at most 128 each: no overflow), which
+// the compiler vectorises wider than a 64-bit sum.
 std::uint64_t filteredCost(const std::uint8_t* bytes, std::size_t n) {
-  std::uint64_t sum = 0;
-  for (std::size_t i = 0; i < n; ++i) sum += bytes[i] < 128 ? bytes[i] : 256 - bytes[i];
-  return sum;
+  constexpr std::size_t kStretch = std::size_t{1} << 24;
+  std::uint64_t total = 0;
+  for (std::size_t start = 0; start < n; start += kStretch) {
+    const std::size_t end = std::min(n, start + kStretch);
+    std::uint32_t sum = 0;
+    for (std::size_t i = start; i < end; ++i) sum += bytes[i] < 128 ? bytes[i] : 256u - bytes[i];
+    total += sum;
+  }
+  return total;
 }
 
-// One filtered row: the filter byte, then the bytes.
+// One filtered row: the filter byte, then the bytes. Each filter is tried into a candidate
+// buffer, which becomes the best one when it costs less (the first of equal costs wins):
+// one copy a row, not one per improvement.
 void filterBestRow(const std::uint8_t* row, const std::uint8_t* above, std::size_t n, bool none_only,
                    std::uint8_t* out, std::vector<std::uint8_t>& scratch) {
   if (none_only) {
@@ -114,30 +126,34 @@ void filterBestRow(const std::uint8_t* row, const std::uint8_t* above, std::size
     std::memcpy(out + 1, row, n);
     return;
   }
-  scratch.resize(n);
+  scratch.resize(2 * n);
+  std::uint8_t* best = scratch.data();
+  std::uint8_t* candidate = scratch.data() + n;
   std::uint64_t best_cost = ~std::uint64_t(0);
   for (int type = 0; type < 5; ++type) {
-    filterRow(type, row, above, n, scratch.data());
-    const std::uint64_t cost = filteredCost(scratch.data(), n);
+    filterRow(type, row, above, n, candidate);
+    const std::uint64_t cost = filteredCost(candidate, n);
     if (cost < best_cost) {
       best_cost = cost;
       out[0] = std::uint8_t(type);
-      std::memcpy(out + 1, scratch.data(), n);
+      std::swap(best, candidate);
     }
   }
+  std::memcpy(out + 1, best, n);
 }
 
-// Not value-initialised: every byte is written, and zeroing 8 MB is a measurable part of a frame.
-using ByteBuffer = std::unique_ptr<std::uint8_t[]>;
+// Not value-initialised: every byte is written, and zeroing 8 MB is a measurable part of a
+// frame. Huge-page backed, and reused from frame to frame (raster/huge_pages.h).
+using ByteBuffer = HugePageVector<std::uint8_t>;
 
 ByteBuffer filterImage(int width, int height, const std::uint8_t* rgba, bool none_only) {
   const std::size_t row_bytes = std::size_t(width) * kBytesPerPixel;
-  ByteBuffer filtered(new std::uint8_t[std::size_t(height) * (row_bytes + 1)]);
+  ByteBuffer filtered(std::size_t(height) * (row_bytes + 1));
   const std::vector<std::uint8_t> zeros(row_bytes, 0);
   tbb::parallel_for(0, height, [&](int y) {
     thread_local std::vector<std::uint8_t> scratch;
     const std::uint8_t* above = y > 0 ? rgba + (y - 1) * row_bytes : zeros.data();
-    filterBestRow(rgba + y * row_bytes, above, row_bytes, none_only, filtered.get() + y * (row_bytes + 1), scratch);
+    filterBestRow(rgba + y * row_bytes, above, row_bytes, none_only, filtered.data() + y * (row_bytes + 1), scratch);
   });
   return filtered;
 }
@@ -151,24 +167,49 @@ struct DeflatedBand {
   std::size_t input_size = 0;
 };
 
+// A raw deflate stream at `level`, kept by each thread and reset for every band: zlib's
+// 270 KB of state are allocated (and their pages faulted in) once per thread, not per band.
+// deflateReset leaves a stream exactly as deflateInit2 made it.
+class ThreadDeflater {
+ public:
+  ~ThreadDeflater() {
+    if (level_ >= 0) deflateEnd(&z_);
+  }
+  z_stream& stream(int level) {
+    if (level_ == level) {
+      if (deflateReset(&z_) != Z_OK) throw std::runtime_error("PNG: deflateReset failed");
+      return z_;
+    }
+    if (level_ >= 0) deflateEnd(&z_);
+    level_ = -1;
+    z_ = z_stream{};
+    if (deflateInit2(&z_, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::bad_alloc();
+    level_ = level;
+    return z_;
+  }
+
+ private:
+  z_stream z_{};
+  int level_ = -1;
+};
+
 DeflatedBand deflateBand(const std::uint8_t* start, std::size_t size, const std::uint8_t* stream_start,
                          int level, bool last) {
-  z_stream z{};
-  if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::bad_alloc();
+  thread_local ThreadDeflater deflater;
+  z_stream& z = deflater.stream(level);
   // Primed with the window before the band, so splitting costs almost nothing in size.
   const std::size_t dictionary = std::min<std::size_t>(32768, std::size_t(start - stream_start));
   if (dictionary > 0) deflateSetDictionary(&z, start - dictionary, uInt(dictionary));
   DeflatedBand band;
   const std::size_t capacity = deflateBound(&z, uLong(size)) + 16;
-  band.bytes.reset(new std::uint8_t[capacity]);
+  band.bytes.resize(capacity);
   z.next_in = const_cast<Bytef*>(start);
   z.avail_in = uInt(size);
-  z.next_out = band.bytes.get();
+  z.next_out = band.bytes.data();
   z.avail_out = uInt(capacity);
   const int result = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
   const bool complete = last ? result == Z_STREAM_END : (result == Z_OK && z.avail_in == 0);
   band.size = capacity - z.avail_out;
-  deflateEnd(&z);
   if (!complete) throw std::runtime_error("PNG: deflate did not finish a band");
   band.adler = adler32(adler32(0L, Z_NULL, 0), start, uInt(size));
   band.input_size = size;
@@ -192,8 +233,8 @@ void appendImageData(std::string& out, int width, int height, const std::uint8_t
   std::vector<DeflatedBand> deflated(static_cast<std::size_t>(bands));
   tbb::parallel_for(0, bands, [&](int b) {
     const int first = b * kPngBandRows, last = std::min(height, first + kPngBandRows);
-    deflated[b] = deflateBand(filtered.get() + first * row_bytes, std::size_t(last - first) * row_bytes,
-                              filtered.get(), level, b == bands - 1);
+    deflated[b] = deflateBand(filtered.data() + first * row_bytes, std::size_t(last - first) * row_bytes,
+                              filtered.data(), level, b == bands - 1);
   });
   std::size_t total = 2 + 4;
   for (const DeflatedBand& band : deflated) total += band.size;
@@ -201,7 +242,7 @@ void appendImageData(std::string& out, int width, int height, const std::uint8_t
   out += zlibHeader(level);
   uLong adler = adler32(0L, Z_NULL, 0);
   for (const DeflatedBand& band : deflated) {
-    out.append(reinterpret_cast<const char*>(band.bytes.get()), band.size);
+    out.append(reinterpret_cast<const char*>(band.bytes.data()), band.size);
     adler = adler32_combine(adler, band.adler, z_off_t(band.input_size));
   }
   putBigEndian32(out, std::uint32_t(adler));
@@ -266,7 +307,10 @@ bool decodePng(std::FILE* file, PngContents& contents, PngReadError& error) {
   Rgba8Image& image = contents.image;
   image.width = int(png_get_image_width(png, info));
   image.height = int(png_get_image_height(png, info));
-  image.pixels.resize(std::size_t(image.width) * image.height * 4);
+  const std::size_t bytes = std::size_t(image.width) * image.height * 4;
+  image.pixels.reserve(bytes);
+  adviseHugePages(image.pixels.data(), bytes);  // an HD image: 2 thousand page faults otherwise
+  image.pixels.resize(bytes);
   rows.resize(std::size_t(image.height));
   for (int y = 0; y < image.height; ++y) rows[y] = image.pixels.data() + std::size_t(y) * image.width * 4;
   png_read_image(png, rows.data());
