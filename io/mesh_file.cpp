@@ -218,6 +218,16 @@ std::uint64_t meshArrayBytes(std::uint64_t vertices, bool normals, std::uint64_t
   return vertices * sizeof(glm::vec3) * (normals ? 2 : 1) + triangles * 3 * sizeof(std::uint32_t);
 }
 
+// Assimp's C API keeps the last error in one string for the whole process, so an import
+// and the reading of its error happen under one lock (threads may read files at once).
+const aiScene* importScene(const AssimpLibrary& assimp, const std::string& path, std::string& error) {
+  static std::mutex import_mutex;
+  const std::lock_guard<std::mutex> lock(import_mutex);
+  const aiScene* scene = assimp.import_file(path.c_str(), aiProcess_Triangulate | aiProcess_ValidateDataStructure);
+  if (!scene) error = assimp.error_string();
+  return scene;
+}
+
 Mesh readMeshFile(const std::string& path, std::uint64_t max_bytes) {
   checkFile(path, max_bytes);
   Mesh mesh;
@@ -225,10 +235,10 @@ Mesh readMeshFile(const std::string& path, std::uint64_t max_bytes) {
     const AssimpLibrary& assimp = assimpLibrary(path);
     // Assimp's imported copy, freed at the end of this block.
     const auto release = [&assimp](const aiScene* imported) { assimp.release_import(imported); };
-    const std::unique_ptr<const aiScene, decltype(release)> imported(
-        assimp.import_file(path.c_str(), aiProcess_Triangulate | aiProcess_ValidateDataStructure), release);
+    std::string error;
+    const std::unique_ptr<const aiScene, decltype(release)> imported(importScene(assimp, path, error), release);
     const aiScene* scene = imported.get();
-    if (!scene) refuse(path, std::string("not a mesh Assimp can read: ") + assimp.error_string());
+    if (!scene) refuse(path, "not a mesh Assimp can read: " + error);
     if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) refuse(path, "the file is incomplete (Assimp read no complete scene)");
     if (scene->mNumMeshes == 0) refuse(path, "contains no mesh");
     const std::vector<MeshInstance> instances = meshInstances(*scene);

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <mutex>
+#include <new>
 #include <vector>
 
 #if defined(__linux__)
@@ -19,7 +20,7 @@ namespace {
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
 constexpr std::size_t kSlabBytes = std::size_t{8} << 20;
 constexpr std::size_t kGrain = kPooledBytes;  // size classes of slab blocks
-constexpr std::size_t kSmallClasses = kHugePage / kGrain;
+constexpr std::size_t kSmallClasses = kHugePage / kGrain + 1;  // 64 KiB .. 2 MiB, by 64 KiB
 
 std::size_t roundUp(std::size_t bytes, std::size_t unit) { return (bytes + unit - 1) / unit * unit; }
 
@@ -48,11 +49,21 @@ class HugePagePool {
   void free(void* block, std::size_t bytes) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (bytes < kHugePage) {
-      small_free_[roundUp(bytes, kGrain) / kGrain].push_back(block);
+      // A list that cannot grow loses the block (a slab's piece cannot be unmapped alone);
+      // free() is reached from noexcept deallocate().
+      try {
+        small_free_[roundUp(bytes, kGrain) / kGrain].push_back(block);
+      } catch (const std::bad_alloc&) {
+      }
       return;
     }
     const std::size_t size = roundUp(bytes, kHugePage);
-    large_free_.push_back({block, size});
+    try {
+      large_free_.push_back({block, size});
+    } catch (const std::bad_alloc&) {
+      ::munmap(block, size);
+      return;
+    }
     cached_large_ += size;
     while (cached_large_ > kCachedLargeBytes) {  // the oldest go back to the system
       ::munmap(large_free_.front().block, large_free_.front().bytes);

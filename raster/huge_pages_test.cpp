@@ -7,9 +7,9 @@
 #include <sys/mman.h>
 
 #include <cstdint>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
-#include <numeric>
 #include <string>
 
 namespace ffraster {
@@ -75,11 +75,27 @@ TEST(HugePages, FreedBlocksAreReusedForTheSameSize) {
   }
 }
 
-TEST(HugePages, SmallBlocksComeFromOperatorNew) {
+TEST(HugePages, OnlyBlocksOfAtLeast64KiBComeFromThePool) {
   EXPECT_FALSE(usesHugePagePool(kPooledBytes - 1));
-  HugePageVector<int> small(100);
-  std::iota(small.begin(), small.end(), 0);
-  EXPECT_EQ(small[99], 99);
+  if (!usesHugePagePool(kPooledBytes)) GTEST_SKIP() << "no MADV_HUGEPAGE on this system";
+  EXPECT_TRUE(usesHugePagePool(kPooledBytes));
+}
+
+// Every size class of the slabs, up to the last one below 2 MiB (which rounds up to
+// exactly 2 MiB: a class past the end of the free lists once), is freed and reused.
+TEST(HugePages, EverySmallSizeClassIsReused) {
+  if (!usesHugePagePool(kPooledBytes)) GTEST_SKIP() << "no MADV_HUGEPAGE on this system";
+  for (std::size_t bytes = kPooledBytes; bytes < 2 * kMiB; bytes += kPooledBytes / 2) {
+    for (std::size_t size : {bytes, bytes + 1, 2 * kMiB - 1}) {
+      void* first = allocateHugePageBlock(size);
+      ASSERT_NE(first, nullptr) << size;
+      std::memset(first, 0x5A, size);
+      freeHugePageBlock(first, size);
+      void* second = allocateHugePageBlock(size);
+      EXPECT_EQ(first, second) << size;
+      freeHugePageBlock(second, size);
+    }
+  }
 }
 
 TEST(HugePages, VectorsKeepTheirContentsThroughGrowthAndCopies) {
