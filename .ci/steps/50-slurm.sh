@@ -51,16 +51,33 @@ stop_daemons() {
 trap stop_daemons EXIT
 
 # slurmd reads the cgroup hierarchy at start even with proctrack/linuxproc and task/none;
-# a bare chroot (such as ../shared/tools/fresh-debian-run's) has no /sys. Mount sysfs and
-# cgroup2 there for the step's life when root, and unmount them in stop_daemons.
-mount_if_absent() {  # TYPE DIR PROBE: mount TYPE on DIR unless DIR/PROBE exists
-  [ -e "$2/$3" ] && return 0
-  [ "$(id -u)" -eq 0 ] || return 0
-  if mkdir -p "$2" && mount -t "$1" "$1" "$2"; then mounted+=("$2")
-  else echo "50-slurm: could not mount $1 on $2; slurmd may fail" >&2; fi
+# a bare chroot (such as ../shared/tools/fresh-debian-run's) has no /sys. Only then, and
+# only as root, mount sysfs and the hierarchies this process is in (/proc/self/cgroup: the
+# unified cgroup2 one, or each cgroup v1 controller on a tmpfs, as the host has them; a
+# mixture makes slurmd refuse "hybrid mode") for the step's life; stop_daemons unmounts
+# them. A machine whose /sys/fs/cgroup has anything in it is left exactly as it is.
+mount_fs() {  # TYPE OPTIONS DIR
+  if mkdir -p "$3" && mount -t "$1" -o "$2" "$1" "$3"; then mounted+=("$3")
+  else echo "50-slurm: could not mount $1 ($2) on $3; slurmd may fail" >&2; fi
 }
-mount_if_absent sysfs /sys kernel
-mount_if_absent cgroup2 /sys/fs/cgroup cgroup.controllers
+mount_cgroups_if_absent() {
+  [ "$(id -u)" -eq 0 ] || return 0
+  [ -e /sys/kernel ] || mount_fs sysfs rw /sys
+  [ -z "$(ls -A /sys/fs/cgroup 2>/dev/null)" ] || return 0
+  if ! grep -qv '^0::' /proc/self/cgroup; then
+    mount_fs cgroup2 rw /sys/fs/cgroup
+    return 0
+  fi
+  mount_fs tmpfs mode=755 /sys/fs/cgroup
+  local id controllers path name
+  while IFS=: read -r id controllers path; do
+    [ -n "$controllers" ] || continue
+    name=${controllers#name=}
+    case $controllers in name=*) controllers="none,$controllers" ;; esac
+    mount_fs cgroup "$controllers" "/sys/fs/cgroup/$name"
+  done < /proc/self/cgroup
+}
+mount_cgroups_if_absent
 trap 'exit 143' TERM
 trap 'exit 130' INT
 
