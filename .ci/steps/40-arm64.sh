@@ -41,23 +41,15 @@ test_cpus=(${FFRASTER_ARM64_TEST_CPUS-cortex-a72 max})
 kernel_test_cpus=(${FFRASTER_ARM64_KERNEL_TEST_CPUS-max,sve-default-vector-length=16 a64fx})
 threads=2
 start=$SECONDS
+source tools/lib/apt.sh
 
 install_cross_packages() {
-  local packages=(qemu-user-static crossbuild-essential-arm64 libtbb-dev:arm64 libgtest-dev:arm64 libhwy-dev:arm64)
-  local missing=() p sudo_cmd=()
+  local sudo_cmd=()
   [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
-  export DEBIAN_FRONTEND=noninteractive
-  if ! dpkg --print-foreign-architectures | grep -qx arm64; then
-    "${sudo_cmd[@]}" dpkg --add-architecture arm64
-    "${sudo_cmd[@]}" apt-get update -q
-  fi
-  for p in "${packages[@]}"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
-  done
-  if [ ${#missing[@]} -gt 0 ]; then
-    "${sudo_cmd[@]}" apt-get update -q
-    "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
-  fi
+  # arm64 packages are found only once the architecture is added (install_missing_packages
+  # then updates the package lists, since they are missing).
+  dpkg --print-foreign-architectures | grep -qx arm64 || "${sudo_cmd[@]}" dpkg --add-architecture arm64
+  install_missing_packages qemu-user-static crossbuild-essential-arm64 libtbb-dev:arm64 libgtest-dev:arm64 libhwy-dev:arm64
 }
 
 build_cross() {
