@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "raster/face_culling_simd.cpp"
@@ -40,26 +41,21 @@ constexpr std::size_t kMaxGroupLanes = 16;
 // loop the CPU could not overlap one group's lookups with the next group's.
 constexpr std::size_t kRunGroups = 16;
 
-// x and y (six vectors: x of corners 0, 1, 2, then y) of one group in the run buffer.
+// One group in the run buffer: each corner's CullVertex records, (x, y) pairs in lane order.
+// (Plain integers, not CullVertex, which would zero the buffer on every call.)
 struct GroupPositions {
-  alignas(64) std::int32_t lanes[6][kMaxGroupLanes];
+  alignas(64) std::int32_t corners[3][2 * kMaxGroupLanes];
 };
 
-// x and y of the CullVertex records at `slot` (below 2^31): 64-bit gathers (a gather
-// costs per element), then x and y apart.
+// Corner k's x and y of the group's triangles.
 template <class D>
-HWY_INLINE void gatherVertices(D d, const CullVertex* vertices, hn::Vec<D> slot, std::int32_t* x,
-                               std::int32_t* y) {
-  const hn::Half<D> dh;
-  const hn::Rebind<std::int64_t, hn::Half<D>> d64;
-  const auto* base = reinterpret_cast<const std::int64_t*>(vertices);
-  const auto low = hn::GatherIndex(d64, base, hn::PromoteTo(d64, hn::LowerHalf(dh, slot)));
-  const auto high = hn::GatherIndex(d64, base, hn::PromoteTo(d64, hn::UpperHalf(dh, slot)));
-  hn::Store(hn::ConcatEven(d, hn::BitCast(d, high), hn::BitCast(d, low)), d, x);
-  hn::Store(hn::ConcatOdd(d, hn::BitCast(d, high), hn::BitCast(d, low)), d, y);
+HWY_INLINE void loadCorner(D d, const GroupPositions& p, int k, hn::Vec<D>& x, hn::Vec<D>& y) {
+  const auto low = hn::Load(d, p.corners[k]), high = hn::Load(d, p.corners[k] + hn::Lanes(d));
+  x = hn::ConcatEven(d, high, low);
+  y = hn::ConcatOdd(d, high, low);
 }
 
-// The slots of one corner's vertices, through the block-slot table or the contiguous run.
+// The slots of indices, through the block-slot table or the contiguous run.
 template <class D>
 HWY_INLINE hn::Vec<D> slotsOf(D d, const CullInput& input, hn::Vec<D> index) {
   if (input.contiguous_base >= 0) {
@@ -72,14 +68,25 @@ HWY_INLINE hn::Vec<D> slotsOf(D d, const CullInput& input, hn::Vec<D> index) {
   return hn::Add(hn::Shl(table, bits), hn::And(index, hn::Set(d, (1 << input.block_bits) - 1)));
 }
 
-// The three corners of the group's triangles from t on.
+// The three corners of the group's triangles from t on: the slots of its indices as they
+// lie (three corners a triangle), a vector at a time, then one 8-byte copy per corner.
+// Copies, not gathers: on the AVX-512 CPUs measured, 48 loads and stores take less time
+// than six 8-lane 64-bit gathers (docs/benchmarks.md, session 6).
 template <class D>
 HWY_INLINE void gatherGroup(D d, const CullInput& input, std::size_t t, GroupPositions& out) {
-  hn::Vec<D> a, b, c;
-  hn::LoadInterleaved3(d, reinterpret_cast<const std::int32_t*>(input.indices + 3 * t), a, b, c);
-  gatherVertices(d, input.vertices, slotsOf(d, input, a), out.lanes[0], out.lanes[3]);
-  gatherVertices(d, input.vertices, slotsOf(d, input, b), out.lanes[1], out.lanes[4]);
-  gatherVertices(d, input.vertices, slotsOf(d, input, c), out.lanes[2], out.lanes[5]);
+  const std::size_t n = hn::Lanes(d);
+  const auto* indices = reinterpret_cast<const std::int32_t*>(input.indices + 3 * t);
+  alignas(64) std::int32_t slots[3 * kMaxGroupLanes];
+  for (std::size_t i = 0; i < 3; ++i) {
+    hn::Store(slotsOf(d, input, hn::LoadU(d, indices + i * n)), d, slots + i * n);
+  }
+  const auto* vertices = reinterpret_cast<const unsigned char*>(input.vertices);
+  for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      std::memcpy(out.corners[k] + 2 * j, vertices + std::size_t(slots[3 * j + k]) * sizeof(CullVertex),
+                  sizeof(CullVertex));
+    }
+  }
 }
 
 // One edge from a to b as makeEdge builds it, at the bounds' first sample:
@@ -103,8 +110,10 @@ HWY_INLINE void edgeAt(D d, hn::Vec<D> ax, hn::Vec<D> ay, hn::Vec<D> bx, hn::Vec
 template <class D>
 HWY_INLINE hn::Mask<D> coversSample(D d, const GroupPositions& p, hn::Mask<D> swap, hn::Vec<D> x0, hn::Vec<D> y0,
                                     hn::Vec<D> columns, hn::Vec<D> rows, hn::Mask<D> candidates) {
-  const auto px0 = hn::Load(d, p.lanes[0]), px1 = hn::Load(d, p.lanes[1]), px2 = hn::Load(d, p.lanes[2]);
-  const auto py0 = hn::Load(d, p.lanes[3]), py1 = hn::Load(d, p.lanes[4]), py2 = hn::Load(d, p.lanes[5]);
+  hn::Vec<D> px0, px1, px2, py0, py1, py2;
+  loadCorner(d, p, 0, px0, py0);
+  loadCorner(d, p, 1, px1, py1);
+  loadCorner(d, p, 2, px2, py2);
   // Positive area: swap vertices 0 and 1 where the snapped area is negative, as setup does.
   const auto qx0 = hn::IfThenElse(swap, px1, px0), qx1 = hn::IfThenElse(swap, px0, px1);
   const auto qy0 = hn::IfThenElse(swap, py1, py0), qy1 = hn::IfThenElse(swap, py0, py1);
@@ -112,67 +121,81 @@ HWY_INLINE hn::Mask<D> coversSample(D d, const GroupPositions& p, hn::Mask<D> sw
   edgeAt(d, qx0, qy0, qx1, qy1, x0, y0, row0, step_x0, step_y0);
   edgeAt(d, qx1, qy1, px2, py2, x0, y0, row1, step_x1, step_y1);
   edgeAt(d, px2, py2, qx0, qy0, x0, y0, row2, step_x2, step_y2);
+  // A sample is inside when the least of its three edge values is positive; a lane has a
+  // sample inside when the greatest such least value over its samples in bounds is. Vector
+  // minima and maxima, not a compare and mask operation per edge and sample: samples
+  // outside the bounds take the least int32, which no edge value is below.
   const auto zero = hn::Zero(d);
-  auto covered = hn::FirstN(d, 0);
+  const auto outside = hn::Set(d, INT32_MIN), in_bounds = hn::Set(d, INT32_MAX);
+  hn::Vec<D> column_limit[4];
+  for (int dx = 0; dx < 4; ++dx) column_limit[dx] = hn::IfThenElse(hn::Gt(columns, hn::Set(d, dx)), in_bounds, outside);
+  auto best = outside;
   for (int dy = 0; dy < 4; ++dy) {
-    const auto row_ok = both(candidates, hn::Gt(rows, hn::Set(d, dy)));
-    if (hn::AllFalse(d, row_ok)) break;
+    const auto row_in_bounds = hn::Gt(rows, hn::Set(d, dy));
+    if (hn::AllFalse(d, both(candidates, row_in_bounds))) break;
     auto v0 = row0, v1 = row1, v2 = row2;
+    auto row_best = outside;
     for (int dx = 0; dx < 4; ++dx) {
-      const auto inside =
-          both(both(both(both(row_ok, hn::Gt(columns, hn::Set(d, dx))), hn::Gt(v0, zero)), hn::Gt(v1, zero)),
-               hn::Gt(v2, zero));
-      covered = hn::Or(covered, inside);
+      const auto least = hn::Min(hn::Min(v0, v1), hn::Min(v2, column_limit[dx]));
+      row_best = hn::Max(row_best, least);
       v0 = hn::Add(v0, step_x0);
       v1 = hn::Add(v1, step_x1);
       v2 = hn::Add(v2, step_x2);
     }
+    best = hn::Max(best, hn::IfThenElse(row_in_bounds, row_best, outside));
     row0 = hn::Add(row0, step_y0);
     row1 = hn::Add(row1, step_y1);
     row2 = hn::Add(row2, step_y2);
   }
-  return covered;
+  return both(candidates, hn::Gt(best, zero));
 }
 
+// What a group's test reads of the draw, set once per call: read through the context in
+// the loop, the fields would be reloaded after every survivor stored (a uint32_t store
+// may alias them), and the cull mode would be a branch per group.
 template <class D>
-HWY_INLINE std::uint64_t maskBits(D d, hn::Mask<D> mask) {
-  std::uint8_t bytes[8] = {};
-  hn::StoreMaskBits(d, mask, bytes);
-  std::uint64_t bits = 0;
-  for (int i = 0; i < 8; ++i) bits |= std::uint64_t(bytes[i]) << (8 * i);
-  return bits;
-}
+struct GroupRules {
+  hn::Mask<D> keep_ccw, keep_cw;  // whether counter-clockwise / clockwise triangles are kept
+  hn::Vec<D> last_column, last_row;
+
+  GroupRules(D d, const RasterState& raster, int width, int height)
+      : last_column(hn::Set(d, width - 1)), last_row(hn::Set(d, height - 1)) {
+    const CullMode mode = raster.cull_mode;
+    const bool keep_front = mode == CullMode::kNone || mode == CullMode::kBack;
+    const bool keep_back = mode == CullMode::kNone || mode == CullMode::kFront;
+    const bool ccw_is_front = raster.front_face == FrontFace::kCcw;
+    keep_ccw = hn::FirstN(d, (ccw_is_front ? keep_front : keep_back) ? hn::Lanes(d) : 0);
+    keep_cw = hn::FirstN(d, (ccw_is_front ? keep_back : keep_front) ? hn::Lanes(d) : 0);
+  }
+};
 
 // A bit per lane (triangle t + lane) that may produce fragments.
 template <class D>
-HWY_INLINE std::uint64_t survivors(D d, const SetupContext& context, const CullInput& input, std::size_t t,
-                                   const GroupPositions& p) {
+HWY_INLINE std::uint64_t survivors(D d, const GroupRules<D>& rules, const SetupContext& context,
+                                   const CullInput& input, std::size_t t, const GroupPositions& p) {
   const auto zero = hn::Zero(d);
-  const auto x0 = hn::Load(d, p.lanes[0]), x1 = hn::Load(d, p.lanes[1]), x2 = hn::Load(d, p.lanes[2]);
-  const auto y0 = hn::Load(d, p.lanes[3]), y1 = hn::Load(d, p.lanes[4]), y2 = hn::Load(d, p.lanes[5]);
+  hn::Vec<D> x0, x1, x2, y0, y1, y2;
+  loadCorner(d, p, 0, x0, y0);
+  loadCorner(d, p, 1, x1, y1);
+  loadCorner(d, p, 2, x2, y2);
   const auto min_x = hn::Min(x0, hn::Min(x1, x2)), max_x = hn::Max(x0, hn::Max(x1, x2));
   const auto min_y = hn::Min(y0, hn::Min(y1, y2)), max_y = hn::Max(y0, hn::Max(y1, y2));
   const auto extent_limit = hn::Set(d, (1 << 14) - 1);
   const auto unflagged = hn::Gt(min_x, hn::Set(d, kFlagged + 255));
   const auto small = both(both(unflagged, hn::Not(hn::Gt(hn::Sub(max_x, min_x), extent_limit))),
                           hn::Not(hn::Gt(hn::Sub(max_y, min_y), extent_limit)));
-  // Snapped area in 32 bits (|factors| < 2^14), its sign and facing.
+  // Snapped area in 32 bits (|factors| < 2^14), its sign, and the cull mode's choice by
+  // winding (facing is the winding or its opposite).
   const auto area = hn::Sub(hn::Mul(hn::Sub(x0, x1), hn::Sub(y2, y0)), hn::Mul(hn::Sub(x2, x0), hn::Sub(y0, y1)));
   const auto counter_clockwise = hn::Gt(area, zero);
-  const auto front = context.raster.front_face == FrontFace::kCcw ? counter_clockwise : hn::Not(counter_clockwise);
-  auto kept = hn::Not(hn::Eq(area, zero));
-  switch (context.raster.cull_mode) {
-    case CullMode::kNone: break;
-    case CullMode::kBack: kept = both(kept, front); break;
-    case CullMode::kFront: kept = hn::AndNot(front, kept); break;
-    case CullMode::kFrontAndBack: kept = hn::FirstN(d, 0); break;
-  }
+  auto kept = both(hn::Not(hn::Eq(area, zero)), hn::Or(both(counter_clockwise, rules.keep_ccw),
+                                                        hn::AndNot(counter_clockwise, rules.keep_cw)));
   // Sample bounds: ceil of the minimum, floor of the maximum, clipped to the viewport.
   const auto round_up = hn::Set(d, kSubpixelOne - 1);
   const auto bx0 = hn::Max(hn::ShiftRight<kSubpixelBits>(hn::Add(min_x, round_up)), zero);
   const auto by0 = hn::Max(hn::ShiftRight<kSubpixelBits>(hn::Add(min_y, round_up)), zero);
-  const auto bx1 = hn::Min(hn::ShiftRight<kSubpixelBits>(max_x), hn::Set(d, context.width - 1));
-  const auto by1 = hn::Min(hn::ShiftRight<kSubpixelBits>(max_y), hn::Set(d, context.height - 1));
+  const auto bx1 = hn::Min(hn::ShiftRight<kSubpixelBits>(max_x), rules.last_column);
+  const auto by1 = hn::Min(hn::ShiftRight<kSubpixelBits>(max_y), rules.last_row);
   const auto one = hn::Set(d, 1);
   const auto columns = hn::Add(hn::Sub(bx1, bx0), one), rows = hn::Add(hn::Sub(by1, by0), one);
   kept = both(both(kept, hn::Gt(columns, zero)), hn::Gt(rows, zero));
@@ -187,8 +210,8 @@ HWY_INLINE std::uint64_t survivors(D d, const SetupContext& context, const CullI
   }
   // Undecided: not small, or kept with at most 16 samples in bounds wider than 4 x 4.
   const auto undecided = hn::Or(hn::Not(small), hn::AndNot(hn::Or(many_samples, within_4x4), kept));
-  std::uint64_t bits = maskBits(d, hn::And(result, small));
-  std::uint64_t scalar = maskBits(d, undecided);
+  std::uint64_t bits = bitsOf(d, hn::And(result, small));
+  std::uint64_t scalar = bitsOf(d, undecided);
   while (scalar) {
     const int lane = __builtin_ctzll(scalar);
     scalar &= scalar - 1;
@@ -255,12 +278,13 @@ std::size_t CullTrianglesSimd(const SetupContext& context, const CullInput& inpu
   const GroupTag d;
   const std::size_t lanes = hn::Lanes(d);
   GroupPositions run[kRunGroups];
+  const GroupRules<GroupTag> rules(d, context.raster, context.width, context.height);
   std::size_t t = first;
   while (t + lanes <= end) {
     const std::size_t groups = std::min(kRunGroups, (end - t) / lanes);
     for (std::size_t g = 0; g < groups; ++g) gatherGroup(d, input, t + lanes * g, run[g]);
     for (std::size_t g = 0; g < groups; ++g, t += lanes) {
-      std::uint64_t bits = survivors(d, context, input, t, run[g]);
+      std::uint64_t bits = survivors(d, rules, context, input, t, run[g]);
       while (bits) {
         survivors_out.push_back(std::uint32_t(t + std::size_t(__builtin_ctzll(bits))));
         bits &= bits - 1;

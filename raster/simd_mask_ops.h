@@ -15,6 +15,8 @@
 
 #include <hwy/highway.h>
 
+#include <cstdint>
+
 HWY_BEFORE_NAMESPACE();
 namespace ffraster {
 namespace HWY_NAMESPACE {
@@ -25,6 +27,23 @@ HWY_INLINE M both(M a, M b) {
   return M{static_cast<decltype(a.raw)>(a.raw & b.raw)};
 #else
   return hwy::HWY_NAMESPACE::And(a, b);
+#endif
+}
+
+// The mask's lanes as bits, lane i in bit i (StoreMaskBits' order), for up to 64 lanes.
+// On AVX-512 the mask register already is those bits; elsewhere StoreMaskBits writes them
+// to memory and they are read back.
+template <class D>
+HWY_INLINE std::uint64_t bitsOf(D d, hwy::HWY_NAMESPACE::Mask<D> mask) {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  (void)d;
+  return std::uint64_t(mask.raw) & ((std::uint64_t(2) << (hwy::HWY_NAMESPACE::MaxLanes(d) - 1)) - 1);
+#else
+  std::uint8_t bytes[8] = {};
+  hwy::HWY_NAMESPACE::StoreMaskBits(d, mask, bytes);
+  std::uint64_t bits = 0;
+  for (int i = 0; i < 8; ++i) bits |= std::uint64_t(bytes[i]) << (8 * i);
+  return bits;
 #endif
 }
 
