@@ -76,6 +76,7 @@ if(NOT FFRASTER_CORE_ONLY)
   find_package(CLI11 REQUIRED)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)  # SHA-256 of the frame stamps (apps/frame_stamp.h)
+  pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # the EXR writer's deflate (io/exr_file.h)
 endif()
 
 add_subdirectory(raster)

@@ -1,26 +1,13 @@
-// AOV files through the OpenEXR library: see aov_file.h for the contract.
+// AOV files: see aov_file.h for the contract.
 #include <io/aov_file.h>
 
 #include <io/cryptomatte.h>
-#include <io/file_writer.h>
+#include <io/exr_file.h>
 #include <io/image_file.h>
-#include <raster/huge_pages.h>
 #include <scene/scene_file.h>
 #include <scene/scene_setup.h>
 
-#include <OpenEXR/ImfBoxAttribute.h>
-#include <OpenEXR/ImfChannelList.h>
-#include <OpenEXR/ImfFloatAttribute.h>
-#include <OpenEXR/ImfFrameBuffer.h>
-#include <OpenEXR/ImfHeader.h>
-#include <OpenEXR/ImfIO.h>
-#include <OpenEXR/ImfOutputFile.h>
-#include <OpenEXR/ImfStandardAttributes.h>
-#include <OpenEXR/ImfStringAttribute.h>
-#include <OpenEXR/ImfThreading.h>
 #include <Imath/half.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cctype>
@@ -32,46 +19,9 @@ namespace ffraster {
 
 namespace {
 
-// The channels that are not stored in the framebuffer as the file has them, computed in one
-// pass into one interleaved array (the others are read from the framebuffer's planes
-// through strides). N is computed even in eye space: the transform by the identity in
-// double maps some -0.0 components to +0.0, as the files have always had them.
-struct DerivedPixel {
-  float r, g, b, a;
-  float nx, ny, nz;
-  float z, window_depth;
-};
-
-// N and uv rounded to HALF, for --aov-type half (OpenEXR writes a slice of the channel's own
-// type only).
-struct HalfPixel {
-  Imath::half nx, ny, nz, u, v;
-};
-
-// The Cryptomatte object layer's rank 0 (R: the hashed name, G: coverage) and the empty
-// rank 1 (B, A) of one pixel.
-struct CryptoPixel {
-  float r, g, b, a;
-};
-
-// Huge-page backed and reused from frame to frame (raster/huge_pages.h): an HD frame's
-// planes are 100 MB, 25 thousand page faults of 4 KiB.
-struct ComputedPlanes {
-  HugePageVector<DerivedPixel> derived;
-  HugePageVector<HalfPixel> halves;  // empty unless AovType::kHalf
-  CryptomatteLayer crypto_layer;
-  HugePageVector<CryptoPixel> crypto;  // empty unless the CryptoObject channels are written
-};
-
 bool wanted(const AovFileOptions& options, const std::string& group) {
   return options.channels.empty() ||
          std::find(options.channels.begin(), options.channels.end(), group) != options.channels.end();
-}
-
-// id.object is the index in the scene's objects + 1; 0 (the background) has no ID.
-CryptoPixel cryptoPixel(std::uint32_t object_id, const CryptomatteLayer& layer) {
-  if (object_id == 0 || object_id > layer.object_ids.size()) return {};
-  return {layer.object_ids[object_id - 1], 1.0f, 0.0f, 0.0f};  // no anti-aliasing: coverage 1
 }
 
 // What turns an eye-space normal into the normal the file stores.
@@ -81,129 +31,145 @@ glm::dmat3 normalTransform(const Scene& scene, NormalSpace space) {
   return glm::transpose(glm::dmat3(viewMatrix(scene.camera)));
 }
 
-DerivedPixel derivePixel(std::size_t i, const Framebuffer& framebuffer, const glm::dmat3& normal_transform,
-                         float depth_background) {
-  DerivedPixel pixel{};
-  const std::uint8_t* rgba = framebuffer.color().data() + 4 * i;
-  pixel.r = float(rgba[0]) / 255.0f;
-  pixel.g = float(rgba[1]) / 255.0f;
-  pixel.b = float(rgba[2]) / 255.0f;
-  pixel.window_depth = float(double(framebuffer.depth()[i]) / double(kDepthMax));
-  const glm::vec3 position = framebuffer.aovs().eye_position[i];
-  if (position == glm::vec3(0.0f)) {
-    pixel.z = depth_background;
-    return pixel;
-  }
-  const glm::vec3 normal = glm::vec3(normal_transform * glm::dvec3(framebuffer.aovs().eye_normal[i]));
-  pixel.a = 1.0f;
-  pixel.nx = normal.x;
-  pixel.ny = normal.y;
-  pixel.nz = normal.z;
-  pixel.z = -position.z;
-  return pixel;
+// A channel whose row y holds value(i) of pixels i = y * width .. y * width + width - 1.
+template <typename Sample, typename Value>
+ExrChannel pixelChannel(std::string name, ExrPixelType type, int width, Value value) {
+  static_assert(sizeof(Sample) == 2 || sizeof(Sample) == 4, "EXR samples are HALF, FLOAT or UINT");
+  return {std::move(name), type, [width, value](int y, void* row) {
+            Sample* out = static_cast<Sample*>(row);
+            const std::size_t first = std::size_t(y) * std::size_t(width);
+            for (int x = 0; x < width; ++x) out[x] = Sample(value(first + std::size_t(x)));
+          }};
 }
 
-HalfPixel halfPixel(const DerivedPixel& derived, const glm::vec2& uv) {
-  return {Imath::half(derived.nx), Imath::half(derived.ny), Imath::half(derived.nz), Imath::half(uv.x),
-          Imath::half(uv.y)};
-}
-
-ComputedPlanes computePlanes(const Scene& scene, const Framebuffer& framebuffer, const AovFileOptions& options) {
-  const int width = framebuffer.width();
-  const std::size_t pixels = std::size_t(width) * framebuffer.height();
-  ComputedPlanes planes;
-  planes.derived.resize(pixels);
-  if (options.type == AovType::kHalf) planes.halves.resize(pixels);
-  if (wanted(options, kCryptoObjectLayer)) {
-    std::vector<std::string> names;
-    for (const SurfaceObject& object : scene.objects) names.push_back(object.name);
-    planes.crypto_layer = cryptoObjectLayer(names);
-    planes.crypto.resize(pixels);
-  }
-  const glm::dmat3 normal_transform = normalTransform(scene, options.normal_space);
-  // Resolve any pending clear once, before the rows run in parallel.
-  (void)framebuffer.color();
-  tbb::parallel_for(0, framebuffer.height(), [&](int y) {
-    for (std::size_t i = std::size_t(y) * width, end = i + width; i < end; ++i) {
-      planes.derived[i] = derivePixel(i, framebuffer, normal_transform, options.depth_background);
-      if (!planes.halves.empty()) planes.halves[i] = halfPixel(planes.derived[i], framebuffer.aovs().uv[i]);
-      if (!planes.crypto.empty()) planes.crypto[i] = cryptoPixel(framebuffer.aovs().object_id[i], planes.crypto_layer);
+// The channels of one render, each computed from the framebuffer's planes row by row as
+// the writer packs them (no whole-image copy). A pixel is covered when its eye-space
+// position is not (0, 0, 0): the rasterizer leaves the cleared AOV planes untouched
+// elsewhere.
+class AovChannels {
+ public:
+  AovChannels(const Scene& scene, const Framebuffer& framebuffer, const AovFileOptions& options)
+      : framebuffer_(framebuffer), options_(options), width_(framebuffer.width()),
+        normal_transform_(normalTransform(scene, options.normal_space)) {
+    if (wanted(options, kCryptoObjectLayer)) {
+      std::vector<std::string> names;
+      for (const SurfaceObject& object : scene.objects) names.push_back(object.name);
+      crypto_layer_ = cryptoObjectLayer(names);
     }
-  });
-  return planes;
-}
+  }
 
-// One channel of the file: its name, its type (in the file and in memory), and where the
-// value of pixel (0, 0) is, pixels x_stride bytes apart, rows width * x_stride apart.
-// Other writers of extra channels (IDs, ...) append to this list.
-struct ExrChannel {
-  std::string name;
-  Imf::PixelType type;
-  const void* first;
-  std::size_t x_stride;
+  const CryptomatteLayer& cryptoLayer() const { return crypto_layer_; }
+
+  // The channels in the order of docs/aovs.md, those of the groups asked for.
+  std::vector<ExrChannel> selected() const {
+    std::vector<ExrChannel> channels;
+    auto add = [&](const char* group, std::vector<ExrChannel> group_channels) {
+      if (!wanted(options_, group)) return;
+      for (ExrChannel& channel : group_channels) channels.push_back(std::move(channel));
+    };
+    add("R", {beauty("R", 0)});
+    add("G", {beauty("G", 1)});
+    add("B", {beauty("B", 2)});
+    add("A", {coverage()});
+    add("N", {normal("N.X", 0), normal("N.Y", 1), normal("N.Z", 2)});
+    add("Z", {eyeDepth()});
+    add("depth.window", {windowDepth()});
+    add("P", {position("P.X", 0), position("P.Y", 1), position("P.Z", 2)});
+    add("uv", {surfaceParameter("uv.U", 0), surfaceParameter("uv.V", 1)});
+    add("id", {id("id.object", framebuffer_.aovs().object_id), id("id.primitive", framebuffer_.aovs().primitive_id)});
+    if (wanted(options_, kCryptoObjectLayer)) {
+      const std::string prefix = std::string(kCryptoObjectLayer) + "00.";
+      add(kCryptoObjectLayer, {cryptoRank0(prefix + "R", true), cryptoRank0(prefix + "G", false),
+                               constant(prefix + "B", 0.0f), constant(prefix + "A", 0.0f)});
+    }
+    return channels;
+  }
+
+ private:
+  bool covered(std::size_t i) const { return framebuffer_.aovs().eye_position[i] != glm::vec3(0.0f); }
+
+  // The beauty exactly as the 8-bit image holds it, value / 255.
+  ExrChannel beauty(const char* name, int component) const {
+    const std::uint8_t* rgba = framebuffer_.color().data() + component;
+    return pixelChannel<float>(name, ExrPixelType::kFloat, width_,
+                               [rgba](std::size_t i) { return float(rgba[4 * i]) / 255.0f; });
+  }
+  ExrChannel coverage() const {
+    return pixelChannel<float>("A", ExrPixelType::kFloat, width_,
+                               [this](std::size_t i) { return covered(i) ? 1.0f : 0.0f; });
+  }
+  // One component of normal_transform * N in double, glm's expression for it (so that the
+  // identity maps some -0.0 components to +0.0, as the files have always had them).
+  ExrChannel normal(const char* name, int component) const {
+    const glm::dmat3& m = normal_transform_;
+    auto value = [this, m, component](std::size_t i) {
+      if (!covered(i)) return 0.0f;
+      const glm::dvec3 n(framebuffer_.aovs().eye_normal[i]);
+      return float(m[0][component] * n.x + m[1][component] * n.y + m[2][component] * n.z);
+    };
+    return halfOrFloat(name, value);
+  }
+  ExrChannel eyeDepth() const {
+    const float background = options_.depth_background;
+    return pixelChannel<float>("Z", ExrPixelType::kFloat, width_, [this, background](std::size_t i) {
+      return covered(i) ? -framebuffer_.aovs().eye_position[i].z : background;
+    });
+  }
+  ExrChannel windowDepth() const {
+    const std::uint32_t* depth = framebuffer_.depth().data();
+    return pixelChannel<float>("depth.window", ExrPixelType::kFloat, width_,
+                               [depth](std::size_t i) { return float(double(depth[i]) / double(kDepthMax)); });
+  }
+  ExrChannel position(const char* name, int component) const {
+    const glm::vec3* p = framebuffer_.aovs().eye_position.data();
+    return pixelChannel<float>(name, ExrPixelType::kFloat, width_, [p, component](std::size_t i) { return p[i][component]; });
+  }
+  ExrChannel surfaceParameter(const char* name, int component) const {
+    const glm::vec2* uv = framebuffer_.aovs().uv.data();
+    return halfOrFloat(name, [uv, component](std::size_t i) { return uv[i][component]; });
+  }
+  ExrChannel id(const char* name, const std::vector<std::uint32_t>& plane) const {
+    const std::uint32_t* ids = plane.data();
+    return pixelChannel<std::uint32_t>(name, ExrPixelType::kUint, width_, [ids](std::size_t i) { return ids[i]; });
+  }
+  // Rank 0: R the object's hashed name, G coverage 1 (no anti-aliasing); 0 on the background.
+  ExrChannel cryptoRank0(std::string name, bool hash) const {
+    const std::uint32_t* ids = framebuffer_.aovs().object_id.data();
+    const std::vector<float>* object_ids = &crypto_layer_.object_ids;
+    return pixelChannel<float>(std::move(name), ExrPixelType::kFloat, width_, [ids, object_ids, hash](std::size_t i) {
+      const std::uint32_t object = ids[i];  // index in the scene's objects + 1; 0: background
+      if (object == 0 || object > object_ids->size()) return 0.0f;
+      return hash ? (*object_ids)[object - 1] : 1.0f;
+    });
+  }
+  ExrChannel constant(std::string name, float value) const {
+    return pixelChannel<float>(std::move(name), ExrPixelType::kFloat, width_, [value](std::size_t) { return value; });
+  }
+  // N and uv are HALF for AovType::kHalf (rounded from their float values), else FLOAT.
+  template <typename Value>
+  ExrChannel halfOrFloat(const char* name, Value value) const {
+    if (options_.type == AovType::kHalf) {
+      return pixelChannel<Imath::half>(name, ExrPixelType::kHalf, width_, [value](std::size_t i) { return Imath::half(value(i)); });
+    }
+    return pixelChannel<float>(name, ExrPixelType::kFloat, width_, value);
+  }
+
+  const Framebuffer& framebuffer_;
+  const AovFileOptions& options_;
+  int width_;
+  glm::dmat3 normal_transform_;
+  CryptomatteLayer crypto_layer_;
 };
-
-// The channels in the order of docs/aovs.md, grouped as --aov-channels names them.
-struct ChannelGroup {
-  const char* name;
-  std::vector<ExrChannel> channels;
-};
-
-// N and uv from the HALF copies when there are any, else as FLOAT.
-std::vector<ChannelGroup> channelGroups(const Framebuffer& framebuffer, const ComputedPlanes& planes) {
-  const DerivedPixel* d = planes.derived.data();
-  const std::size_t ds = sizeof(DerivedPixel), hs = sizeof(HalfPixel);
-  const std::size_t v3 = sizeof(glm::vec3), v2 = sizeof(glm::vec2);
-  const float* p = &framebuffer.aovs().eye_position.data()->x;
-  const float* uv = &framebuffer.aovs().uv.data()->x;
-  const std::uint32_t* object_id = framebuffer.aovs().object_id.data();
-  const std::uint32_t* primitive_id = framebuffer.aovs().primitive_id.data();
-  const std::size_t us = sizeof(std::uint32_t);
-  const std::string crypto = std::string(kCryptoObjectLayer) + "00.";
-  ChannelGroup normal{"N", {{"N.X", Imf::FLOAT, &d->nx, ds}, {"N.Y", Imf::FLOAT, &d->ny, ds}, {"N.Z", Imf::FLOAT, &d->nz, ds}}};
-  ChannelGroup surface{"uv", {{"uv.U", Imf::FLOAT, uv, v2}, {"uv.V", Imf::FLOAT, uv + 1, v2}}};
-  if (!planes.halves.empty()) {
-    const HalfPixel* h = planes.halves.data();
-    normal.channels = {{"N.X", Imf::HALF, &h->nx, hs}, {"N.Y", Imf::HALF, &h->ny, hs}, {"N.Z", Imf::HALF, &h->nz, hs}};
-    surface.channels = {{"uv.U", Imf::HALF, &h->u, hs}, {"uv.V", Imf::HALF, &h->v, hs}};
-  }
-  std::vector<ChannelGroup> groups = {
-      {"R", {{"R", Imf::FLOAT, &d->r, ds}}},
-      {"G", {{"G", Imf::FLOAT, &d->g, ds}}},
-      {"B", {{"B", Imf::FLOAT, &d->b, ds}}},
-      {"A", {{"A", Imf::FLOAT, &d->a, ds}}},
-      normal,
-      {"Z", {{"Z", Imf::FLOAT, &d->z, ds}}},
-      {"depth.window", {{"depth.window", Imf::FLOAT, &d->window_depth, ds}}},
-      {"P", {{"P.X", Imf::FLOAT, p, v3}, {"P.Y", Imf::FLOAT, p + 1, v3}, {"P.Z", Imf::FLOAT, p + 2, v3}}},
-      surface,
-      {"id", {{"id.object", Imf::UINT, object_id, us}, {"id.primitive", Imf::UINT, primitive_id, us}}},
-  };
-  if (!planes.crypto.empty()) {  // computed only when asked for
-    const CryptoPixel* c = planes.crypto.data();
-    const std::size_t cs = sizeof(CryptoPixel);
-    groups.push_back({kCryptoObjectLayer, {{crypto + "R", Imf::FLOAT, &c->r, cs}, {crypto + "G", Imf::FLOAT, &c->g, cs},
-                                           {crypto + "B", Imf::FLOAT, &c->b, cs}, {crypto + "A", Imf::FLOAT, &c->a, cs}}});
-  }
-  return groups;
-}
-
-std::vector<ExrChannel> selectedChannels(const Framebuffer& framebuffer, const ComputedPlanes& planes,
-                                         const AovFileOptions& options) {
-  std::vector<ExrChannel> selected;
-  for (const ChannelGroup& group : channelGroups(framebuffer, planes)) {
-    if (!wanted(options, group.name)) continue;
-    selected.insert(selected.end(), group.channels.begin(), group.channels.end());
-  }
-  return selected;
-}
 
 // glm is column-major with column vectors; Imath multiplies row vectors (p * M). The
 // transpose that converts one into the other leaves the 16 numbers in the same order.
-Imath::M44f toImath(const glm::dmat4& m) {
+ExrMatrix44f toExr(const glm::dmat4& m) {
   const glm::mat4 f(m);
-  return Imath::M44f(f[0][0], f[0][1], f[0][2], f[0][3], f[1][0], f[1][1], f[1][2], f[1][3],
-                     f[2][0], f[2][1], f[2][2], f[2][3], f[3][0], f[3][1], f[3][2], f[3][3]);
+  ExrMatrix44f out;
+  for (int column = 0; column < 4; ++column) {
+    for (int row = 0; row < 4; ++row) out[std::size_t(4 * column + row)] = f[column][row];
+  }
+  return out;
 }
 
 // OpenEXR's camera space is RenderMan's: left-handed, +z into the picture. GL eye space
@@ -225,100 +191,25 @@ glm::dmat4 worldToNdc(const Scene& scene) {
   return clip_to_ndc * projectionMatrix(scene) * viewMatrix(scene.camera);
 }
 
-void addCameraAttributes(Imf::Header& header, const Scene& scene) {
-  Imf::addWorldToCamera(header, toImath(worldToCamera(scene)));
-  Imf::addWorldToNDC(header, toImath(worldToNdc(scene)));
+// OpenEXR's standard worldToCamera and worldToNDC, then ffraster's own camera attributes.
+std::vector<ExrAttribute> cameraAttributes(const Scene& scene) {
   const Camera& camera = scene.camera;
-  header.insert("ffraster/near", Imf::FloatAttribute(camera.near_plane));
-  header.insert("ffraster/far", Imf::FloatAttribute(camera.far_plane));
+  std::vector<ExrAttribute> attributes = {{"worldToCamera", toExr(worldToCamera(scene))},
+                                          {"worldToNDC", toExr(worldToNdc(scene))},
+                                          {"ffraster/near", camera.near_plane},
+                                          {"ffraster/far", camera.far_plane}};
   const bool perspective = camera.projection == Projection::kPerspective;
-  header.insert("ffraster/projection", Imf::StringAttribute(perspective ? "perspective" : "orthographic"));
+  attributes.push_back({"ffraster/projection", std::string(perspective ? "perspective" : "orthographic")});
   if (perspective && camera.frustum) {
     const glm::vec4& f = *camera.frustum;
-    header.insert("ffraster/frustum", Imf::Box2fAttribute(Imath::Box2f({f.x, f.z}, {f.y, f.w})));
+    attributes.push_back({"ffraster/frustum", ExrBox2f{f.x, f.z, f.y, f.w}});
   } else if (perspective) {
-    header.insert("ffraster/fovy", Imf::FloatAttribute(camera.fovy));
+    attributes.push_back({"ffraster/fovy", camera.fovy});
   } else {
-    const Imath::Box2f window({camera.ortho.x, camera.ortho.z}, {camera.ortho.y, camera.ortho.w});
-    header.insert("ffraster/orthoWindow", Imf::Box2fAttribute(window));
+    attributes.push_back({"ffraster/orthoWindow", ExrBox2f{camera.ortho.x, camera.ortho.z, camera.ortho.y, camera.ortho.w}});
   }
-  header.insert("ffraster/scene", Imf::StringAttribute(sceneToJson(scene)));
-}
-
-// zlib's level for ZIP and ZIPS (and DWA's lossless zip stage). Not an attribute: it changes
-// how well the blocks deflate, never a value (every channel and attribute compared exactly
-// with level 4's files). OpenEXR 3.1's default is 4. An HD frame with every AOV (20
-// channels, 166 MB), on one core: level 6 1454 ms, 32.15 MB; 4 1296 ms, 32.23 MB;
-// 3 1062 ms, 32.90 MB; 1 1043 ms, 33.17 MB. Level 3 costs 18 % less than 4 for 2 % more bytes.
-constexpr int kExrZipLevel = 3;
-
-Imf::Compression toImf(ExrCompression compression) {
-  static const Imf::Compression table[] = {
-      Imf::NO_COMPRESSION, Imf::RLE_COMPRESSION,   Imf::ZIPS_COMPRESSION, Imf::ZIP_COMPRESSION,
-      Imf::PIZ_COMPRESSION, Imf::PXR24_COMPRESSION, Imf::B44_COMPRESSION,  Imf::B44A_COMPRESSION,
-      Imf::DWAA_COMPRESSION, Imf::DWAB_COMPRESSION};
-  return table[static_cast<int>(compression)];
-}
-
-// OpenEXR's output stream over the atomic file writer. OpenEXR writes the line offset table
-// from OutputFile's destructor, which swallows exceptions, so the first failure is kept here
-// and thrown again after the OutputFile is gone.
-class AtomicExrStream : public Imf::OStream {
- public:
-  explicit AtomicExrStream(AtomicFile& file) : Imf::OStream(file.target().c_str()), file_(file) {}
-  void write(const char c[], int n) override { guard([&] { file_.write(c, std::size_t(n)); }); }
-  std::uint64_t tellp() override { return file_.tell(); }
-  void seekp(std::uint64_t position) override { guard([&] { file_.seek(position); }); }
-  void throwIfFailed() const {
-    if (!error_.empty()) throw IoError(error_);
-  }
-
- private:
-  template <typename Fn>
-  void guard(Fn&& fn) {
-    throwIfFailed();
-    try {
-      fn();
-    } catch (const IoError& e) {
-      error_ = e.what();
-      throw;
-    }
-  }
-  AtomicFile& file_;
-  std::string error_;
-};
-
-void writeExr(const std::string& path, const Scene& scene, int width, int height,
-              const std::vector<ExrChannel>& channels, const FileMetadata& attributes,
-              ExrCompression compression, const FileMetadata& metadata) {
-  Imf::Header header(width, height);  // display window = data window, increasing y
-  header.compression() = toImf(compression);
-  header.zipCompressionLevel() = kExrZipLevel;
-  addCameraAttributes(header, scene);
-  for (const auto& [key, value] : metadata) header.insert(key, Imf::StringAttribute(value));
-  for (const auto& [key, value] : attributes) header.insert(key, Imf::StringAttribute(value));
-  Imf::FrameBuffer slices;
-  for (const ExrChannel& channel : channels) {
-    header.channels().insert(channel.name, Imf::Channel(channel.type));
-    slices.insert(channel.name, Imf::Slice(channel.type, const_cast<char*>(static_cast<const char*>(channel.first)),
-                                           channel.x_stride, channel.x_stride * std::size_t(width)));
-  }
-  // OpenEXR compresses line blocks on its own pool; the file does not depend on its size.
-  Imf::setGlobalThreadCount(tbb::this_task_arena::max_concurrency());
-  AtomicFile file(path);
-  AtomicExrStream stream(file);
-  try {
-    Imf::OutputFile exr(stream, header);
-    exr.setFrameBuffer(slices);
-    exr.writePixels(height);
-  } catch (const IoError&) {
-    throw;
-  } catch (const std::exception& e) {
-    stream.throwIfFailed();  // OpenEXR's own message about a failed write is less precise
-    throw ImageFileError(path + ": " + e.what());
-  }
-  stream.throwIfFailed();
-  file.commit();
+  attributes.push_back({"ffraster/scene", sceneToJson(scene)});
+  return attributes;
 }
 
 }  // namespace
@@ -349,15 +240,20 @@ void checkAovOutputPath(const std::string& path) {
 void writeAovFile(const std::string& path, const Scene& scene, const Framebuffer& framebuffer,
                   const AovFileOptions& options, const FileMetadata& metadata) {
   if (!framebuffer.hasAovs()) throw ImageFileError(path + ": the render has no AOV planes");
-  const ComputedPlanes planes = computePlanes(scene, framebuffer, options);
-  const std::vector<ExrChannel> channels = selectedChannels(framebuffer, planes, options);
+  (void)framebuffer.color();  // resolve any pending clear once, before the rows are read in parallel
+  const AovChannels channels(scene, framebuffer, options);
+  ExrScanlineImage image;
+  image.width = framebuffer.width();
+  image.height = framebuffer.height();
+  image.compression = options.compression;
+  image.channels = channels.selected();
+  image.attributes = cameraAttributes(scene);
+  for (const auto& [key, value] : metadata) image.attributes.push_back({key, value});
   // The Cryptomatte attributes (name, hash, conversion, manifest) go with its channels.
-  FileMetadata crypto_attributes;
   if (wanted(options, kCryptoObjectLayer)) {
-    crypto_attributes.assign(planes.crypto_layer.attributes.begin(), planes.crypto_layer.attributes.end());
+    for (const auto& [key, value] : channels.cryptoLayer().attributes) image.attributes.push_back({key, value});
   }
-  writeExr(path, scene, framebuffer.width(), framebuffer.height(), channels, crypto_attributes,
-           options.compression, metadata);
+  writeExrFile(path, image);
 }
 
 }  // namespace ffraster

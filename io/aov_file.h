@@ -18,10 +18,9 @@
 //   CryptoObject00.R/G/B/A  the Cryptomatte object layer (io/cryptomatte.h): the hashed
 //                object name and coverage 1, rank 1 empty; attributes
 //                cryptomatte/<key>/name|hash|conversion|manifest
-// P, uv and the IDs are written straight from the framebuffer's planes (OpenEXR slices with
-// strides), the rest from one computed pass; ZIP and ZIPS deflate at zlib level 3 (OpenEXR's
-// default is 4: the same values, 2 % more bytes, 18 % less time); the codecs run on OpenEXR's
-// thread pool, sized to the caller's TBB arena. A pixel is covered when its eye-space
+// Every channel is computed row by row from the framebuffer's planes as the writer packs
+// its chunks (io/exr_file.h: ZIP, ZIPS and none deflated in parallel by libdeflate, the
+// other compressions through OpenEXR's C++ library). A pixel is covered when its eye-space
 // position is not (0, 0, 0) (the rasterizer leaves the cleared AOV planes untouched elsewhere). Background: A = 0, N = P = uv = 0, depth.window
 // as the buffer holds it (1 after the clear). Attributes: worldToCamera and worldToNDC
 // (OpenEXR's conventions, see docs/aovs.md), "ffraster/near", "ffraster/far",
@@ -36,6 +35,7 @@
 #ifndef FFRASTER_IO_AOV_FILE_H
 #define FFRASTER_IO_AOV_FILE_H
 
+#include <io/exr_file.h>
 #include <io/file_metadata.h>
 #include <raster/framebuffer.h>
 #include <scene/scene.h>
@@ -48,7 +48,6 @@
 namespace ffraster {
 
 enum class NormalSpace { kEye, kWorld };
-enum class ExrCompression { kNone, kRle, kZips, kZip, kPiz, kPxr24, kB44, kB44a, kDwaa, kDwab };
 // kHalf stores N and uv as HALF (as Cycles does); every other channel stays FLOAT.
 enum class AovType { kFloat, kHalf };
 

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   cmake g++ make pkg-config ca-certificates
-  libglm-dev libtbb-dev libhwy-dev nlohmann-json3-dev libcli11-dev nettle-dev
+  libglm-dev libtbb-dev libhwy-dev nlohmann-json3-dev libcli11-dev nettle-dev libdeflate-dev
   libopenimageio-dev openimageio-tools libopenexr-dev openexr libpng-dev zlib1g-dev
   libassimp-dev                     # model files: PLY, OBJ, glTF, STL (io/mesh_file.cpp)
   libgtest-dev libgmock-dev

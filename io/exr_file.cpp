@@ -1,0 +1,393 @@
+// OpenEXR scan-line files: see exr_file.h for the contract.
+#include <io/exr_file.h>
+
+#include <io/file_writer.h>
+#include <io/image_file.h>
+#include <raster/huge_pages.h>
+
+#include <OpenEXR/ImfBoxAttribute.h>
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFloatAttribute.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
+#include <OpenEXR/ImfMatrixAttribute.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
+#include <OpenEXR/openexr.h>
+#include <libdeflate.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <optional>
+
+#if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "EXR chunks are packed in the machine's byte order, which must be OpenEXR's (little-endian)"
+#endif
+
+namespace ffraster {
+
+std::size_t bytesPerSample(ExrPixelType type) { return type == ExrPixelType::kHalf ? 2 : 4; }
+
+namespace {
+
+std::vector<const ExrChannel*> sortedByName(const std::vector<ExrChannel>& channels) {
+  std::vector<const ExrChannel*> sorted;
+  for (const ExrChannel& channel : channels) sorted.push_back(&channel);
+  std::sort(sorted.begin(), sorted.end(), [](const ExrChannel* a, const ExrChannel* b) { return a->name < b->name; });
+  return sorted;
+}
+
+// --- Chunks: packing and OpenEXR's ZIP --------------------------------------------------
+
+// One chunk's buffers, reused by every chunk that takes this slot.
+struct ChunkSlot {
+  HugePageVector<std::uint8_t> packed;
+  HugePageVector<std::uint8_t> predicted;
+  HugePageVector<std::uint8_t> deflated;
+  std::unique_ptr<libdeflate_compressor, decltype(&libdeflate_free_compressor)> compressor{nullptr,
+                                                                                          &libdeflate_free_compressor};
+  const std::uint8_t* bytes = nullptr;  // what the file gets: packed or deflated
+  std::size_t size = 0;
+};
+
+// Rows [first_row, first_row + rows), each row every channel's values in name order.
+void packRows(const std::vector<const ExrChannel*>& channels, int width, int first_row, int rows,
+              std::uint8_t* out) {
+  for (int y = first_row; y < first_row + rows; ++y) {
+    for (const ExrChannel* channel : channels) {
+      channel->fill(y, out);
+      out += std::size_t(width) * bytesPerSample(channel->type);
+    }
+  }
+}
+
+// OpenEXR's ZIP pre-pass: the even bytes, then the odd ones, then each byte replaced by its
+// difference from the previous one, plus 128 (mod 256).
+void splitAndPredict(const std::uint8_t* in, std::size_t size, std::uint8_t* out) {
+  std::uint8_t* even = out;
+  std::uint8_t* odd = out + (size + 1) / 2;
+  for (std::size_t i = 0; i < size; i += 2) {
+    *even++ = in[i];
+    if (i + 1 < size) *odd++ = in[i + 1];
+  }
+  std::uint8_t previous = out[0];
+  for (std::size_t i = 1; i < size; ++i) {
+    const std::uint8_t current = out[i];
+    out[i] = std::uint8_t(current - previous + 128);
+    previous = current;
+  }
+}
+
+// A chunk that deflate does not shrink is stored as it is (readers tell the two apart by
+// the size: a chunk of the unpacked size is not compressed).
+void deflateChunk(ChunkSlot& slot, std::size_t packed_size) {
+  if (!slot.compressor) {
+    slot.compressor.reset(libdeflate_alloc_compressor(kDeflateLevel));
+    if (!slot.compressor) throw std::bad_alloc();
+  }
+  slot.predicted.resize(packed_size);
+  splitAndPredict(slot.packed.data(), packed_size, slot.predicted.data());
+  slot.deflated.resize(libdeflate_zlib_compress_bound(slot.compressor.get(), packed_size));
+  const std::size_t deflated = libdeflate_zlib_compress(slot.compressor.get(), slot.predicted.data(), packed_size,
+                                                        slot.deflated.data(), slot.deflated.size());
+  if (deflated == 0 || deflated >= packed_size) {
+    slot.bytes = slot.packed.data();
+    slot.size = packed_size;
+  } else {
+    slot.bytes = slot.deflated.data();
+    slot.size = deflated;
+  }
+}
+
+// --- OpenEXRCore: the header and the chunks -----------------------------------------------
+
+// The context's user data: where the bytes go, and the first failure, kept because the
+// callbacks are C and must not throw.
+struct CoreStream {
+  AtomicFile* file;
+  std::optional<IoError> io_error;
+  std::string message;  // OpenEXRCore's last error message
+};
+
+int64_t writeToAtomicFile(exr_const_context_t, void* user_data, const void* buffer, uint64_t size, uint64_t offset,
+                          exr_stream_error_func_ptr_t) {
+  auto* stream = static_cast<CoreStream*>(user_data);
+  try {
+    if (stream->file->tell() != offset) stream->file->seek(offset);
+    stream->file->write(buffer, std::size_t(size));
+    return int64_t(size);
+  } catch (const IoError& e) {
+    if (!stream->io_error) stream->io_error = e;
+    return -1;
+  }
+}
+
+void keepCoreMessage(exr_const_context_t context, exr_result_t, const char* message) {
+  void* user_data = nullptr;
+  if (context && exr_get_user_data(context, &user_data) == EXR_ERR_SUCCESS && user_data) {
+    static_cast<CoreStream*>(user_data)->message = message;
+  }
+}
+
+class CoreWriter {
+ public:
+  CoreWriter(const std::string& path, AtomicFile& file) : path_(path), stream_{&file, {}, {}} {
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.user_data = &stream_;
+    init.write_fn = &writeToAtomicFile;
+    init.error_handler_fn = &keepCoreMessage;
+    check(exr_start_write(&context_, path.c_str(), EXR_WRITE_FILE_DIRECTLY, &init));
+  }
+  CoreWriter(const CoreWriter&) = delete;
+  CoreWriter& operator=(const CoreWriter&) = delete;
+  ~CoreWriter() {
+    if (context_) exr_finish(&context_);
+  }
+
+  exr_context_t context() const { return context_; }
+  // The first write failure as the file writer reported it, else OpenEXRCore's message.
+  void check(exr_result_t result) {
+    if (result == EXR_ERR_SUCCESS) return;
+    if (stream_.io_error) throw *stream_.io_error;
+    const std::string reason = stream_.message.empty() ? exr_get_default_error_message(result) : stream_.message;
+    throw ImageFileError(path_ + ": " + reason);
+  }
+  // Writes the chunk table; the context is gone after it.
+  void finish() { check(exr_finish(&context_)); }
+
+ private:
+  std::string path_;
+  CoreStream stream_;
+  exr_context_t context_ = nullptr;
+};
+
+exr_compression_t toCore(ExrCompression compression) {
+  switch (compression) {
+    case ExrCompression::kZip: return EXR_COMPRESSION_ZIP;
+    case ExrCompression::kZips: return EXR_COMPRESSION_ZIPS;
+    default: return EXR_COMPRESSION_NONE;
+  }
+}
+
+exr_pixel_type_t toCore(ExrPixelType type) {
+  switch (type) {
+    case ExrPixelType::kUint: return EXR_PIXEL_UINT;
+    case ExrPixelType::kHalf: return EXR_PIXEL_HALF;
+    default: return EXR_PIXEL_FLOAT;
+  }
+}
+
+void setCoreAttribute(CoreWriter& writer, const ExrAttribute& attribute) {
+  const char* name = attribute.name.c_str();
+  exr_context_t context = writer.context();
+  if (const auto* text = std::get_if<std::string>(&attribute.value)) {
+    writer.check(exr_attr_set_string(context, 0, name, text->c_str()));
+  } else if (const auto* number = std::get_if<float>(&attribute.value)) {
+    writer.check(exr_attr_set_float(context, 0, name, *number));
+  } else if (const auto* box = std::get_if<ExrBox2f>(&attribute.value)) {
+    const exr_attr_box2f_t value{{box->min_x, box->min_y}, {box->max_x, box->max_y}};
+    writer.check(exr_attr_set_box2f(context, 0, name, &value));
+  } else {
+    exr_attr_m44f_t value;
+    std::copy_n(std::get<ExrMatrix44f>(attribute.value).begin(), 16, value.m);
+    writer.check(exr_attr_set_m44f(context, 0, name, &value));
+  }
+}
+
+void writeCoreHeader(CoreWriter& writer, const ExrScanlineImage& image, const std::vector<const ExrChannel*>& channels) {
+  exr_context_t context = writer.context();
+  int part = 0;
+  writer.check(exr_add_part(context, nullptr, EXR_STORAGE_SCANLINE, &part));
+  writer.check(exr_initialize_required_attr_simple(context, part, image.width, image.height,
+                                                   toCore(image.compression)));
+  for (const ExrChannel* channel : channels) {
+    writer.check(exr_add_channel(context, part, channel->name.c_str(), toCore(channel->type),
+                                 EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1));  // Imf::Channel's defaults
+  }
+  for (const ExrAttribute& attribute : image.attributes) setCoreAttribute(writer, attribute);
+  // The chunks are packed in our order; OpenEXR's list must be the same.
+  const exr_attr_chlist_t* list = nullptr;
+  writer.check(exr_get_channels(context, part, &list));
+  for (int i = 0; i < list->num_channels; ++i) {
+    if (channels[std::size_t(i)]->name != list->entries[i].name.str) {
+      throw std::logic_error("OpenEXR orders the channels differently from ffraster");
+    }
+  }
+  writer.check(exr_write_header(context));
+}
+
+// Chunks are packed and deflated on the arena's threads, written in order by one. A slot
+// is reused by chunk c + slots.size() only after chunk c is written (parallel_pipeline
+// keeps at most slots.size() chunks in flight, and the writing stage runs in order).
+void writeCoreChunks(CoreWriter& writer, const ExrScanlineImage& image, const std::vector<const ExrChannel*>& channels) {
+  int rows_per_chunk = 1;
+  writer.check(exr_get_scanlines_per_chunk(writer.context(), 0, &rows_per_chunk));
+  std::size_t row_bytes = 0;
+  for (const ExrChannel* channel : channels) row_bytes += std::size_t(image.width) * bytesPerSample(channel->type);
+  const int chunks = (image.height + rows_per_chunk - 1) / rows_per_chunk;
+  std::vector<ChunkSlot> slots(std::size_t(2 * tbb::this_task_arena::max_concurrency()));
+  int next_chunk = 0;
+  auto first_row = [&](int chunk) { return chunk * rows_per_chunk; };
+  auto rows_of = [&](int chunk) { return std::min(rows_per_chunk, image.height - first_row(chunk)); };
+  tbb::parallel_pipeline(
+      slots.size(),
+      tbb::make_filter<void, int>(tbb::filter_mode::serial_in_order,
+                                  [&](tbb::flow_control& control) {
+                                    if (next_chunk == chunks) control.stop();
+                                    return next_chunk++;
+                                  }) &
+          tbb::make_filter<int, int>(tbb::filter_mode::parallel,
+                                     [&](int chunk) {
+                                       ChunkSlot& slot = slots[std::size_t(chunk) % slots.size()];
+                                       const std::size_t size = row_bytes * std::size_t(rows_of(chunk));
+                                       slot.packed.resize(size);
+                                       packRows(channels, image.width, first_row(chunk), rows_of(chunk),
+                                                slot.packed.data());
+                                       slot.bytes = slot.packed.data();
+                                       slot.size = size;
+                                       if (image.compression != ExrCompression::kNone) deflateChunk(slot, size);
+                                       return chunk;
+                                     }) &
+          tbb::make_filter<int, void>(tbb::filter_mode::serial_in_order, [&](int chunk) {
+            const ChunkSlot& slot = slots[std::size_t(chunk) % slots.size()];
+            writer.check(exr_write_scanline_chunk(writer.context(), 0, first_row(chunk), slot.bytes, slot.size));
+          }));
+}
+
+void writeThroughCore(const std::string& path, const ExrScanlineImage& image) {
+  const std::vector<const ExrChannel*> channels = sortedByName(image.channels);
+  AtomicFile file(path);
+  {
+    CoreWriter writer(path, file);
+    writeCoreHeader(writer, image, channels);
+    writeCoreChunks(writer, image, channels);
+    writer.finish();
+  }
+  file.commit();
+}
+
+// --- Imf: the other compressions ------------------------------------------------------------
+
+// zlib's level for DWA's lossless stage (OpenEXR 3.1's default is 4; see docs/aovs.md).
+constexpr int kImfZipLevel = 3;
+
+Imf::Compression toImf(ExrCompression compression) {
+  static const Imf::Compression table[] = {
+      Imf::NO_COMPRESSION, Imf::RLE_COMPRESSION,   Imf::ZIPS_COMPRESSION, Imf::ZIP_COMPRESSION,
+      Imf::PIZ_COMPRESSION, Imf::PXR24_COMPRESSION, Imf::B44_COMPRESSION,  Imf::B44A_COMPRESSION,
+      Imf::DWAA_COMPRESSION, Imf::DWAB_COMPRESSION};
+  return table[static_cast<int>(compression)];
+}
+
+Imf::PixelType toImf(ExrPixelType type) {
+  switch (type) {
+    case ExrPixelType::kUint: return Imf::UINT;
+    case ExrPixelType::kHalf: return Imf::HALF;
+    default: return Imf::FLOAT;
+  }
+}
+
+void insertImfAttribute(Imf::Header& header, const ExrAttribute& attribute) {
+  if (const auto* text = std::get_if<std::string>(&attribute.value)) {
+    header.insert(attribute.name, Imf::StringAttribute(*text));
+  } else if (const auto* number = std::get_if<float>(&attribute.value)) {
+    header.insert(attribute.name, Imf::FloatAttribute(*number));
+  } else if (const auto* box = std::get_if<ExrBox2f>(&attribute.value)) {
+    header.insert(attribute.name, Imf::Box2fAttribute(Imath::Box2f({box->min_x, box->min_y}, {box->max_x, box->max_y})));
+  } else {
+    const ExrMatrix44f& m = std::get<ExrMatrix44f>(attribute.value);
+    header.insert(attribute.name, Imf::M44fAttribute(Imath::M44f(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8],
+                                                                 m[9], m[10], m[11], m[12], m[13], m[14], m[15])));
+  }
+}
+
+// OpenEXR's output stream over the atomic file writer. OpenEXR writes the line offset table
+// from OutputFile's destructor, which swallows exceptions, so the first failure is kept here
+// and thrown again after the OutputFile is gone.
+class AtomicExrStream : public Imf::OStream {
+ public:
+  explicit AtomicExrStream(AtomicFile& file) : Imf::OStream(file.target().c_str()), file_(file) {}
+  void write(const char c[], int n) override { guard([&] { file_.write(c, std::size_t(n)); }); }
+  std::uint64_t tellp() override { return file_.tell(); }
+  void seekp(std::uint64_t position) override { guard([&] { file_.seek(position); }); }
+  void throwIfFailed() const {
+    if (!error_.empty()) throw IoError(error_);
+  }
+
+ private:
+  template <typename Fn>
+  void guard(Fn&& fn) {
+    throwIfFailed();
+    try {
+      fn();
+    } catch (const IoError& e) {
+      error_ = e.what();
+      throw;
+    }
+  }
+  AtomicFile& file_;
+  std::string error_;
+};
+
+// Every channel's rows, filled into a whole-image plane of its own.
+std::vector<HugePageVector<std::uint8_t>> fillPlanes(const ExrScanlineImage& image) {
+  std::vector<HugePageVector<std::uint8_t>> planes(image.channels.size());
+  for (std::size_t c = 0; c < planes.size(); ++c) {
+    const std::size_t row_bytes = std::size_t(image.width) * bytesPerSample(image.channels[c].type);
+    planes[c].resize(row_bytes * std::size_t(image.height));
+    tbb::parallel_for(0, image.height, [&](int y) { image.channels[c].fill(y, planes[c].data() + row_bytes * y); });
+  }
+  return planes;
+}
+
+void writeThroughImf(const std::string& path, const ExrScanlineImage& image) {
+  Imf::Header header(image.width, image.height);  // display window = data window, increasing y
+  header.compression() = toImf(image.compression);
+  header.zipCompressionLevel() = kImfZipLevel;
+  for (const ExrAttribute& attribute : image.attributes) insertImfAttribute(header, attribute);
+  const std::vector<HugePageVector<std::uint8_t>> planes = fillPlanes(image);
+  Imf::FrameBuffer slices;
+  for (std::size_t c = 0; c < planes.size(); ++c) {
+    const ExrChannel& channel = image.channels[c];
+    const std::size_t sample = bytesPerSample(channel.type);
+    header.channels().insert(channel.name, Imf::Channel(toImf(channel.type)));
+    slices.insert(channel.name, Imf::Slice(toImf(channel.type), const_cast<char*>(reinterpret_cast<const char*>(planes[c].data())),
+                                           sample, sample * std::size_t(image.width)));
+  }
+  // OpenEXR compresses line blocks on its own pool; the file does not depend on its size.
+  Imf::setGlobalThreadCount(tbb::this_task_arena::max_concurrency());
+  AtomicFile file(path);
+  AtomicExrStream stream(file);
+  try {
+    Imf::OutputFile exr(stream, header);
+    exr.setFrameBuffer(slices);
+    exr.writePixels(image.height);
+  } catch (const IoError&) {
+    throw;
+  } catch (const std::exception& e) {
+    stream.throwIfFailed();  // OpenEXR's own message about a failed write is less precise
+    throw ImageFileError(path + ": " + e.what());
+  }
+  stream.throwIfFailed();
+  file.commit();
+}
+
+}  // namespace
+
+void writeExrFile(const std::string& path, const ExrScanlineImage& image) {
+  switch (image.compression) {
+    case ExrCompression::kNone:
+    case ExrCompression::kZips:
+    case ExrCompression::kZip: writeThroughCore(path, image); break;
+    default: writeThroughImf(path, image);
+  }
+}
+
+}  // namespace ffraster
