@@ -46,65 +46,96 @@ std::vector<const ExrChannel*> sortedByName(const std::vector<ExrChannel>& chann
 
 // --- Chunks: packing and OpenEXR's ZIP --------------------------------------------------
 
-// One chunk's buffers, reused by every chunk that takes this slot.
-struct ChunkSlot {
-  HugePageVector<std::uint8_t> packed;
-  HugePageVector<std::uint8_t> predicted;
-  HugePageVector<std::uint8_t> deflated;
-  std::unique_ptr<libdeflate_compressor, decltype(&libdeflate_free_compressor)> compressor{nullptr,
-                                                                                          &libdeflate_free_compressor};
-  const std::uint8_t* bytes = nullptr;  // what the file gets: packed or deflated
-  std::size_t size = 0;
-};
+// One chunk in flight: its buffers and deflate state, reused by every chunk that takes
+// this slot. encode() leaves what the file gets in bytes()/size().
+class ChunkEncoder {
+ public:
+  ChunkEncoder(const std::vector<const ExrChannel*>& channels, int width, ExrCompression compression)
+      : channels_(channels), width_(width), compression_(compression) {}
 
-// Rows [first_row, first_row + rows), each row every channel's values in name order.
-void packRows(const std::vector<const ExrChannel*>& channels, int width, int first_row, int rows,
-              std::uint8_t* out) {
-  for (int y = first_row; y < first_row + rows; ++y) {
-    for (const ExrChannel* channel : channels) {
-      channel->fill(y, out);
-      out += std::size_t(width) * bytesPerSample(channel->type);
+  void encode(int first_row, int rows) {
+    std::size_t size = 0;
+    for (const ExrChannel* channel : channels_) size += rowBytes(*channel) * std::size_t(rows);
+    out_.resize(size);
+    if (compression_ == ExrCompression::kNone) {
+      packRows(first_row, rows, out_.data());
+      size_ = size;
+      return;
+    }
+    split_.resize(size);
+    splitRows(first_row, rows, size);
+    predict(split_.data(), size);
+    deflate(size);
+    if (size_ == 0 || size_ >= size) {  // not smaller: the chunk is stored as it is (readers
+      packRows(first_row, rows, out_.data());  // tell the two apart by the size)
+      size_ = size;
     }
   }
-}
+  const std::uint8_t* bytes() const { return out_.data(); }
+  std::size_t size() const { return size_; }
 
-// OpenEXR's ZIP pre-pass: the even bytes, then the odd ones, then each byte replaced by its
-// difference from the previous one, plus 128 (mod 256).
-void splitAndPredict(const std::uint8_t* in, std::size_t size, std::uint8_t* out) {
-  std::uint8_t* even = out;
-  std::uint8_t* odd = out + (size + 1) / 2;
-  for (std::size_t i = 0; i < size; i += 2) {
-    *even++ = in[i];
-    if (i + 1 < size) *odd++ = in[i + 1];
-  }
-  std::uint8_t previous = out[0];
-  for (std::size_t i = 1; i < size; ++i) {
-    const std::uint8_t current = out[i];
-    out[i] = std::uint8_t(current - previous + 128);
-    previous = current;
-  }
-}
+ private:
+  std::size_t rowBytes(const ExrChannel& channel) const { return std::size_t(width_) * bytesPerSample(channel.type); }
 
-// A chunk that deflate does not shrink is stored as it is (readers tell the two apart by
-// the size: a chunk of the unpacked size is not compressed).
-void deflateChunk(ChunkSlot& slot, std::size_t packed_size) {
-  if (!slot.compressor) {
-    slot.compressor.reset(libdeflate_alloc_compressor(kDeflateLevel));
-    if (!slot.compressor) throw std::bad_alloc();
+  // The chunk as the file stores it uncompressed: row by row, each row every channel's
+  // values in name order.
+  void packRows(int first_row, int rows, std::uint8_t* out) const {
+    for (int y = first_row; y < first_row + rows; ++y) {
+      for (const ExrChannel* channel : channels_) {
+        channel->fill(y, out);
+        out += rowBytes(*channel);
+      }
+    }
   }
-  slot.predicted.resize(packed_size);
-  splitAndPredict(slot.packed.data(), packed_size, slot.predicted.data());
-  slot.deflated.resize(libdeflate_zlib_compress_bound(slot.compressor.get(), packed_size));
-  const std::size_t deflated = libdeflate_zlib_compress(slot.compressor.get(), slot.predicted.data(), packed_size,
-                                                        slot.deflated.data(), slot.deflated.size());
-  if (deflated == 0 || deflated >= packed_size) {
-    slot.bytes = slot.packed.data();
-    slot.size = packed_size;
-  } else {
-    slot.bytes = slot.deflated.data();
-    slot.size = deflated;
+
+  // OpenEXR's ZIP pre-pass, first half: the packed chunk's even bytes, then its odd ones.
+  // Every channel row starts at an even offset, so each is split on its own, from a row
+  // buffer that stays in the first-level cache, without packing the chunk first.
+  void splitRows(int first_row, int rows, std::size_t size) {
+    std::uint8_t* even = split_.data();
+    std::uint8_t* odd = split_.data() + size / 2;
+    for (int y = first_row; y < first_row + rows; ++y) {
+      for (const ExrChannel* channel : channels_) {
+        const std::size_t bytes = rowBytes(*channel);
+        row_.resize(bytes);
+        channel->fill(y, row_.data());
+        for (std::size_t i = 0; i < bytes; i += 2) {
+          *even++ = row_[i];
+          *odd++ = row_[i + 1];
+        }
+      }
+    }
   }
-}
+
+  // Second half: each byte replaced by its difference from the previous one, plus 128.
+  static void predict(std::uint8_t* bytes, std::size_t size) {
+    std::uint8_t previous = bytes[0];
+    for (std::size_t i = 1; i < size; ++i) {
+      const std::uint8_t current = bytes[i];
+      bytes[i] = std::uint8_t(current - previous + 128);
+      previous = current;
+    }
+  }
+
+  // A zlib stream, as OpenEXR's ZIP stores it; size_ 0 if it does not fit in out_.
+  void deflate(std::size_t size) {
+    if (!compressor_) {
+      compressor_.reset(libdeflate_alloc_compressor(kDeflateLevel));
+      if (!compressor_) throw std::bad_alloc();
+    }
+    size_ = libdeflate_zlib_compress(compressor_.get(), split_.data(), size, out_.data(), out_.size());
+  }
+
+  const std::vector<const ExrChannel*>& channels_;
+  int width_;
+  ExrCompression compression_;
+  std::vector<std::uint8_t> row_;
+  HugePageVector<std::uint8_t> split_;
+  HugePageVector<std::uint8_t> out_;  // the packed or the deflated chunk
+  std::size_t size_ = 0;
+  std::unique_ptr<libdeflate_compressor, decltype(&libdeflate_free_compressor)> compressor_{
+      nullptr, &libdeflate_free_compressor};
+};
 
 // --- OpenEXRCore: the header and the chunks -----------------------------------------------
 
@@ -223,21 +254,22 @@ void writeCoreHeader(CoreWriter& writer, const ExrScanlineImage& image, const st
   writer.check(exr_write_header(context));
 }
 
-// Chunks are packed and deflated on the arena's threads, written in order by one. A slot
-// is reused by chunk c + slots.size() only after chunk c is written (parallel_pipeline
-// keeps at most slots.size() chunks in flight, and the writing stage runs in order).
+// Chunks are packed and deflated on the arena's threads, written in order by one. Chunk c
+// takes encoder c % encoders.size(), free again by then: parallel_pipeline keeps at most
+// encoders.size() chunks in flight, and the writing stage runs in order.
 void writeCoreChunks(CoreWriter& writer, const ExrScanlineImage& image, const std::vector<const ExrChannel*>& channels) {
   int rows_per_chunk = 1;
   writer.check(exr_get_scanlines_per_chunk(writer.context(), 0, &rows_per_chunk));
-  std::size_t row_bytes = 0;
-  for (const ExrChannel* channel : channels) row_bytes += std::size_t(image.width) * bytesPerSample(channel->type);
   const int chunks = (image.height + rows_per_chunk - 1) / rows_per_chunk;
-  std::vector<ChunkSlot> slots(std::size_t(2 * tbb::this_task_arena::max_concurrency()));
+  const std::size_t in_flight = std::size_t(tbb::this_task_arena::max_concurrency()) + 1;
+  std::vector<ChunkEncoder> encoders;
+  encoders.reserve(in_flight);
+  while (encoders.size() < in_flight) encoders.emplace_back(channels, image.width, image.compression);
   int next_chunk = 0;
   auto first_row = [&](int chunk) { return chunk * rows_per_chunk; };
-  auto rows_of = [&](int chunk) { return std::min(rows_per_chunk, image.height - first_row(chunk)); };
+  auto encoder_of = [&](int chunk) -> ChunkEncoder& { return encoders[std::size_t(chunk) % encoders.size()]; };
   tbb::parallel_pipeline(
-      slots.size(),
+      encoders.size(),
       tbb::make_filter<void, int>(tbb::filter_mode::serial_in_order,
                                   [&](tbb::flow_control& control) {
                                     if (next_chunk == chunks) control.stop();
@@ -245,19 +277,13 @@ void writeCoreChunks(CoreWriter& writer, const ExrScanlineImage& image, const st
                                   }) &
           tbb::make_filter<int, int>(tbb::filter_mode::parallel,
                                      [&](int chunk) {
-                                       ChunkSlot& slot = slots[std::size_t(chunk) % slots.size()];
-                                       const std::size_t size = row_bytes * std::size_t(rows_of(chunk));
-                                       slot.packed.resize(size);
-                                       packRows(channels, image.width, first_row(chunk), rows_of(chunk),
-                                                slot.packed.data());
-                                       slot.bytes = slot.packed.data();
-                                       slot.size = size;
-                                       if (image.compression != ExrCompression::kNone) deflateChunk(slot, size);
+                                       const int rows = std::min(rows_per_chunk, image.height - first_row(chunk));
+                                       encoder_of(chunk).encode(first_row(chunk), rows);
                                        return chunk;
                                      }) &
           tbb::make_filter<int, void>(tbb::filter_mode::serial_in_order, [&](int chunk) {
-            const ChunkSlot& slot = slots[std::size_t(chunk) % slots.size()];
-            writer.check(exr_write_scanline_chunk(writer.context(), 0, first_row(chunk), slot.bytes, slot.size));
+            const ChunkEncoder& encoder = encoder_of(chunk);
+            writer.check(exr_write_scanline_chunk(writer.context(), 0, first_row(chunk), encoder.bytes(), encoder.size()));
           }));
 }
 
