@@ -63,8 +63,7 @@ class ChunkEncoder {
       return;
     }
     split_.resize(size);
-    splitRows(first_row, rows, size);
-    predict(split_.data(), size);
+    splitAndPredictRows(first_row, rows, size);
     deflate(size);
     if (size_ == 0 || size_ >= size) {  // not smaller: the chunk is stored as it is (readers
       packRows(first_row, rows, out_.data());  // tell the two apart by the size)
@@ -88,33 +87,39 @@ class ChunkEncoder {
     }
   }
 
-  // OpenEXR's ZIP pre-pass, first half: the packed chunk's even bytes, then its odd ones.
-  // Every channel row starts at an even offset, so each is split on its own, from a row
-  // buffer that stays in the first-level cache, without packing the chunk first.
-  void splitRows(int first_row, int rows, std::size_t size) {
+  // OpenEXR's ZIP pre-pass over the packed chunk: its even bytes, then its odd ones, each
+  // byte then replaced by its difference from the one before it in that order, plus 128
+  // (mod 256). Every channel row starts at an even offset, so each is split and
+  // differenced on its own, from a row buffer that stays in the first-level cache, without
+  // packing the chunk first; the loop has no carried dependency, so it vectorises. The odd
+  // half's first byte follows the even half's last one, known only at the end.
+  void splitAndPredictRows(int first_row, int rows, std::size_t size) {
     std::uint8_t* even = split_.data();
     std::uint8_t* odd = split_.data() + size / 2;
+    std::uint8_t previous_even = 0, previous_odd = 0;
+    bool first = true;
+    std::uint8_t first_odd = 0;
     for (int y = first_row; y < first_row + rows; ++y) {
       for (const ExrChannel* channel : channels_) {
-        const std::size_t bytes = rowBytes(*channel);
-        row_.resize(bytes);
+        const std::size_t pairs = rowBytes(*channel) / 2;
+        row_.resize(2 * pairs);
         channel->fill(y, row_.data());
-        for (std::size_t i = 0; i < bytes; i += 2) {
-          *even++ = row_[i];
-          *odd++ = row_[i + 1];
+        const std::uint8_t* in = row_.data();
+        if (first) first_odd = in[1];
+        even[0] = first ? in[0] : std::uint8_t(in[0] - previous_even + 128);  // the first byte stays
+        odd[0] = std::uint8_t(in[1] - previous_odd + 128);
+        for (std::size_t j = 1; j < pairs; ++j) {
+          even[j] = std::uint8_t(in[2 * j] - in[2 * j - 2] + 128);
+          odd[j] = std::uint8_t(in[2 * j + 1] - in[2 * j - 1] + 128);
         }
+        previous_even = in[2 * pairs - 2];
+        previous_odd = in[2 * pairs - 1];
+        even += pairs;
+        odd += pairs;
+        first = false;
       }
     }
-  }
-
-  // Second half: each byte replaced by its difference from the previous one, plus 128.
-  static void predict(std::uint8_t* bytes, std::size_t size) {
-    std::uint8_t previous = bytes[0];
-    for (std::size_t i = 1; i < size; ++i) {
-      const std::uint8_t current = bytes[i];
-      bytes[i] = std::uint8_t(current - previous + 128);
-      previous = current;
-    }
+    split_[size / 2] = std::uint8_t(first_odd - previous_even + 128);
   }
 
   // A zlib stream, as OpenEXR's ZIP stores it; size_ 0 if it does not fit in out_.
