@@ -33,14 +33,22 @@ import time
 REPO = pathlib.Path(__file__).resolve().parent.parent
 HD = str(REPO / "bench" / "hd_262k.json")
 
-# (label, target, arguments after the tool; {d} is the run's scratch directory)
+# The AOV channels the tool wrote before id and Cryptomatte existed: the first tool measured
+# is given them, the baseline (which has no --aov-channels) writes them by default, and the
+# two files must then hold the same pixels.
+AOVS_BEFORE = ["--aov-channels", "R,G,B,A,N,Z,depth.window,P,uv"]
+
+# (label, target, arguments after the tool; {d} is the run's scratch directory[, arguments
+# for the first tool only, after which its EXR outputs are compared too])
 COMMANDS = [
     ("`ffraster --help`", "≤ 20 ms", ["--help"]),
     ("`ffraster render -o torus.png` (default scene, 800×600)", "≤ 100 ms",
      ["render", "-o", "{d}/torus.png", "-q"]),
     ("`ffraster render bench/hd_262k.json -o hd.png`", "≤ 150 ms",
      ["render", HD, "-o", "{d}/hd.png", "-q"]),
-    ("the same with `--aovs hd.exr` (all AOVs, float, ZIP)", "≤ 500 ms",
+    ("the same with `--aovs hd.exr`, the 14 float channels of the issue (R G B A N Z depth.window P uv; ZIP)",
+     "≤ 500 ms", ["render", HD, "-o", "{d}/hd.png", "--aovs", "{d}/hd.exr", "-q"], AOVS_BEFORE),
+    ("the same, every AOV the tool writes now (20 channels: + id, CryptoObject; before: the 14)", "",
      ["render", HD, "-o", "{d}/hd.png", "--aovs", "{d}/hd.exr", "-q"]),
     ("a 24-frame HD turntable to PNG", "≤ 3 s",
      ["render", HD, "-o", "{d}/turn.####.png", "--frames", "1-24", "--orbit", "360", "-q"]),
@@ -52,6 +60,7 @@ COMMANDS = [
 
 
 def run_once(tool, arguments, scratch, fixtures):
+    """Seconds from start to exit, peak RSS (KiB), CPU seconds."""
     argv = [tool] + [a.format(d=scratch, fixtures=fixtures) for a in arguments]
     start = time.perf_counter()
     process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -78,16 +87,17 @@ def outputs_of(arguments, scratch):
     return [a.format(d=scratch, fixtures="") for a in arguments if a.startswith("{d}/")]
 
 
-def same_pixels(tool, new_dir, old_dir, arguments):
-    """Every output file of the command (every frame of a pattern) has the same pixels."""
+def same_pixels(tool, new_dir, old_dir, arguments, compare_exr):
+    """Every output file of the command (every frame of a pattern) has the same pixels; EXR
+    files only when both tools wrote the same channels."""
     for path in outputs_of(arguments, new_dir):
         pattern = pathlib.Path(path)
         names = sorted(p.name for p in pattern.parent.glob(pattern.name.replace("####", "*")))
         for name in names:
             old = pathlib.Path(old_dir) / name
             new = pattern.parent / name
-            if new.suffix == ".exr":
-                continue  # channels are compared by the test suite (aov_file_test)
+            if new.suffix == ".exr" and not compare_exr:
+                continue  # different channel sets; the channels are tested by aov_file_test
             result = subprocess.run([tool, "diff", str(new), str(old)], capture_output=True)
             if result.returncode != 0:
                 return False
@@ -100,20 +110,23 @@ def measure(tools, runs):
         fixtures = pathlib.Path(root) / "fixtures"
         fixtures.mkdir()
         make_fixtures(tools[0], fixtures)
-        for label, target, arguments in COMMANDS:
+        for label, target, arguments, *first_only in COMMANDS:
+            first_only = first_only[0] if first_only else []
             samples = {tool: [] for tool in tools}
             last_dirs = {}
             for run in range(runs):
                 for index, tool in enumerate(tools):
                     scratch = pathlib.Path(root) / f"run-{len(rows)}-{run}-{index}"
                     scratch.mkdir()
-                    samples[tool].append(run_once(tool, arguments, scratch, fixtures))
+                    own = arguments + (first_only if index == 0 else [])
+                    samples[tool].append(run_once(tool, own, scratch, fixtures))
                     if tool in last_dirs:
                         shutil.rmtree(last_dirs[tool])
                     last_dirs[tool] = scratch
             identical = None
             if len(tools) == 2 and outputs_of(arguments, "x"):
-                identical = same_pixels(tools[0], last_dirs[tools[0]], last_dirs[tools[1]], arguments)
+                identical = same_pixels(tools[0], last_dirs[tools[0]], last_dirs[tools[1]], arguments,
+                                        compare_exr=bool(first_only))
             rows.append((label, target, {t: summarize(s) for t, s in samples.items()}, identical))
     return rows
 
