@@ -57,7 +57,7 @@ class ChunkEncoder {
     std::size_t size = 0;
     for (const ExrChannel* channel : channels_) size += rowBytes(*channel) * std::size_t(rows);
     out_.resize(size);
-    if (compression_ == ExrCompression::kNone) {
+    if (compression_ == ExrCompression::kNone || size == 0) {
       packRows(first_row, rows, out_.data());
       size_ = size;
       return;
