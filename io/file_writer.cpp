@@ -23,7 +23,7 @@ enum SlotState : int { kFree = 0, kFilling = 1, kLive = 2 };
 
 struct TemporarySlot {
   std::atomic<int> state{kFree};
-  char path[PATH_MAX];
+  char path[PATH_MAX]{};  // initialised, so the registry is constant-initialised: zeros in .bss, no start-up writes (64 page faults)
 };
 
 constexpr int kSlotCount = 64;
