@@ -1,6 +1,12 @@
 # Benchmark: ffraster against Mesa llvmpipe on bench/*.json (test-only: links the oracle's
 # OSMesa context). Regenerate the documented table with
 #   build/bench/ffraster_bench --write docs/benchmarks.md
+#
+# The culling kernel alone, on request only (not part of `all`, so CI does not build it):
+#   cmake --build build --target ffraster_cull_bench && build/bench/ffraster_cull_bench 25
+add_executable(ffraster_cull_bench EXCLUDE_FROM_ALL cull_bench.cpp)
+target_link_libraries(ffraster_cull_bench PRIVATE ffraster_raster)
+
 # Only with the oracle (FFRASTER_BUILD_TESTS and FFRASTER_BUILD_ORACLE): it links Mesa.
 if(NOT TARGET ffraster_gl_oracle)
   return()
