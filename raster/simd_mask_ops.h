@@ -5,7 +5,8 @@
 // combines the mask registers' bits with a plain &, which the compiler folds into the
 // compare that produced one of them (a write-masked vpcmp); Highway 1.0.3's And is the
 // kand intrinsic, which it keeps as a separate instruction (measured: 78 kandw and no
-// masked compare in the culling kernel, 24 and 48 with this).
+// masked compare in the culling kernel, 24 and 48 with this). bitsOf(d, m) is the bits
+// StoreMaskBits writes (lane i in bit i), read from the mask register on AVX-512.
 #if defined(FFRASTER_RASTER_SIMD_MASK_OPS_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef FFRASTER_RASTER_SIMD_MASK_OPS_H_
 #undef FFRASTER_RASTER_SIMD_MASK_OPS_H_
@@ -36,7 +37,6 @@ HWY_INLINE M both(M a, M b) {
 template <class D>
 HWY_INLINE std::uint64_t bitsOf(D d, hwy::HWY_NAMESPACE::Mask<D> mask) {
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-  (void)d;
   return std::uint64_t(mask.raw) & ((std::uint64_t(2) << (hwy::HWY_NAMESPACE::MaxLanes(d) - 1)) - 1);
 #else
   std::uint8_t bytes[8] = {};
