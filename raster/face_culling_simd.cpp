@@ -127,8 +127,6 @@ HWY_INLINE hn::Mask<D> coversSample(D d, const GroupPositions& p, hn::Mask<D> sw
   // outside the bounds take the least int32, which no edge value is below.
   const auto zero = hn::Zero(d);
   const auto outside = hn::Set(d, INT32_MIN), in_bounds = hn::Set(d, INT32_MAX);
-  hn::Vec<D> column_limit[4];
-  for (int dx = 0; dx < 4; ++dx) column_limit[dx] = hn::IfThenElse(hn::Gt(columns, hn::Set(d, dx)), in_bounds, outside);
   auto best = outside;
   for (int dy = 0; dy < 4; ++dy) {
     const auto row_in_bounds = hn::Gt(rows, hn::Set(d, dy));
@@ -136,7 +134,9 @@ HWY_INLINE hn::Mask<D> coversSample(D d, const GroupPositions& p, hn::Mask<D> sw
     auto v0 = row0, v1 = row1, v2 = row2;
     auto row_best = outside;
     for (int dx = 0; dx < 4; ++dx) {
-      const auto least = hn::Min(hn::Min(v0, v1), hn::Min(v2, column_limit[dx]));
+      // (The same per row: the compiler computes it once.)
+      const auto column_limit = hn::IfThenElse(hn::Gt(columns, hn::Set(d, dx)), in_bounds, outside);
+      const auto least = hn::Min(hn::Min(v0, v1), hn::Min(v2, column_limit));
       row_best = hn::Max(row_best, least);
       v0 = hn::Add(v0, step_x0);
       v1 = hn::Add(v1, step_x1);
@@ -152,26 +152,25 @@ HWY_INLINE hn::Mask<D> coversSample(D d, const GroupPositions& p, hn::Mask<D> sw
 
 // What a group's test reads of the draw, set once per call: read through the context in
 // the loop, the fields would be reloaded after every survivor stored (a uint32_t store
-// may alias them), and the cull mode would be a branch per group.
-template <class D>
+// may alias them), and the cull mode would be a branch per group. Scalars, not vectors:
+// SVE's sizeless vectors cannot be members.
 struct GroupRules {
-  hn::Mask<D> keep_ccw, keep_cw;  // whether counter-clockwise / clockwise triangles are kept
-  hn::Vec<D> last_column, last_row;
+  std::int32_t keep_ccw, keep_cw;  // 1 where counter-clockwise / clockwise triangles are kept
+  std::int32_t last_column, last_row;
 
-  GroupRules(D d, const RasterState& raster, int width, int height)
-      : last_column(hn::Set(d, width - 1)), last_row(hn::Set(d, height - 1)) {
+  GroupRules(const RasterState& raster, int width, int height) : last_column(width - 1), last_row(height - 1) {
     const CullMode mode = raster.cull_mode;
     const bool keep_front = mode == CullMode::kNone || mode == CullMode::kBack;
     const bool keep_back = mode == CullMode::kNone || mode == CullMode::kFront;
     const bool ccw_is_front = raster.front_face == FrontFace::kCcw;
-    keep_ccw = hn::FirstN(d, (ccw_is_front ? keep_front : keep_back) ? hn::Lanes(d) : 0);
-    keep_cw = hn::FirstN(d, (ccw_is_front ? keep_back : keep_front) ? hn::Lanes(d) : 0);
+    keep_ccw = (ccw_is_front ? keep_front : keep_back) ? 1 : 0;
+    keep_cw = (ccw_is_front ? keep_back : keep_front) ? 1 : 0;
   }
 };
 
 // A bit per lane (triangle t + lane) that may produce fragments.
 template <class D>
-HWY_INLINE std::uint64_t survivors(D d, const GroupRules<D>& rules, const SetupContext& context,
+HWY_INLINE std::uint64_t survivors(D d, const GroupRules& rules, const SetupContext& context,
                                    const CullInput& input, std::size_t t, const GroupPositions& p) {
   const auto zero = hn::Zero(d);
   hn::Vec<D> x0, x1, x2, y0, y1, y2;
@@ -188,14 +187,14 @@ HWY_INLINE std::uint64_t survivors(D d, const GroupRules<D>& rules, const SetupC
   // winding (facing is the winding or its opposite).
   const auto area = hn::Sub(hn::Mul(hn::Sub(x0, x1), hn::Sub(y2, y0)), hn::Mul(hn::Sub(x2, x0), hn::Sub(y0, y1)));
   const auto counter_clockwise = hn::Gt(area, zero);
-  auto kept = both(hn::Not(hn::Eq(area, zero)), hn::Or(both(counter_clockwise, rules.keep_ccw),
-                                                        hn::AndNot(counter_clockwise, rules.keep_cw)));
+  const auto keep = hn::IfThenElse(counter_clockwise, hn::Set(d, rules.keep_ccw), hn::Set(d, rules.keep_cw));
+  auto kept = both(hn::Not(hn::Eq(area, zero)), hn::Gt(keep, zero));
   // Sample bounds: ceil of the minimum, floor of the maximum, clipped to the viewport.
   const auto round_up = hn::Set(d, kSubpixelOne - 1);
   const auto bx0 = hn::Max(hn::ShiftRight<kSubpixelBits>(hn::Add(min_x, round_up)), zero);
   const auto by0 = hn::Max(hn::ShiftRight<kSubpixelBits>(hn::Add(min_y, round_up)), zero);
-  const auto bx1 = hn::Min(hn::ShiftRight<kSubpixelBits>(max_x), rules.last_column);
-  const auto by1 = hn::Min(hn::ShiftRight<kSubpixelBits>(max_y), rules.last_row);
+  const auto bx1 = hn::Min(hn::ShiftRight<kSubpixelBits>(max_x), hn::Set(d, rules.last_column));
+  const auto by1 = hn::Min(hn::ShiftRight<kSubpixelBits>(max_y), hn::Set(d, rules.last_row));
   const auto one = hn::Set(d, 1);
   const auto columns = hn::Add(hn::Sub(bx1, bx0), one), rows = hn::Add(hn::Sub(by1, by0), one);
   kept = both(both(kept, hn::Gt(columns, zero)), hn::Gt(rows, zero));
@@ -278,7 +277,7 @@ std::size_t CullTrianglesSimd(const SetupContext& context, const CullInput& inpu
   const GroupTag d;
   const std::size_t lanes = hn::Lanes(d);
   GroupPositions run[kRunGroups];
-  const GroupRules<GroupTag> rules(d, context.raster, context.width, context.height);
+  const GroupRules rules(context.raster, context.width, context.height);
   std::size_t t = first;
   while (t + lanes <= end) {
     const std::size_t groups = std::min(kRunGroups, (end - t) / lanes);
