@@ -78,13 +78,25 @@ class ChunkEncoder {
 
   // The chunk as the file stores it uncompressed: row by row, each row every channel's
   // values in name order.
-  void packRows(int first_row, int rows, std::uint8_t* out) const {
+  void packRows(int first_row, int rows, std::uint8_t* out) {
     for (int y = first_row; y < first_row + rows; ++y) {
       for (const ExrChannel* channel : channels_) {
-        channel->fill(y, out);
+        fillAligned(*channel, y, out);
         out += rowBytes(*channel);
       }
     }
+  }
+
+  // fill() stores whole samples, so it gets storage aligned for them: a row that follows a
+  // HALF row of odd width is filled into the row buffer and copied.
+  void fillAligned(const ExrChannel& channel, int y, std::uint8_t* out) {
+    if (reinterpret_cast<std::uintptr_t>(out) % bytesPerSample(channel.type) == 0) {
+      channel.fill(y, out);
+      return;
+    }
+    row_.resize(rowBytes(channel));
+    channel.fill(y, row_.data());
+    std::memcpy(out, row_.data(), row_.size());
   }
 
   // OpenEXR's ZIP pre-pass over the packed chunk: its even bytes, then its odd ones, each

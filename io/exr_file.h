@@ -5,7 +5,8 @@
 // OpenEXR's C++ library writes them) with the given
 // channels and attributes. Channels may come in any order: the file stores them sorted by
 // name. Each channel supplies its own rows: fill(y, row) writes the `width` values of row y
-// in the channel's type, in the machine's (little-endian) order. Rows are asked for in any
+// in the channel's type, in the machine's (little-endian) order, to `row`, which is aligned
+// for that type. Rows are asked for in any
 // order and from several threads at once, so fill must only read shared state.
 //
 // kNone, kZips and kZip (the default, and the one worth making fast: an HD frame with every
