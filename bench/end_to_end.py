@@ -8,7 +8,8 @@ time, the median CPU time (user + system, wait4's rusage: less sensitive than wa
 other work on the machine) and the peak resident memory (ru_maxrss). The load average
 before and after is stated with the table. Every run writes
 into a fresh scratch directory, so no run reads a file an earlier one cached in the
-process. The outputs of the two tools are compared pixel for pixel with `ffraster diff`
+process, and starts after a sync(), so none waits for the write-back of an earlier run's
+files. The outputs of the two tools are compared pixel for pixel with `ffraster diff`
 (the pixels must not change). With --write FILE the table replaces the text between
 `<!-- e2e-table:begin -->` and `<!-- e2e-table:end -->` in FILE.
 
@@ -62,6 +63,9 @@ COMMANDS = [
 def run_once(tool, arguments, scratch, fixtures):
     """Seconds from start to exit, peak RSS (KiB), CPU seconds."""
     argv = [tool] + [a.format(d=scratch, fixtures=fixtures) for a in arguments]
+    # No run pays for the write-back of an earlier run's files (a tool that does not fsync
+    # leaves hundreds of megabytes dirty, which the kernel then writes during the next run).
+    os.sync()
     start = time.perf_counter()
     process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _, status, usage = os.wait4(process.pid, 0)

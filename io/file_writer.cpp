@@ -1,6 +1,7 @@
 // The atomic file writer and its signal-safe registry of temporaries: see file_writer.h.
 #include <io/file_writer.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <climits>
@@ -137,12 +138,25 @@ void AtomicFile::write(const void* data, std::size_t size) {
     size -= std::size_t(written);
     position_ += std::uint64_t(written);
   }
+  startWriteback();
+}
+
+// Asks the kernel to start writing the bytes so far to the disk, without waiting, once a
+// few megabytes are pending: the disk then works while the caller encodes the rest, and
+// commit()'s fsync waits only for the tail (a 25 MB AOV file: 27 ms of fsync otherwise).
+// Advisory: its result is not checked, because fsync reports every write-back error.
+void AtomicFile::startWriteback() {
+  constexpr std::uint64_t kWritebackBytes = std::uint64_t{4} << 20;
+  if (position_ < written_back_ + kWritebackBytes) return;
+  (void)::sync_file_range(fd_, off_t(written_back_), off_t(position_ - written_back_), SYNC_FILE_RANGE_WRITE);
+  written_back_ = position_;
 }
 
 void AtomicFile::seek(std::uint64_t offset) {
   if (fd_ < 0) throw IoError(target_ + ": seek after the file was closed");
   if (::lseek(fd_, off_t(offset), SEEK_SET) < 0) fail("seeking", errno);
   position_ = offset;
+  written_back_ = std::min(written_back_, offset);
 }
 
 void AtomicFile::commit() {

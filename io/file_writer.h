@@ -3,7 +3,8 @@
 // Contract: an AtomicFile writes to a hidden temporary beside the target
 // (".<stem>.tmp<pid>-<n><extension>", same directory so the rename cannot cross file
 // systems, same extension for writers that choose by it). Every write and seek is checked
-// (short writes and EINTR retried); commit() fsyncs the file, closes it (checked), renames
+// (short writes and EINTR retried; every few megabytes the kernel is asked to start writing
+// them back, sync_file_range, so the disk works while the caller goes on); commit() fsyncs the file, closes it (checked), renames
 // it over the target and fsyncs the directory. On any failure, or when the AtomicFile is
 // destroyed without commit(), the temporary is removed and an existing target is left
 // byte-identical. Failures throw IoError whose message names the target file and the
@@ -54,6 +55,7 @@ class AtomicFile {
 
  private:
   [[noreturn]] void fail(const char* what, int error_number);
+  void startWriteback();
   void discard() noexcept;
 
   std::string target_;
@@ -61,6 +63,7 @@ class AtomicFile {
   int fd_ = -1;
   int slot_ = -1;  // registry slot, -1 when not registered
   std::uint64_t position_ = 0;
+  std::uint64_t written_back_ = 0;  // bytes before this were handed to startWriteback()
   bool committed_ = false;
 };
 
