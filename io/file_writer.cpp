@@ -8,7 +8,10 @@
 #include <csignal>
 #include <cstring>
 #include <fcntl.h>
+#include <pthread.h>
 #include <filesystem>
+#include <mutex>
+#include <thread>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -16,7 +19,7 @@ namespace ffraster {
 
 namespace {
 
-// The registry: a fixed array a signal handler can walk without locks or allocation. A slot
+// The registry: a fixed array the cleanup can walk without allocation. A slot
 // is claimed (kFree -> kFilling) by compare-and-swap, its path copied, then published
 // (kLive). The handler unlinks only live slots. A slot is released after the rename, so a
 // signal between the rename and the release unlinks a name that no longer exists: harmless.
@@ -29,7 +32,7 @@ struct TemporarySlot {
 
 constexpr int kSlotCount = 64;
 TemporarySlot g_temporaries[kSlotCount];
-static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs lock-free atomics");
+static_assert(std::atomic<int>::is_always_lock_free, "the registry is read without locks");
 
 // Returns the slot or -1 when the registry is full or the path too long; such a temporary
 // is still written safely, only not removed by a signal.
@@ -50,7 +53,14 @@ void releaseTemporary(int slot) {
   if (slot >= 0) g_temporaries[slot].state.store(kFree);
 }
 
-extern "C" void removeTemporariesAndExit(int signal_number) {
+// Held while a temporary is registered and created. The cleanup thread takes it and never
+// gives it back, so once it has started no other thread can be half-way through creating
+// a temporary it would miss (a signal handler could not wait for that: another core may
+// be inside open(O_CREAT) while the handler unlinks).
+std::mutex g_creation;
+
+[[noreturn]] void removeTemporariesAndExit(int signal_number) {
+  g_creation.lock();
   for (TemporarySlot& slot : g_temporaries) {
     if (slot.state.load() == kLive) ::unlink(slot.path);
   }
@@ -94,13 +104,18 @@ std::string systemErrorMessage(const std::string& path, int error_number) {
 AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
   for (unsigned attempt = 0;; ++attempt) {
     temporary_ = temporaryName(target_, attempt);
-    // Registered before it exists, so no signal can fall between creating it and recording it.
-    slot_ = registerTemporary(temporary_);
-    fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd_ >= 0) return;
-    const int error = errno;
-    releaseTemporary(slot_);
-    slot_ = -1;
+    int error = 0;
+    {
+      // Registered before it exists, and both under the creation lock, so the cleanup on a
+      // signal sees every temporary that exists.
+      const std::lock_guard<std::mutex> creating(g_creation);
+      slot_ = registerTemporary(temporary_);
+      fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+      if (fd_ >= 0) return;
+      error = errno;
+      releaseTemporary(slot_);
+      slot_ = -1;
+    }
     if (error != EEXIST || attempt > 100) throw IoError(systemErrorMessage(target_, error));
   }
 }
@@ -178,15 +193,22 @@ void writeFileAtomically(const std::string& target, const void* data, std::size_
   file.commit();
 }
 
+// SIGINT and SIGTERM are blocked in the calling thread and so in every thread it starts
+// later, and taken by one thread of their own with sigwait: the cleanup then runs as
+// ordinary code and can take the creation lock. Called first thing in main, before any
+// other thread exists.
 void installTemporaryCleanupOnSignals() {
-  struct sigaction action {};
-  action.sa_handler = removeTemporariesAndExit;
-  sigemptyset(&action.sa_mask);
-  sigaddset(&action.sa_mask, SIGINT);
-  sigaddset(&action.sa_mask, SIGTERM);
-  action.sa_flags = 0;
-  ::sigaction(SIGINT, &action, nullptr);
-  ::sigaction(SIGTERM, &action, nullptr);
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  if (::pthread_sigmask(SIG_BLOCK, &signals, nullptr) != 0) return;  // keep the default actions
+  std::thread([signals] {
+    int signal_number = 0;
+    while (::sigwait(&signals, &signal_number) != 0) {
+    }
+    removeTemporariesAndExit(signal_number);
+  }).detach();
 }
 
 }  // namespace ffraster

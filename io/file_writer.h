@@ -10,10 +10,13 @@
 // byte-identical. Failures throw IoError whose message names the target file and the
 // system's reason (strerror: "No space left on device", "File too large", ...).
 //
-// Temporaries in flight are kept in a fixed, lock-free registry that a signal handler may
-// read: installTemporaryCleanupOnSignals() makes SIGINT and SIGTERM unlink them and
+// Temporaries in flight are kept in a fixed registry: installTemporaryCleanupOnSignals()
+// makes SIGINT and SIGTERM (taken by a thread of their own, with sigwait) unlink them and
 // _exit(128 + signal), so an interrupted run leaves no temporary behind (the finished files
-// stay as they are). The tool installs it at start-up; a library user may or may not.
+// stay as they are); a temporary is created under a lock the cleanup takes first, so none
+// is created behind its back. It must be called before any other thread is started (the
+// signals are blocked in the threads it starts later). The tool installs it first thing
+// in main; a library user may or may not.
 #ifndef FFRASTER_IO_FILE_WRITER_H
 #define FFRASTER_IO_FILE_WRITER_H
 
