@@ -1,4 +1,4 @@
-// The atomic file writer and its signal-safe registry of temporaries: see file_writer.h.
+// The atomic file writer and its registry of temporaries for the signal cleanup: see file_writer.h.
 #include <io/file_writer.h>
 
 #include <algorithm>
@@ -8,11 +8,11 @@
 #include <csignal>
 #include <cstring>
 #include <fcntl.h>
-#include <pthread.h>
 #include <filesystem>
 #include <mutex>
-#include <thread>
+#include <pthread.h>
 #include <sys/stat.h>
+#include <thread>
 #include <unistd.h>
 
 namespace ffraster {
@@ -21,7 +21,7 @@ namespace {
 
 // The registry: a fixed array the cleanup can walk without allocation. A slot
 // is claimed (kFree -> kFilling) by compare-and-swap, its path copied, then published
-// (kLive). The handler unlinks only live slots. A slot is released after the rename, so a
+// (kLive). The cleanup unlinks only live slots. A slot is released after the rename, so a
 // signal between the rename and the release unlinks a name that no longer exists: harmless.
 enum SlotState : int { kFree = 0, kFilling = 1, kLive = 2 };
 
