@@ -159,7 +159,8 @@ Rgba8Image differenceImage(const Rgba8Image& a, const Rgba8Image& b, int gain) {
 }
 
 Rgba8Image imageFromFramebuffer(const Framebuffer& framebuffer) {
-  return {framebuffer.width(), framebuffer.height(), framebuffer.color()};
+  const Plane<std::uint8_t>& color = framebuffer.color();
+  return {framebuffer.width(), framebuffer.height(), std::vector<std::uint8_t>(color.begin(), color.end())};
 }
 
 }  // namespace ffraster

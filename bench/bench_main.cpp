@@ -84,7 +84,7 @@ class FfrasterFrame {
     framebuffer_.clear(prepared_.scene().image.clear_color);
     prepared_.draw(framebuffer_, threads);
   }
-  const std::vector<std::uint8_t>& color() const { return framebuffer_.color(); }
+  const Plane<std::uint8_t>& color() const { return framebuffer_.color(); }
 
  private:
   const PreparedScene& prepared_;
@@ -126,7 +126,7 @@ double vertexShaderPathMs(const Scene& scene, int threads) {
   });
 }
 
-double identicalFraction(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+double identicalFraction(const std::vector<std::uint8_t>& a, const Plane<std::uint8_t>& b) {
   if (a.size() != b.size() || a.empty()) return 0.0;
   std::size_t same = 0;
   for (std::size_t i = 0; i < a.size(); ++i) same += a[i] == b[i];

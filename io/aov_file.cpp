@@ -128,7 +128,7 @@ class AovChannels {
     const glm::vec2* uv = framebuffer_.aovs().uv.data();
     return halfOrFloat(name, [uv, component](std::size_t i) { return uv[i][component]; });
   }
-  ExrChannel id(const char* name, const std::vector<std::uint32_t>& plane) const {
+  ExrChannel id(const char* name, const Plane<std::uint32_t>& plane) const {
     const std::uint32_t* ids = plane.data();
     return pixelChannel<std::uint32_t>(name, ExrPixelType::kUint, width_, [ids](std::size_t i) { return ids[i]; });
   }

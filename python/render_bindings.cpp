@@ -41,13 +41,13 @@ struct PlaneMemory {
   py::ssize_t channels;
 };
 
-template <typename T>
-PlaneMemory scalars(const std::vector<T>& plane, py::ssize_t channels = 1) {
+template <typename T, typename Allocator>
+PlaneMemory scalars(const std::vector<T, Allocator>& plane, py::ssize_t channels = 1) {
   return {plane.data(), py::dtype::of<T>(), channels};
 }
 
-template <glm::length_t N>
-PlaneMemory vectors(const std::vector<glm::vec<N, float>>& plane) {
+template <glm::length_t N, typename Allocator>
+PlaneMemory vectors(const std::vector<glm::vec<N, float>, Allocator>& plane) {
   static_assert(sizeof(glm::vec<N, float>) == N * sizeof(float), "glm vectors must be packed");
   return {&plane[0].x, py::dtype::of<float>(), N};
 }

@@ -21,13 +21,13 @@ void RenderFrame::ensureDerived() {
   const std::lock_guard<std::mutex> lock(derived_mutex_);
   if (derived_) return;
   const std::size_t pixels = std::size_t(framebuffer.width()) * framebuffer.height();
-  const std::vector<std::uint32_t>& zbuffer = framebuffer.depth();
+  const Plane<std::uint32_t>& zbuffer = framebuffer.depth();
   depth_window.resize(pixels);
   for (std::size_t i = 0; i < pixels; ++i) {
     depth_window[i] = float(double(zbuffer[i]) / double(kDepthMax));  // as the AOV file's depth.window
   }
   if (framebuffer.hasAovs()) {
-    const std::vector<glm::vec3>& position = framebuffer.aovs().eye_position;
+    const Plane<glm::vec3>& position = framebuffer.aovs().eye_position;
     depth.resize(pixels);
     coverage.resize(pixels);
     for (std::size_t i = 0; i < pixels; ++i) {

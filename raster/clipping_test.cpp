@@ -119,7 +119,7 @@ ShadedVertex coloured(float x, float y, const glm::vec4& color) {
   return v;
 }
 
-std::vector<std::uint8_t> drawRgbTriangle(ShadeModel shade_model) {
+Plane<std::uint8_t> drawRgbTriangle(ShadeModel shade_model) {
   PipelineState state;
   state.raster.shade_model = shade_model;
   state.lighting.enabled = true;  // colours come from the vertices
@@ -133,7 +133,7 @@ std::vector<std::uint8_t> drawRgbTriangle(ShadeModel shade_model) {
 }
 
 TEST(ShadeModel, FlatTakesTheProvokingLastVertex) {
-  const std::vector<std::uint8_t> rgba = drawRgbTriangle(ShadeModel::kFlat);
+  const Plane<std::uint8_t> rgba = drawRgbTriangle(ShadeModel::kFlat);
   int covered = 0;
   for (std::size_t i = 0; i < rgba.size(); i += 4) {
     if (rgba[i + 3] == 0) continue;
@@ -146,7 +146,7 @@ TEST(ShadeModel, FlatTakesTheProvokingLastVertex) {
 }
 
 TEST(ShadeModel, SmoothInterpolatesBetweenTheVertices) {
-  const std::vector<std::uint8_t> rgba = drawRgbTriangle(ShadeModel::kSmooth);
+  const Plane<std::uint8_t> rgba = drawRgbTriangle(ShadeModel::kSmooth);
   int mixed = 0;
   for (std::size_t i = 0; i < rgba.size(); i += 4) {
     if (rgba[i + 3] == 0) continue;

@@ -21,27 +21,13 @@ namespace ffraster {
 static_assert(std::is_nothrow_move_constructible_v<Framebuffer>,
               "containers of framebuffers must move them, not copy 16 MB when they grow");
 
-namespace {
-
-// `count` copies of `value`, in storage advised for huge pages before its first touch (an HD
-// plane is 8-24 MB: 2-6 thousand page faults otherwise).
-template <typename T>
-void assignPlane(std::vector<T>& plane, std::size_t count, const T& value) {
-  std::vector<T> fresh;
-  fresh.reserve(count);
-  adviseHugePages(fresh.data(), count * sizeof(T));
-  fresh.assign(count, value);
-  plane.swap(fresh);
-}
-
-}  // namespace
-
 Framebuffer::Framebuffer(int width, int height) : width_(width), height_(height) {
   if (width < 1 || height < 1) throw std::invalid_argument("framebuffer size must be positive");
   const std::size_t pixels = std::size_t(width) * std::size_t(height);
-  assignPlane(color_, pixels * 4, std::uint8_t(0));
-  assignPlane(depth_, pixels, kDepthMax);
-  pending_.tiles.assign(std::size_t(tileColumns()) * tileRows(), 0);
+  color_.resize(pixels * 4);  // not written here: see the pending clear below
+  depth_.resize(pixels);
+  pending_.tiles.assign(std::size_t(tileColumns()) * tileRows(), 1);
+  pending_.any.store(true, std::memory_order_release);  // to clear_rgba_ (zero) and kDepthMax
 }
 
 PixelRect Framebuffer::tileRect(int tile_x, int tile_y) const {
@@ -51,8 +37,8 @@ PixelRect Framebuffer::tileRect(int tile_x, int tile_y) const {
 
 // Records the values and marks every tile: the pixels are written by prepareRect or
 // resolveClears, whichever reaches a tile first.
+// A clear still pending is dropped, not resolved: every tile takes the new values.
 void Framebuffer::clear(const glm::vec4& clear_color) {
-  resolveClears();  // a clear of another colour may still be pending
   const std::uint8_t rgba[4] = {colorToUnorm8(clear_color.r), colorToUnorm8(clear_color.g),
                                 colorToUnorm8(clear_color.b), colorToUnorm8(clear_color.a)};
   std::copy(rgba, rgba + 4, clear_rgba_);
@@ -107,14 +93,16 @@ void Framebuffer::clearSpan(int x0, int x1, int y0, int y1, bool streaming) cons
     const std::size_t first = std::size_t(y) * width_ + x0;
     fill4(color_.data() + 4 * first, n, clear_rgba_, streaming);
     fill4(reinterpret_cast<std::uint8_t*>(depth_.data() + first), n, depth_bytes, streaming);
-    if (has_aovs_) {
-      std::fill_n(aovs_.eye_normal.data() + first, n, glm::vec3(0.0f));
-      std::fill_n(aovs_.eye_position.data() + first, n, glm::vec3(0.0f));
-      std::fill_n(aovs_.uv.data() + first, n, glm::vec2(0.0f));
-      std::fill_n(aovs_.object_id.data() + first, n, 0u);
-      std::fill_n(aovs_.primitive_id.data() + first, n, 0u);
-    }
+    if (has_aovs_) clearAovSpan(first, n);
   }
+}
+
+void Framebuffer::clearAovSpan(std::size_t first, std::size_t count) const {
+  std::fill_n(aovs_.eye_normal.data() + first, count, glm::vec3(0.0f));
+  std::fill_n(aovs_.eye_position.data() + first, count, glm::vec3(0.0f));
+  std::fill_n(aovs_.uv.data() + first, count, glm::vec2(0.0f));
+  std::fill_n(aovs_.object_id.data() + first, count, 0u);
+  std::fill_n(aovs_.primitive_id.data() + first, count, 0u);
 }
 
 // Cached stores: the raster stage draws into the tile right after.
@@ -153,16 +141,25 @@ void Framebuffer::resolveClears() const {
   pending_.any.store(false, std::memory_order_release);
 }
 
+// Pending tiles get their zero AOVs with their clear; the tiles already drawn or cleared
+// get them here.
 void Framebuffer::enableAovs() {
   if (has_aovs_) return;
-  // Zero-filled: the same as what a pending clear would write into them.
   const std::size_t pixels = std::size_t(width_) * std::size_t(height_);
-  assignPlane(aovs_.eye_normal, pixels, glm::vec3(0.0f));
-  assignPlane(aovs_.eye_position, pixels, glm::vec3(0.0f));
-  assignPlane(aovs_.uv, pixels, glm::vec2(0.0f));
-  assignPlane(aovs_.object_id, pixels, 0u);
-  assignPlane(aovs_.primitive_id, pixels, 0u);
+  aovs_.eye_normal.resize(pixels);
+  aovs_.eye_position.resize(pixels);
+  aovs_.uv.resize(pixels);
+  aovs_.object_id.resize(pixels);
+  aovs_.primitive_id.resize(pixels);
   has_aovs_ = true;
+  const int columns = tileColumns();
+  for (int ty = 0; ty < tileRows(); ++ty) {
+    for (int tx = 0; tx < columns; ++tx) {
+      if (pending_.tiles[std::size_t(ty) * columns + tx]) continue;
+      const PixelRect r = tileRect(tx, ty);
+      for (int y = r.y0; y < r.y1; ++y) clearAovSpan(std::size_t(y) * width_ + r.x0, std::size_t(r.x1 - r.x0));
+    }
+  }
 }
 
 std::uint64_t Framebuffer::bytesNeeded(int width, int height, bool with_aovs) {

@@ -13,9 +13,13 @@
 // pending. The raster stage clears a tile (in cache) just before it first draws into it
 // (prepareRect); resolveClears() clears whatever is still pending (the draw calls it at
 // its end, in parallel). Every accessor that exposes pixels resolves first, so no caller
-// ever sees a pixel from before the clear.
+// ever sees a pixel from before the clear. A new framebuffer starts with a pending clear
+// to colour (0, 0, 0, 0) and depth 1.0, so its planes are first written where they are
+// drawn, not when they are allocated.
 #ifndef FFRASTER_RASTER_FRAMEBUFFER_H
 #define FFRASTER_RASTER_FRAMEBUFFER_H
+
+#include <raster/huge_pages.h>
 
 #include <glm/glm.hpp>
 
@@ -38,12 +42,18 @@ struct PixelRect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // half-open
 };
 
+// A plane of pixels. Its storage is not written when allocated: the first touch of its
+// pages is the deferred clear's (or the draw's), tile by tile on the raster threads, in
+// parallel and in cache, instead of a single-threaded fill of 16-100 MB before the draw.
+template <typename T>
+using Plane = HugePageVector<T>;
+
 struct AovBuffers {
-  std::vector<glm::vec3> eye_normal;
-  std::vector<glm::vec3> eye_position;
-  std::vector<glm::vec2> uv;
-  std::vector<std::uint32_t> object_id;
-  std::vector<std::uint32_t> primitive_id;
+  Plane<glm::vec3> eye_normal;
+  Plane<glm::vec3> eye_position;
+  Plane<glm::vec2> uv;
+  Plane<std::uint32_t> object_id;
+  Plane<std::uint32_t> primitive_id;
 };
 
 // Raw pixel access for the raster stage, valid inside the rectangle it was prepared for.
@@ -70,8 +80,8 @@ class Framebuffer {
 
   std::uint8_t* colorRow(int y) { resolveClears(); return color_.data() + std::size_t(y) * width_ * 4; }
   std::uint32_t* depthRow(int y) { resolveClears(); return depth_.data() + std::size_t(y) * width_; }
-  const std::vector<std::uint8_t>& color() const { resolveClears(); return color_; }
-  const std::vector<std::uint32_t>& depth() const { resolveClears(); return depth_; }
+  const Plane<std::uint8_t>& color() const { resolveClears(); return color_; }
+  const Plane<std::uint32_t>& depth() const { resolveClears(); return depth_; }
   AovBuffers& aovs() { resolveClears(); return aovs_; }
   const AovBuffers& aovs() const { resolveClears(); return aovs_; }
 
@@ -119,12 +129,13 @@ class Framebuffer {
   void clearPendingTiles(const PixelRect& rect);
   void clearTile(int tile_x, int tile_y) const;
   void clearSpan(int x0, int x1, int y0, int y1, bool streaming) const;
+  void clearAovSpan(std::size_t first, std::size_t count) const;
 
   int width_;
   int height_;
   // Mutable: a const reader may perform a pending clear, which changes no observable pixel.
-  mutable std::vector<std::uint8_t> color_;
-  mutable std::vector<std::uint32_t> depth_;
+  mutable Plane<std::uint8_t> color_;
+  mutable Plane<std::uint32_t> depth_;
   bool has_aovs_ = false;
   mutable AovBuffers aovs_;
   std::uint8_t clear_rgba_[4] = {0, 0, 0, 0};

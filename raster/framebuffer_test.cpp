@@ -23,6 +23,8 @@ void expectCleared(const Framebuffer& framebuffer, const std::uint8_t (&rgba)[4]
     ASSERT_EQ(framebuffer.aovs().eye_normal[i], glm::vec3(0.0f));
     ASSERT_EQ(framebuffer.aovs().eye_position[i], glm::vec3(0.0f));
     ASSERT_EQ(framebuffer.aovs().uv[i], glm::vec2(0.0f));
+    ASSERT_EQ(framebuffer.aovs().object_id[i], 0u);
+    ASSERT_EQ(framebuffer.aovs().primitive_id[i], 0u);
   }
 }
 
@@ -36,6 +38,42 @@ void scribble(Framebuffer& framebuffer) {
     for (auto& n : framebuffer.aovs().eye_normal) n = glm::vec3(1.0f);
     for (auto& uv : framebuffer.aovs().uv) uv = glm::vec2(2.0f);
   }
+}
+
+// The planes are not written when allocated: a new framebuffer holds a pending clear to
+// zero colour and depth 1.0, AOVs included.
+TEST(FramebufferClear, ANewFramebufferIsClearedToZeroAndFarDepth) {
+  const std::uint8_t zero[4] = {0, 0, 0, 0};
+  Framebuffer plain(130, 67);
+  expectCleared(plain, zero);
+  Framebuffer with_aovs(130, 67);
+  with_aovs.enableAovs();
+  expectCleared(with_aovs, zero);
+}
+
+// AOVs enabled after some tiles were drawn start at zero there too (no pending clear
+// covers those tiles any more).
+TEST(FramebufferClear, AovsEnabledAfterADrawStartAtZero) {
+  {  // leaves junk in the blocks the next framebuffer of this size reuses
+    Framebuffer junk(2 * kTileSize + 5, kTileSize + 3);
+    junk.enableAovs();
+    scribble(junk);
+    for (auto& id : junk.aovs().object_id) id = 9;
+  }
+  Framebuffer framebuffer(2 * kTileSize + 5, kTileSize + 3);
+  framebuffer.clear(glm::vec4(0.0f));
+  const RasterTarget target = framebuffer.prepareRect({kTileSize + 1, 1, kTileSize + 2, 2});
+  target.depthRow(1)[kTileSize + 1] = 7;  // a "fragment" in tile (1, 0)
+  framebuffer.enableAovs();
+  const std::size_t pixels = std::size_t(framebuffer.width()) * framebuffer.height();
+  for (std::size_t i = 0; i < pixels; ++i) {
+    ASSERT_EQ(framebuffer.aovs().eye_normal[i], glm::vec3(0.0f)) << "pixel " << i;
+    ASSERT_EQ(framebuffer.aovs().eye_position[i], glm::vec3(0.0f)) << "pixel " << i;
+    ASSERT_EQ(framebuffer.aovs().uv[i], glm::vec2(0.0f)) << "pixel " << i;
+    ASSERT_EQ(framebuffer.aovs().object_id[i], 0u) << "pixel " << i;
+    ASSERT_EQ(framebuffer.aovs().primitive_id[i], 0u) << "pixel " << i;
+  }
+  EXPECT_EQ(framebuffer.depth()[std::size_t(framebuffer.width()) + kTileSize + 1], 7u);
 }
 
 TEST(FramebufferClear, EveryAccessorSeesTheClearBeforeAnyDraw) {

@@ -104,7 +104,7 @@ Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& option
 }
 
 template <typename T>
-bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
+bool sameBytes(const Plane<T>& a, const Plane<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 

@@ -33,7 +33,7 @@ Scene referenceScene(const std::string& name) {
 
 // Bitwise equality of two arrays of trivially copyable values (floats compared as bits).
 template <typename T>
-bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
+bool sameBytes(const Plane<T>& a, const Plane<T>& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 

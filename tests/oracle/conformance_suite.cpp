@@ -57,13 +57,13 @@ std::vector<std::string> sceneFilesOnDisk(const std::string& conformance_dir) {
 namespace {
 
 // ffraster's image is in; the oracle draws `meshes` (one draw each) and the two are compared.
-SceneRun compareWithOracle(const Scene& scene, std::vector<std::uint8_t> ffraster,
+SceneRun compareWithOracle(const Scene& scene, const Plane<std::uint8_t>& ffraster,
                            const std::vector<const Mesh*>& meshes, bool verbose) {
   SceneRun run;
   run.width = scene.image.width;
   run.height = scene.image.height;
   for (const Mesh* mesh : meshes) run.triangles += mesh->triangleCount();
-  run.ffraster = std::move(ffraster);
+  run.ffraster.assign(ffraster.begin(), ffraster.end());
   OracleOptions options;
   options.verbose = verbose;
   OracleImage gl = renderObjectsWithOpenGL(scene, meshes, options);

@@ -148,11 +148,11 @@ int run(const Arguments& args) {
   ffraster::RenderOptions options;
   options.threads = args.threads;
   const ffraster::Framebuffer framebuffer = ffraster::renderScene(scene, options);
-  const std::vector<std::uint8_t>& color = framebuffer.color();
+  const ffraster::Plane<std::uint8_t>& color = framebuffer.color();
   writeBytes(args.color_path, color.data(), color.size());
   if (!args.depth_path.empty()) {
     static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the depth file is little-endian");
-    const std::vector<std::uint32_t>& depth = framebuffer.depth();
+    const ffraster::Plane<std::uint32_t>& depth = framebuffer.depth();
     try {
       writeBytes(args.depth_path, depth.data(), depth.size() * sizeof depth[0]);
     } catch (const WriteFailure&) {
