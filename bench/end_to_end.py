@@ -2,16 +2,21 @@
 """End to end: what a user of the `ffraster` tool waits for, process start to file on disk.
 
 Contract: runs each command of the table below with the tool under test (and, with
---baseline, with an older build of the tool in the same run, alternating command by
-command so both see the same machine load), --runs times each, and reports the median wall
-time, the median CPU time (user + system, wait4's rusage: less sensitive than wall time to
+--baseline, with an older build of the tool in the same run, command by command so both
+see the same machine load), --runs times in a row with each tool, and reports the median
+wall time, the median CPU time (user + system, wait4's rusage: less sensitive than wall time to
 other work on the machine) and the peak resident memory (ru_maxrss). The load average
 before and after is stated with the table. Every run writes
 into a fresh scratch directory, so no run reads a file an earlier one cached in the
 process, and starts after a sync(), so none waits for the write-back of an earlier run's
 files. The outputs of the two tools are compared pixel for pixel with `ffraster diff`
-(the pixels must not change). With --write FILE the table replaces the text between
-`<!-- e2e-table:begin -->` and `<!-- e2e-table:end -->` in FILE.
+(the pixels must not change). Runs in a row, not alternating run by run: that is what a
+user rendering one scene after another waits for (the issue's "median of 5 runs"). On this
+class of VM, memory another process has just freed costs a host-side fault at its next
+first touch, so a run right after the other tool's (which frees 200-400 MB) is slower; the
+first run of each block is that case, and one slow run does not move a median of 5.
+With --write FILE the table replaces the text between `<!-- e2e-table:begin -->` and
+`<!-- e2e-table:end -->` in FILE.
 
     bench/end_to_end.py --tool build/ffraster [--baseline OLD/ffraster] [--runs 5]
                         [--write docs/benchmarks.md]
@@ -118,8 +123,8 @@ def measure(tools, runs):
             first_only = first_only[0] if first_only else []
             samples = {tool: [] for tool in tools}
             last_dirs = {}
-            for run in range(runs):
-                for index, tool in enumerate(tools):
+            for index, tool in enumerate(tools):
+                for run in range(runs):
                     scratch = pathlib.Path(root) / f"run-{len(rows)}-{run}-{index}"
                     scratch.mkdir()
                     own = arguments + (first_only if index == 0 else [])
@@ -147,7 +152,7 @@ def format_table(rows, tools, runs, loads):
             cpu = line.split(":", 1)[1].strip()
             break
     lines = [f"Measured {time.strftime('%Y-%m-%d')} on {cpu}, {os.cpu_count()} hardware threads, "
-             f"median of {runs} runs, process start to file on disk; peak RSS is the largest "
+             f"median of {runs} runs in a row per tool, process start to file on disk; peak RSS is the largest "
              "of the runs; CPU is the median user + system time. Load average (1 min) "
              f"{loads[0]:.2f} before, {loads[1]:.2f} after. Regenerate: `bench/end_to_end.py "
              "--tool build/ffraster --baseline-commit <before> --write docs/benchmarks.md`.", ""]

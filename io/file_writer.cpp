@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <climits>
 #include <csignal>
 #include <cstring>
@@ -12,6 +13,7 @@
 #include <mutex>
 #include <pthread.h>
 #include <sys/stat.h>
+#include <system_error>
 #include <thread>
 #include <unistd.h>
 
@@ -125,6 +127,7 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::discard() noexcept {
+  if (flush_.valid()) flush_.wait();  // the flush uses the descriptor until it returns
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   ::unlink(temporary_.c_str());
@@ -153,29 +156,49 @@ void AtomicFile::write(const void* data, std::size_t size) {
     size -= std::size_t(written);
     position_ += std::uint64_t(written);
   }
-  startWriteback();
+  startFlush();
 }
 
-// Asks the kernel to start writing the bytes so far to the disk, without waiting, once a
-// few megabytes are pending: the disk then works while the caller encodes the rest, and
-// commit()'s fsync waits only for the tail (a 25 MB AOV file: 27 ms of fsync otherwise).
-// Advisory: its result is not checked, because fsync reports every write-back error.
-void AtomicFile::startWriteback() {
-  constexpr std::uint64_t kWritebackBytes = std::uint64_t{4} << 20;
-  if (position_ < written_back_ + kWritebackBytes) return;
-  (void)::sync_file_range(fd_, off_t(written_back_), off_t(position_ - written_back_), SYNC_FILE_RANGE_WRITE);
-  written_back_ = position_;
+// Once a few megabytes are written since the last flush began, and it has ended, flushes
+// them on a thread of its own: fdatasync, not sync_file_range, because on a virtual disk
+// what costs is the cache flush (about 1 ms a megabyte here, even for data the kernel has
+// already written back), and only an fdatasync asks for it. A 32 MB AOV file: commit()'s
+// fsync 27 ms with sync_file_range every 4 MiB, a 4 ms wait for the last flush with this.
+// A flush's error is this file's error (a later fsync on the descriptor would not report
+// it again), so it fails the file.
+void AtomicFile::startFlush() {
+  constexpr std::uint64_t kFlushBytes = std::uint64_t{4} << 20;
+  if (position_ < flushed_ + kFlushBytes) return;
+  if (flush_.valid()) {
+    if (flush_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+    finishFlush();
+  }
+  const int fd = fd_;
+  try {
+    flush_ = std::async(std::launch::async, [fd] { return ::fdatasync(fd) == 0 ? 0 : errno; });
+  } catch (const std::system_error&) {
+    return;  // no thread to spare: commit()'s fsync does it all
+  }
+  flushed_ = position_;
+}
+
+// Waits for the flush in flight, if any, and fails the file if it failed.
+void AtomicFile::finishFlush() {
+  if (!flush_.valid()) return;
+  const int error = flush_.get();
+  if (error != 0) fail("syncing", error);
 }
 
 void AtomicFile::seek(std::uint64_t offset) {
   if (fd_ < 0) throw IoError(target_ + ": seek after the file was closed");
   if (::lseek(fd_, off_t(offset), SEEK_SET) < 0) fail("seeking", errno);
   position_ = offset;
-  written_back_ = std::min(written_back_, offset);
+  flushed_ = std::min(flushed_, offset);
 }
 
 void AtomicFile::commit() {
   if (fd_ < 0) throw IoError(target_ + ": commit after the file was closed");
+  finishFlush();
   if (::fsync(fd_) != 0) fail("syncing", errno);
   const int result = ::close(fd_);
   fd_ = -1;

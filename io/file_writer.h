@@ -3,9 +3,11 @@
 // Contract: an AtomicFile writes to a hidden temporary beside the target
 // (".<stem>.tmp<pid>-<n><extension>", same directory so the rename cannot cross file
 // systems, same extension for writers that choose by it). Every write and seek is checked
-// (short writes and EINTR retried; every few megabytes the kernel is asked to start writing
-// them back, sync_file_range, so the disk works while the caller goes on); commit() fsyncs the file, closes it (checked), renames
-// it over the target and fsyncs the directory. On any failure, or when the AtomicFile is
+// (short writes and EINTR retried). Every few megabytes a background thread fdatasyncs what
+// is written so far, so the disk works while the caller encodes the rest and commit() waits
+// only for the tail; an error of such a flush fails the next write or the commit.
+// commit() fsyncs the file, closes it (checked), renames it over the target and fsyncs the
+// directory. On any failure, or when the AtomicFile is
 // destroyed without commit(), the temporary is removed and an existing target is left
 // byte-identical. Failures throw IoError whose message names the target file and the
 // system's reason (strerror: "No space left on device", "File too large", ...).
@@ -22,6 +24,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <future>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -58,7 +61,8 @@ class AtomicFile {
 
  private:
   [[noreturn]] void fail(const char* what, int error_number);
-  void startWriteback();
+  void startFlush();
+  void finishFlush();
   void discard() noexcept;
 
   std::string target_;
@@ -66,7 +70,8 @@ class AtomicFile {
   int fd_ = -1;
   int slot_ = -1;  // registry slot, -1 when not registered
   std::uint64_t position_ = 0;
-  std::uint64_t written_back_ = 0;  // bytes before this were handed to startWriteback()
+  std::uint64_t flushed_ = 0;  // bytes before this were flushed or are being flushed
+  std::future<int> flush_;          // the background fdatasync in flight: its errno, or 0
   bool committed_ = false;
 };
 
