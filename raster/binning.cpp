@@ -35,16 +35,8 @@ void rasterizeBinnedTiles(const ChunkSet& chunks, const TileGrid& grid, const Fr
     // clear is done once for all of them.
     const PreparedTile prepared = prepareTile(grid.rect(tile, framebuffer), framebuffer);
     for (const ChunkBins& chunk : chunks) {
-      const std::vector<std::uint32_t>& list = chunk.tile_lists[tile];
-      for (std::size_t k = 0; k < list.size(); ++k) {  // all < setup_count
-        // The set-up two triangles ahead, often written by the other core: its lines
-        // arrive while this one is drawn (4k_262k -2 %, hd_262k -3 %, 2 threads).
-        if (k + 2 < list.size()) {
-          const char* next = reinterpret_cast<const char*>(&chunk.setups[list[k + 2]]);
-          for (std::size_t line = 0; line < sizeof(TriangleSetup); line += 64) __builtin_prefetch(next + line);
-        }
-        rasterizeTriangle(chunk.setups[list[k]], fragment, prepared);
-      }
+      const std::vector<std::uint32_t>& list = chunk.tile_lists[tile];  // all < setup_count
+      rasterizeTriangles(chunk.setups.data(), list.data(), list.size(), fragment, prepared);
     }
   });
 }

@@ -78,21 +78,19 @@ void rasterizeRectScalar(const TriangleSetup& setup, const FragmentState& state,
   }
 }
 
-// The triangle's bounds within the tile, as a rectangle of pixels; false if empty.
-bool boundsInTile(const TriangleSetup& setup, const PixelRect& tile, PixelRect& rect) {
-  rect = {std::max(setup.x_min, tile.x0), std::max(setup.y_min, tile.y0),
-          std::min(setup.x_max + 1, tile.x1), std::min(setup.y_max + 1, tile.y1)};
-  return rect.x0 < rect.x1 && rect.y0 < rect.y1;
-}
-
 }  // namespace
 
 namespace raster_detail {
 
+void rasterizeRectPortable(const TriangleSetup& setup, const FragmentState& state, const PixelRect& r,
+                           const RasterTarget& target) {
+  rasterizeRectScalar(setup, state, r.x0, r.x1, r.y0, r.y1, target);
+}
+
 void rasterizeTrianglePortable(const TriangleSetup& setup, const FragmentState& state, const PixelRect& tile,
                                Framebuffer& framebuffer) {
   PixelRect r;
-  if (boundsInTile(setup, tile, r)) {
+  if (raster_detail::boundsInTile(setup, tile, r)) {
     rasterizeRectScalar(setup, state, r.x0, r.x1, r.y0, r.y1, framebuffer.prepareRect(r));
   }
 }
@@ -115,7 +113,7 @@ void rasterizeRect(const TriangleSetup& setup, const FragmentState& state, const
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
                        const PixelRect& tile, Framebuffer& framebuffer) {
   PixelRect r;
-  if (boundsInTile(setup, tile, r)) rasterizeRect(setup, state, r, framebuffer.prepareRect(r));
+  if (raster_detail::boundsInTile(setup, tile, r)) rasterizeRect(setup, state, r, framebuffer.prepareRect(r));
 }
 
 PreparedTile prepareTile(const PixelRect& tile, Framebuffer& framebuffer) {
@@ -124,7 +122,16 @@ PreparedTile prepareTile(const PixelRect& tile, Framebuffer& framebuffer) {
 
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state, const PreparedTile& tile) {
   PixelRect r;
-  if (boundsInTile(setup, tile.rect, r)) rasterizeRect(setup, state, r, tile.target);
+  if (raster_detail::boundsInTile(setup, tile.rect, r)) rasterizeRect(setup, state, r, tile.target);
+}
+
+void rasterizeTriangles(const TriangleSetup* setups, const std::uint32_t* indices, std::size_t count,
+                        const FragmentState& state, const PreparedTile& tile) {
+  if (raster_detail::rasterizeTrianglesSimd(setups, indices, count, state, tile)) return;
+  for (std::size_t k = 0; k < count; ++k) {
+    if (k + 2 < count) raster_detail::prefetchSetup(setups[indices[k + 2]]);
+    rasterizeTriangle(setups[indices[k]], state, tile);
+  }
 }
 
 }  // namespace ffraster

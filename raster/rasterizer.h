@@ -17,6 +17,10 @@
 #include <raster/framebuffer.h>
 #include <raster/triangle_setup.h>
 
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+
 namespace ffraster {
 
 struct FragmentState {
@@ -38,6 +42,11 @@ struct PreparedTile {
 };
 PreparedTile prepareTile(const PixelRect& tile, Framebuffer& framebuffer);
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state, const PreparedTile& tile);
+// The triangles setups[indices[0]], ..., setups[indices[count - 1]] in that order (a tile's
+// list), with the same pixels as rasterizeTriangle of each in turn: one call into the SIMD
+// kernel for the whole list instead of one per triangle.
+void rasterizeTriangles(const TriangleSetup* setups, const std::uint32_t* indices, std::size_t count,
+                        const FragmentState& state, const PreparedTile& tile);
 
 namespace raster_detail {
 // The portable one-pixel-at-a-time loop alone (no SIMD kernel), the reference the tests
@@ -45,6 +54,24 @@ namespace raster_detail {
 // without a SIMD kernel target, with AOVs and where edge values leave int32.
 void rasterizeTrianglePortable(const TriangleSetup& setup, const FragmentState& state, const PixelRect& tile,
                                Framebuffer& framebuffer);
+// The portable loop over the non-empty rectangle r (pending clears done), for the kernel's
+// rectangles it does not take.
+void rasterizeRectPortable(const TriangleSetup& setup, const FragmentState& state, const PixelRect& r,
+                           const RasterTarget& target);
+
+// The triangle's bounds within the tile, as a rectangle of pixels; false if empty.
+inline bool boundsInTile(const TriangleSetup& setup, const PixelRect& tile, PixelRect& rect) {
+  rect = {std::max(setup.x_min, tile.x0), std::max(setup.y_min, tile.y0),
+          std::min(setup.x_max + 1, tile.x1), std::min(setup.y_max + 1, tile.y1)};
+  return rect.x0 < rect.x1 && rect.y0 < rect.y1;
+}
+
+// The set-up two triangles ahead in a tile's list, often written by the other core: its
+// lines arrive while this one is drawn (4k_262k -2 %, hd_262k -3 %, 2 threads).
+inline void prefetchSetup(const TriangleSetup& setup) {
+  const char* bytes = reinterpret_cast<const char*>(&setup);
+  for (std::size_t line = 0; line < sizeof(TriangleSetup); line += 64) __builtin_prefetch(bytes + line);
+}
 }  // namespace raster_detail
 
 }  // namespace ffraster

@@ -78,6 +78,7 @@ std::vector<TriangleSetup> randomSetups(const Options& options, std::uint32_t se
   return setups;
 }
 
+// kDispatched: each tile's list in one rasterizeTriangles call, as the pipeline draws it.
 enum class Path { kPortable, kDispatched };
 
 // Draws every setup tile by tile, triangles in order within a tile, like the pipeline.
@@ -88,16 +89,16 @@ Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& option
   FragmentState state;
   state.depth_test = options.depth_test;
   state.layout = options.layout;
+  std::vector<std::uint32_t> in_order(setups.size());
+  for (std::size_t i = 0; i < in_order.size(); ++i) in_order[i] = std::uint32_t(i);
   for (int ty = 0; ty < framebuffer.tileRows(); ++ty) {
     for (int tx = 0; tx < framebuffer.tileColumns(); ++tx) {
       const PixelRect tile = framebuffer.tileRect(tx, ty);
-      for (const TriangleSetup& setup : setups) {
-        if (path == Path::kPortable) {
-          raster_detail::rasterizeTrianglePortable(setup, state, tile, framebuffer);
-        } else {
-          rasterizeTriangle(setup, state, tile, framebuffer);
-        }
+      if (path == Path::kDispatched) {
+        rasterizeTriangles(setups.data(), in_order.data(), in_order.size(), state, prepareTile(tile, framebuffer));
+        continue;
       }
+      for (const TriangleSetup& setup : setups) raster_detail::rasterizeTrianglePortable(setup, state, tile, framebuffer);
     }
   }
   return framebuffer;
@@ -307,7 +308,8 @@ TEST_P(RasterizerKernel, PerRectangleFitCheckGivesTheSameBytes) {
   EXPECT_TRUE(sameBytes(flagged.depth(), unflagged.depth()));
 }
 
-// Tiles prepared once (the pipeline's way) against per-triangle preparation: same bytes.
+// Per triangle, on tiles prepared once, and through the framebuffer per triangle, against
+// each tile's list in one call: the same bytes.
 TEST_P(RasterizerKernel, PreparedTilesGiveTheSameBytes) {
   const Options options = tileBorderOptions();
   const std::vector<TriangleSetup> setups = randomSetups(options, 14);
@@ -329,9 +331,18 @@ TEST_P(RasterizerKernel, PreparedTilesGiveTheSameBytes) {
       for (const TriangleSetup& setup : setups) rasterizeTriangle(setup, state, tile);
     }
   }
-  const Framebuffer per_triangle = draw(setups, options, Path::kDispatched);
-  EXPECT_TRUE(sameBytes(prepared.color(), per_triangle.color()));
-  EXPECT_TRUE(sameBytes(prepared.depth(), per_triangle.depth()));
+  Framebuffer unprepared(options.width, options.height);
+  unprepared.clear(glm::vec4(0.1f, 0.2f, 0.3f, 0.4f));
+  for (int ty = 0; ty < unprepared.tileRows(); ++ty) {
+    for (int tx = 0; tx < unprepared.tileColumns(); ++tx) {
+      for (const TriangleSetup& setup : setups) rasterizeTriangle(setup, state, unprepared.tileRect(tx, ty), unprepared);
+    }
+  }
+  const Framebuffer lists = draw(setups, options, Path::kDispatched);
+  EXPECT_TRUE(sameBytes(prepared.color(), lists.color()));
+  EXPECT_TRUE(sameBytes(prepared.depth(), lists.depth()));
+  EXPECT_TRUE(sameBytes(unprepared.color(), lists.color()));
+  EXPECT_TRUE(sameBytes(unprepared.depth(), lists.depth()));
   EXPECT_GT(drawnPixels(prepared), std::size_t(options.width) * options.height / 10);
 }
 

@@ -262,10 +262,10 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Fragmen
 }
 #endif  // FFRASTER_SIMD_KERNEL_TARGET
 
-bool RasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, const PixelRect& r,
-                       const RasterTarget& target) {
 #if FFRASTER_SIMD_KERNEL_TARGET
-  if (state.layout.aovs) return false;
+// The rectangle in the block shape that fits it; false where the edges may leave int32.
+HWY_INLINE bool rasterizeRect(const TriangleSetup& setup, const FragmentState& state, const PixelRect& r,
+                              const RasterTarget& target) {
   const BlockTag d;
   const int lanes = int(hn::Lanes(d));
   const bool narrow = r.x1 - r.x0 <= 4;
@@ -303,8 +303,33 @@ bool RasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, c
     rasterizeBlocks<1>(d, setup, state, r, start, target);
   }
   return true;
+}
+#endif  // FFRASTER_SIMD_KERNEL_TARGET
+
+bool RasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, const PixelRect& r,
+                       const RasterTarget& target) {
+#if FFRASTER_SIMD_KERNEL_TARGET
+  return !state.layout.aovs && rasterizeRect(setup, state, r, target);
 #else
   (void)setup, (void)state, (void)r, (void)target;
+  return false;
+#endif
+}
+
+bool RasterizeTrianglesSimd(const TriangleSetup* setups, const std::uint32_t* indices, std::size_t count,
+                            const FragmentState& state, const PreparedTile& tile) {
+#if FFRASTER_SIMD_KERNEL_TARGET
+  if (state.layout.aovs) return false;
+  for (std::size_t k = 0; k < count; ++k) {
+    if (k + 2 < count) raster_detail::prefetchSetup(setups[indices[k + 2]]);
+    const TriangleSetup& setup = setups[indices[k]];
+    PixelRect r;
+    if (!raster_detail::boundsInTile(setup, tile.rect, r)) continue;
+    if (!rasterizeRect(setup, state, r, tile.target)) raster_detail::rasterizeRectPortable(setup, state, r, tile.target);
+  }
+  return true;
+#else
+  (void)setups, (void)indices, (void)count, (void)state, (void)tile;
   return false;
 #endif
 }
@@ -316,11 +341,17 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace ffraster {
 HWY_EXPORT(RasterizeRectSimd);
+HWY_EXPORT(RasterizeTrianglesSimd);
 
 namespace raster_detail {
 bool rasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, const PixelRect& rect,
                        const RasterTarget& target) {
   return HWY_DYNAMIC_DISPATCH(RasterizeRectSimd)(setup, state, rect, target);
+}
+
+bool rasterizeTrianglesSimd(const TriangleSetup* setups, const std::uint32_t* indices, std::size_t count,
+                            const FragmentState& state, const PreparedTile& tile) {
+  return HWY_DYNAMIC_DISPATCH(RasterizeTrianglesSimd)(setups, indices, count, state, tile);
 }
 }  // namespace raster_detail
 }  // namespace ffraster
