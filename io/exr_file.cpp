@@ -379,39 +379,72 @@ class AtomicExrStream : public Imf::OStream {
   std::string error_;
 };
 
-// Every channel's rows, filled into a whole-image plane of its own.
-std::vector<HugePageVector<std::uint8_t>> fillPlanes(const ExrScanlineImage& image) {
-  std::vector<HugePageVector<std::uint8_t>> planes(image.channels.size());
-  for (std::size_t c = 0; c < planes.size(); ++c) {
-    const std::size_t row_bytes = std::size_t(image.width) * bytesPerSample(image.channels[c].type);
-    planes[c].resize(row_bytes * std::size_t(image.height));
-    tbb::parallel_for(0, image.height, [&](int y) { image.channels[c].fill(y, planes[c].data() + row_bytes * y); });
+// The scanlines OpenEXR compresses as one block (its line buffer) with `compression`, as
+// the file format defines them.
+int linesPerBlock(ExrCompression compression) {
+  switch (compression) {
+    case ExrCompression::kZip:
+    case ExrCompression::kPxr24: return 16;
+    case ExrCompression::kPiz:
+    case ExrCompression::kB44:
+    case ExrCompression::kB44a:
+    case ExrCompression::kDwaa: return 32;
+    case ExrCompression::kDwab: return 256;
+    default: return 1;
   }
-  return planes;
 }
 
+// A band of rows, every channel's rows [first_row, first_row + rows) in a buffer of its own.
+class RowBand {
+ public:
+  RowBand(const ExrScanlineImage& image, int rows) : image_(image), buffers_(image.channels.size()) {
+    for (std::size_t c = 0; c < buffers_.size(); ++c) buffers_[c].resize(rowBytes(c) * std::size_t(rows));
+  }
+  // Fills rows [first_row, first_row + rows) and returns OpenEXR's view of them.
+  Imf::FrameBuffer fill(int first_row, int rows) {
+    tbb::parallel_for(0, rows, [&](int r) {
+      for (std::size_t c = 0; c < buffers_.size(); ++c) {
+        image_.channels[c].fill(first_row + r, buffers_[c].data() + rowBytes(c) * std::size_t(r));
+      }
+    });
+    Imf::FrameBuffer slices;
+    for (std::size_t c = 0; c < buffers_.size(); ++c) {
+      const ExrChannel& channel = image_.channels[c];
+      const std::size_t sample = bytesPerSample(channel.type);
+      slices.insert(channel.name, Imf::Slice::Make(toImf(channel.type), buffers_[c].data(), Imath::V2i(0, first_row),
+                                                   image_.width, rows, sample, rowBytes(c)));
+    }
+    return slices;
+  }
+
+ private:
+  std::size_t rowBytes(std::size_t c) const { return std::size_t(image_.width) * bytesPerSample(image_.channels[c].type); }
+  const ExrScanlineImage& image_;
+  std::vector<HugePageVector<std::uint8_t>> buffers_;
+};
+
+// The channels are computed and written band by band: a band holds whole blocks for every
+// thread of OpenEXR's pool (which compresses them in parallel; the file does not depend on
+// its size), not the whole image (HD with 20 channels: 166 MB).
 void writeThroughImf(const std::string& path, const ExrScanlineImage& image) {
   Imf::Header header(image.width, image.height);  // display window = data window, increasing y
   header.compression() = toImf(image.compression);
   header.zipCompressionLevel() = kImfZipLevel;
   for (const ExrAttribute& attribute : image.attributes) insertImfAttribute(header, attribute);
-  const std::vector<HugePageVector<std::uint8_t>> planes = fillPlanes(image);
-  Imf::FrameBuffer slices;
-  for (std::size_t c = 0; c < planes.size(); ++c) {
-    const ExrChannel& channel = image.channels[c];
-    const std::size_t sample = bytesPerSample(channel.type);
-    header.channels().insert(channel.name, Imf::Channel(toImf(channel.type)));
-    slices.insert(channel.name, Imf::Slice(toImf(channel.type), const_cast<char*>(reinterpret_cast<const char*>(planes[c].data())),
-                                           sample, sample * std::size_t(image.width)));
-  }
-  // OpenEXR compresses line blocks on its own pool; the file does not depend on its size.
-  Imf::setGlobalThreadCount(tbb::this_task_arena::max_concurrency());
+  for (const ExrChannel& channel : image.channels) header.channels().insert(channel.name, Imf::Channel(toImf(channel.type)));
+  const int threads = tbb::this_task_arena::max_concurrency();
+  Imf::setGlobalThreadCount(threads);
+  const int band_rows = std::min(image.height, std::max(64, 2 * threads * linesPerBlock(image.compression)));
+  RowBand band(image, band_rows);
   AtomicFile file(path);
   AtomicExrStream stream(file);
   try {
     Imf::OutputFile exr(stream, header);
-    exr.setFrameBuffer(slices);
-    exr.writePixels(image.height);
+    for (int first_row = 0; first_row < image.height; first_row += band_rows) {
+      const int rows = std::min(band_rows, image.height - first_row);
+      exr.setFrameBuffer(band.fill(first_row, rows));
+      exr.writePixels(rows);
+    }
   } catch (const IoError&) {
     throw;
   } catch (const std::exception& e) {

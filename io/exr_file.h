@@ -17,7 +17,8 @@
 // deflated into a zlib stream, here by libdeflate (level kDeflateLevel; OpenEXR 3.1 deflates
 // with zlib at about a third of libdeflate's speed); a chunk that does not shrink is stored
 // as it is. The other compressions go through OpenEXR's C++ library (Imf::OutputFile on its
-// own thread pool) from whole-image planes; OpenEXRCore 3.1 has no DWA encoder. The decoded
+// own thread pool) in bands of rows, each band whole compression blocks for every thread
+// of the pool (the bytes do not depend on the band); OpenEXRCore 3.1 has no DWA encoder. The decoded
 // file is the same either way: the same channels, values and attributes, except that
 // OpenEXRCore also stores the implicit "type" attribute ("scanlineimage"), which exrheader
 // and OpenImageIO report for both.

@@ -202,6 +202,27 @@ TEST(ExrFile, BytesDoNotDependOnTheThreadCount) {
   fs::remove(three);
 }
 
+// Through OpenEXR's library the rows go band by band, the band's height following the
+// thread count (PIZ: 64 rows with one thread, 192 with three; RLE: 64): the same samples,
+// and the same bytes whatever the bands.
+TEST(ExrFile, LibraryCompressionsWrittenInBandsGiveTheSameSamplesAndBytes) {
+  constexpr int kTallHeight = 301;
+  const auto expected = expectedSamples(kWidth, kTallHeight);
+  for (ExrCompression compression : {ExrCompression::kPiz, ExrCompression::kRle}) {
+    const fs::path one = testPath("band-one"), three = testPath("band-three");
+    const ExrScanlineImage image = testImage(kWidth, kTallHeight, compression);
+    tbb::task_arena(1).execute([&] { writeExrFile(one.string(), image); });
+    tbb::task_arena(3).execute([&] { writeExrFile(three.string(), image); });
+    const Decoded decoded = decode(one);
+    for (std::size_t c = 0; c < kChannels.size(); ++c) {
+      EXPECT_EQ(decoded.channels[c], expected[c]) << kChannels[c].name << ", compression " << int(compression);
+    }
+    EXPECT_EQ(readBytes(one), readBytes(three)) << "compression " << int(compression);
+    fs::remove(one);
+    fs::remove(three);
+  }
+}
+
 TEST(ExrFile, AFailedWriteThrowsIoErrorAndLeavesTheOldFile) {
   const fs::path path = testPath("full");
   writeFileAtomically(path.string(), std::string("old"));

@@ -77,7 +77,11 @@ TEST(Orbit, CameraTurnsAboutWorldZThroughTheCentre) {
   EXPECT_FLOAT_EQ(turned.eye.z, 3.0f);
   EXPECT_EQ(turned.center, camera.center);
   EXPECT_NEAR(turned.up.z, 1.0f, 1e-7f);
-  const Camera tilted_up = orbitCamera(Camera{{0, -4, 0}, {0, 0, 0}, {1, 0, 0}}, 90.0);
+  Camera looking_along_y;
+  looking_along_y.eye = {0, -4, 0};
+  looking_along_y.center = {0, 0, 0};
+  looking_along_y.up = {1, 0, 0};
+  const Camera tilted_up = orbitCamera(looking_along_y, 90.0);
   EXPECT_NEAR(tilted_up.up.y, 1.0f, 1e-6f);
   EXPECT_EQ(orbitCamera(camera, 0.0).eye, camera.eye);
 }
