@@ -50,7 +50,8 @@ class AovChannels {
  public:
   AovChannels(const Scene& scene, const Framebuffer& framebuffer, const AovFileOptions& options)
       : framebuffer_(framebuffer), options_(options), width_(framebuffer.width()),
-        normal_transform_(normalTransform(scene, options.normal_space)) {
+        normal_transform_(normalTransform(scene, options.normal_space)),
+        eye_position_(framebuffer.aovs().eye_position.data()), eye_normal_(framebuffer.aovs().eye_normal.data()) {
     if (wanted(options, kCryptoObjectLayer)) {
       std::vector<std::string> names;
       for (const SurfaceObject& object : scene.objects) names.push_back(object.name);
@@ -86,7 +87,7 @@ class AovChannels {
   }
 
  private:
-  bool covered(std::size_t i) const { return framebuffer_.aovs().eye_position[i] != glm::vec3(0.0f); }
+  bool covered(std::size_t i) const { return eye_position_[i] != glm::vec3(0.0f); }
 
   // The beauty exactly as the 8-bit image holds it, value / 255.
   ExrChannel beauty(const char* name, int component) const {
@@ -104,7 +105,7 @@ class AovChannels {
     const glm::dmat3& m = normal_transform_;
     auto value = [this, m, component](std::size_t i) {
       if (!covered(i)) return 0.0f;
-      const glm::dvec3 n(framebuffer_.aovs().eye_normal[i]);
+      const glm::dvec3 n(eye_normal_[i]);
       return float(m[0][component] * n.x + m[1][component] * n.y + m[2][component] * n.z);
     };
     return halfOrFloat(name, value);
@@ -112,7 +113,7 @@ class AovChannels {
   ExrChannel eyeDepth() const {
     const float background = options_.depth_background;
     return pixelChannel<float>("Z", ExrPixelType::kFloat, width_, [this, background](std::size_t i) {
-      return covered(i) ? -framebuffer_.aovs().eye_position[i].z : background;
+      return covered(i) ? -eye_position_[i].z : background;
     });
   }
   ExrChannel windowDepth() const {
@@ -158,6 +159,10 @@ class AovChannels {
   const AovFileOptions& options_;
   int width_;
   glm::dmat3 normal_transform_;
+  // The planes the per-pixel lambdas read, taken once (the accessor checks for a pending
+  // clear on every call).
+  const glm::vec3* eye_position_;
+  const glm::vec3* eye_normal_;
   CryptomatteLayer crypto_layer_;
 };
 
