@@ -90,7 +90,7 @@ void rasterizeRectPortable(const TriangleSetup& setup, const FragmentState& stat
 void rasterizeTrianglePortable(const TriangleSetup& setup, const FragmentState& state, const PixelRect& tile,
                                Framebuffer& framebuffer) {
   PixelRect r;
-  if (raster_detail::boundsInTile(setup, tile, r)) {
+  if (boundsInTile(setup, tile, r)) {
     rasterizeRectScalar(setup, state, r.x0, r.x1, r.y0, r.y1, framebuffer.prepareRect(r));
   }
 }
@@ -128,9 +128,13 @@ void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state, c
 void rasterizeTriangles(const TriangleSetup* setups, const std::uint32_t* indices, std::size_t count,
                         const FragmentState& state, const PreparedTile& tile) {
   if (raster_detail::rasterizeTrianglesSimd(setups, indices, count, state, tile)) return;
+  // The kernel declined the list (AOVs, or no SIMD target): it would decline each of its
+  // rectangles too, so they go straight to the portable loop, without a dispatch apiece.
   for (std::size_t k = 0; k < count; ++k) {
     if (k + 2 < count) raster_detail::prefetchSetup(setups[indices[k + 2]]);
-    rasterizeTriangle(setups[indices[k]], state, tile);
+    const TriangleSetup& setup = setups[indices[k]];
+    PixelRect r;
+    if (raster_detail::boundsInTile(setup, tile.rect, r)) rasterizeRectScalar(setup, state, r.x0, r.x1, r.y0, r.y1, tile.target);
   }
 }
 
