@@ -5,10 +5,9 @@
 // A vector holds one corner of up to sixteen triangles. Per lane, in exact 32-bit integer
 // arithmetic (the triangle's extents are below 2^14 in 1/256 pixel, so every product and
 // edge value fits): the snapped area, its sign, facing and the cull mode; the sample
-// bounds; and, for bounds of at most 4 x 4 samples, each sample against the three edges
-// as makeEdge builds them (triangle_setup.cpp). Lanes the integer test cannot decide
-// exactly (clip flags, large extents, bounds beyond 4 x 4 with at most 16 samples) take
-// the scalar test.
+// bounds; and, for bounds of at most 16 samples, each sample against the three edges as
+// makeEdge builds them (triangle_setup.cpp). Lanes the integer test cannot decide
+// exactly (clip flags, large extents) take the scalar test.
 #include <raster/face_culling_simd.h>
 
 #include <raster/simd_kernels.h>
@@ -17,6 +16,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
+#include <utility>
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "raster/face_culling_simd.cpp"
@@ -106,8 +107,9 @@ HWY_INLINE void edgeAt(D d, hn::Vec<D> ax, hn::Vec<D> ay, hn::Vec<D> bx, hn::Vec
   step_y = hn::ShiftLeft<kSubpixelBits>(dcdy);
 }
 
-// Lanes of `candidates` with a sample inside, over bounds of at most 4 x 4 samples.
-template <class D>
+// Lanes of `candidates` with a sample inside, over bounds of at most kColumns x kRows
+// samples.
+template <int kColumns, int kRows, class D>
 HWY_INLINE hn::Mask<D> coversSample(D d, const GroupPositions& p, hn::Mask<D> swap, hn::Vec<D> x0, hn::Vec<D> y0,
                                     hn::Vec<D> columns, hn::Vec<D> rows, hn::Mask<D> candidates) {
   hn::Vec<D> px0, px1, px2, py0, py1, py2;
@@ -128,12 +130,12 @@ HWY_INLINE hn::Mask<D> coversSample(D d, const GroupPositions& p, hn::Mask<D> sw
   const auto zero = hn::Zero(d);
   const auto outside = hn::Set(d, INT32_MIN), in_bounds = hn::Set(d, INT32_MAX);
   auto best = outside;
-  for (int dy = 0; dy < 4; ++dy) {
+  for (int dy = 0; dy < kRows; ++dy) {
     const auto row_in_bounds = hn::Gt(rows, hn::Set(d, dy));
     if (hn::AllFalse(d, both(candidates, row_in_bounds))) break;
     auto v0 = row0, v1 = row1, v2 = row2;
     auto row_best = outside;
-    for (int dx = 0; dx < 4; ++dx) {
+    for (int dx = 0; dx < kColumns; ++dx) {
       // (The same per row: the compiler computes it once.)
       const auto column_limit = hn::IfThenElse(hn::Gt(columns, hn::Set(d, dx)), in_bounds, outside);
       const auto least = hn::Min(hn::Min(v0, v1), hn::Min(v2, column_limit));
@@ -168,6 +170,10 @@ struct GroupRules {
   }
 };
 
+// A window of samples for coversSample, as a type (columns, rows).
+template <int kColumns, int kRows>
+using Window = std::pair<std::integral_constant<int, kColumns>, std::integral_constant<int, kRows>>;
+
 // A bit per lane (triangle t + lane) that may produce fragments.
 template <class D>
 HWY_INLINE std::uint64_t survivors(D d, const GroupRules& rules, const SetupContext& context,
@@ -199,16 +205,35 @@ HWY_INLINE std::uint64_t survivors(D d, const GroupRules& rules, const SetupCont
   const auto columns = hn::Add(hn::Sub(bx1, bx0), one), rows = hn::Add(hn::Sub(by1, by0), one);
   kept = both(both(kept, hn::Gt(columns, zero)), hn::Gt(rows, zero));
   const auto many_samples = hn::Gt(hn::Mul(columns, rows), hn::Set(d, 16));
-  const auto four = hn::Set(d, 4);
-  const auto within_4x4 = hn::AndNot(hn::Or(hn::Gt(columns, four), hn::Gt(rows, four)), kept);
-  const auto test_samples = hn::AndNot(many_samples, within_4x4);
   auto result = hn::And(kept, many_samples);
-  if (!hn::AllFalse(d, test_samples)) {
+  const auto few_samples = hn::AndNot(many_samples, kept);
+  auto left = few_samples;  // kept, at most 16 samples, in no window tested yet
+  if (!hn::AllFalse(d, few_samples)) {
     const auto swap = hn::Lt(area, zero);
-    result = hn::Or(result, coversSample(d, p, swap, bx0, by0, columns, rows, test_samples));
+    // Every bounds of at most 16 samples fits one of these windows: at most 4 x 4; 5 to 8
+    // columns in at most 2 rows; 9 to 16 columns in one row; 5 x 3; and the transposes.
+    auto within = [&](int max_columns, int max_rows) {
+      return both(few_samples, both(hn::Not(hn::Gt(columns, hn::Set(d, max_columns))),
+                                    hn::Not(hn::Gt(rows, hn::Set(d, max_rows)))));
+    };
+    auto test = [&](auto window, hn::Mask<D>& left) {
+      constexpr int kColumns = decltype(window)::first_type::value, kRows = decltype(window)::second_type::value;
+      const auto candidates = both(left, within(kColumns, kRows));
+      if (hn::AllFalse(d, candidates)) return;
+      left = hn::AndNot(candidates, left);
+      result = hn::Or(result, coversSample<kColumns, kRows>(d, p, swap, bx0, by0, columns, rows, candidates));
+    };
+    test(Window<4, 4>(), left);
+    test(Window<8, 2>(), left);
+    test(Window<2, 8>(), left);
+    test(Window<16, 1>(), left);
+    test(Window<1, 16>(), left);
+    test(Window<5, 3>(), left);
+    test(Window<3, 5>(), left);
   }
-  // Undecided: not small, or kept with at most 16 samples in bounds wider than 4 x 4.
-  const auto undecided = hn::Or(hn::Not(small), hn::AndNot(hn::Or(many_samples, within_4x4), kept));
+  // Undecided: extents too large for 32-bit edge values (and, were a shape of at most 16
+  // samples missing from the windows above, its lanes).
+  const auto undecided = hn::Or(hn::Not(small), left);
   std::uint64_t bits = bitsOf(d, hn::And(result, small));
   std::uint64_t scalar = bitsOf(d, undecided);
   while (scalar) {

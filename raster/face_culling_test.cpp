@@ -30,7 +30,7 @@ struct Scene {
 
 CullVertex flagged(std::uint32_t flags) { return {kFlagged + std::int32_t(flags), 0}; }
 
-// Vertices of every size class: clustered within a few pixels (dense meshes), spread
+// Vertices of every size class: clustered within a few pixels (dense meshes), slivers, spread
 // over the viewport, on the sample grid, beyond 2^14 subpixels apart, outside the frustum, or not a number.
 // With first_block > 0, the indices start at block first_block and the blocks are stored
 // in order from slot 0 (one run: contiguous_base is set).
@@ -47,15 +47,20 @@ Scene randomScene(std::mt19937& random, int width, int height, std::size_t trian
   if (first_block > 0) scene.contiguous_base = std::int64_t(first_index);
   scene.vertices.resize(blocks << kBlockBits);
   std::uniform_int_distribution<int> kind(0, 99), jitter(-3 * 256, 3 * 256);
+  std::uniform_int_distribution<int> long_side(-8 * 256, 8 * 256), short_side(-256, 256);
   std::uniform_int_distribution<int> anywhere_x(-128, width * 256), anywhere_y(-128, height * 256);
   for (std::size_t t = 0; t < triangles; ++t) {
     const int cx = anywhere_x(random), cy = anywhere_y(random);
     const int k = kind(random);
     for (int corner = 0; corner < 3; ++corner) {
       CullVertex v;
-      if (k < 45) {
+      if (k < 35) {
         v.x = cx + jitter(random);
         v.y = cy + jitter(random);
+      } else if (k < 45) {  // slivers up to 16 pixels long and one or two wide, both ways
+        const int along = long_side(random), across = short_side(random);
+        v.x = cx + (t % 2 ? along : across);
+        v.y = cy + (t % 2 ? across : along);
       } else if (k < 70) {  // on the sample grid: edges through samples, axis-aligned edges
         v.x = (cx + jitter(random)) / 256 * 256;
         v.y = (cy + jitter(random)) / 256 * 256;

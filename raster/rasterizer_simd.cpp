@@ -165,16 +165,15 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> depthToUnorm24Lanes(DF df, hn::Vec<
 // shadeColor's operations: the packed 8-bit RGBA of the block's fragments. Channel k's
 // colorToUnorm8 is roundedPlus2p23Bits(clampUnit(c) * 255) = 0x4B0000nn: shifted left
 // by 8, 16 or 24 bits only nn remains; channel 0 keeps its low byte.
-template <class DF>
-HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> shade(DF df, const TriangleSetup& setup,
-                                                   const InterpolationLayout& layout, hn::Vec<DF> fx,
-                                                   hn::Vec<DF> fy) {
+template <class DF, class Shading>
+HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> shade(DF df, const TriangleSetup& setup, const Shading& layout,
+                                                   hn::Vec<DF> fx, hn::Vec<DF> fy) {
   const hn::RebindToUnsigned<DF> du;
   const auto w = hn::Div(hn::Set(df, 1.0f), planeAt(df, setup.one_over_w, fx, fy));
   auto channel = [&](int k) {
-    auto c = layout.flat ? hn::Set(df, setup.color[k].a0) : hn::Mul(planeAt(df, setup.color[k], fx, fy), w);
-    if (layout.separate_specular) {
-      const auto specular = layout.flat ? hn::Set(df, setup.color[k + 4].a0)
+    auto c = layout.flat() ? hn::Set(df, setup.color[k].a0) : hn::Mul(planeAt(df, setup.color[k], fx, fy), w);
+    if (layout.separateSpecular()) {
+      const auto specular = layout.flat() ? hn::Set(df, setup.color[k + 4].a0)
                                         : hn::Mul(planeAt(df, setup.color[k + 4], fx, fy), w);
       c = hn::Add(c, specular);
     }
@@ -187,11 +186,34 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> shade(DF df, const TriangleSetup& s
   return hn::Or(hn::Or(red, green), hn::Or(blue, alpha));
 }
 
+// What a draw's fragments do, read from its state (any draw) or known at compile time
+// (the common draw: smooth colours, no separate specular, depth test on), so that the
+// common draw's block loop holds no branch on the layout and keeps its registers.
+class AnyShading {
+ public:
+  explicit AnyShading(const FragmentState& state)
+      : flat_(state.layout.flat), separate_specular_(state.layout.separate_specular), depth_test_(state.depth_test) {}
+  bool flat() const { return flat_; }
+  bool separateSpecular() const { return separate_specular_; }
+  bool depthTest() const { return depth_test_; }
+
+ private:
+  bool flat_, separate_specular_, depth_test_;
+};
+
+struct CommonShading {
+  static bool covers(const FragmentState& state) {
+    return state.depth_test && !state.layout.flat && !state.layout.separate_specular;
+  }
+  static constexpr bool flat() { return false; }
+  static constexpr bool separateSpecular() { return false; }
+  static constexpr bool depthTest() { return true; }
+};
+
 // The rectangle in blocks of kRows rows of Lanes(d) / kRows pixels.
-template <int kRows, class D>
-HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const FragmentState& state,
-                                  const PixelRect& r, const std::int32_t start[3],
-                                  const RasterTarget& target) {
+template <int kRows, class D, class Shading>
+HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading& shading, const PixelRect& r,
+                                  const std::int32_t start[3], const RasterTarget& target) {
   const hn::Rebind<float, D> df;
   const hn::RebindToSigned<D> di;
   const int width = int(hn::Lanes(d)) / kRows;
@@ -246,14 +268,14 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Fragmen
       const auto fx = hn::ConvertTo(df, xs);
       const auto depth = depthToUnorm24Lanes(df, planeAt(df, setup.z, fx, fy));
       auto pass = hn::RebindMask(d, covered);
-      if (state.depth_test) {
+      if (shading.depthTest()) {
         const auto old = loadRows<kRows>(d, pass, depth_at);
         // depth < old, compared as int32 (both are 24-bit).
         pass = both(pass, hn::RebindMask(d, hn::Lt(hn::BitCast(di, depth), hn::BitCast(di, old))));
         if (hn::AllFalse(d, pass)) continue;
         storeRows<kRows>(d, pass, depth, depth_at);
       }
-      storeRows<kRows>(d, pass, shade(df, setup, state.layout, fx, fy), color_at);
+      storeRows<kRows>(d, pass, shade(df, setup, shading, fx, fy), color_at);
     }
     row_e0 = hn::Add(row_e0, step_rows0);
     row_e1 = hn::Add(row_e1, step_rows1);
@@ -263,6 +285,28 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Fragmen
 #endif  // FFRASTER_SIMD_KERNEL_TARGET
 
 #if FFRASTER_SIMD_KERNEL_TARGET
+// rasterizeBlocks in the block shape rasterizeRect chose: all lanes or half of them, in
+// block_rows rows.
+template <class Shading>
+HWY_INLINE void rasterizeShaped(bool half, int block_rows, const TriangleSetup& setup, const Shading& shading,
+                                const PixelRect& r, const std::int32_t start[3], const RasterTarget& target) {
+  const BlockTag d;
+  if (half) {
+    const hn::Half<BlockTag> dh;
+    if (block_rows == 2) {
+      rasterizeBlocks<2>(dh, setup, shading, r, start, target);
+    } else {
+      rasterizeBlocks<1>(dh, setup, shading, r, start, target);
+    }
+  } else if (block_rows == 4) {
+    rasterizeBlocks<4>(d, setup, shading, r, start, target);
+  } else if (block_rows == 2) {
+    rasterizeBlocks<2>(d, setup, shading, r, start, target);
+  } else {
+    rasterizeBlocks<1>(d, setup, shading, r, start, target);
+  }
+}
+
 // The rectangle in the block shape that fits it; false where the edges may leave int32.
 HWY_INLINE bool rasterizeRect(const TriangleSetup& setup, const FragmentState& state, const PixelRect& r,
                               const RasterTarget& target) {
@@ -288,19 +332,10 @@ HWY_INLINE bool rasterizeRect(const TriangleSetup& setup, const FragmentState& s
     const EdgeFunction& e = setup.edges[i];
     start[i] = std::int32_t(e.c + e.step_x * r.x0 + e.step_y * r.y0);
   }
-  if (half) {
-    const hn::Half<BlockTag> dh;
-    if (block_rows == 2) {
-      rasterizeBlocks<2>(dh, setup, state, r, start, target);
-    } else {
-      rasterizeBlocks<1>(dh, setup, state, r, start, target);
-    }
-  } else if (block_rows == 4) {
-    rasterizeBlocks<4>(d, setup, state, r, start, target);
-  } else if (block_rows == 2) {
-    rasterizeBlocks<2>(d, setup, state, r, start, target);
+  if (CommonShading::covers(state)) {
+    rasterizeShaped(half, block_rows, setup, CommonShading(), r, start, target);
   } else {
-    rasterizeBlocks<1>(d, setup, state, r, start, target);
+    rasterizeShaped(half, block_rows, setup, AnyShading(state), r, start, target);
   }
   return true;
 }
