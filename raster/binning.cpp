@@ -17,27 +17,42 @@ void clearBins(ChunkBins& chunk, const TileGrid& grid) {
   chunk.setups.reserve(chunk.survivors.size() + 8);
 }
 
+void indexTileLists(ChunkSet& chunks, const TileGrid& grid) {
+  // Counted per tile, then filled chunk by chunk, so each tile's lists are in chunk order.
+  std::vector<std::uint32_t>& slot = chunks.next_list;  // per tile: where its next list goes
+  slot.assign(std::size_t(grid.count()) + 1, 0);
+  for (const ChunkBins& chunk : chunks) {
+    for (std::uint32_t tile : chunk.touched_tiles) ++slot[tile + 1];
+  }
+  chunks.tiles.clear();
+  for (int tile = 0; tile < grid.count(); ++tile) {
+    if (slot[tile + 1] != 0) chunks.tiles.push_back(std::uint32_t(tile));
+    slot[tile + 1] += slot[tile];
+  }
+  chunks.lists.resize(slot[grid.count()]);
+  for (const ChunkBins& chunk : chunks) {
+    for (std::uint32_t tile : chunk.touched_tiles) {
+      const std::vector<std::uint32_t>& list = chunk.tile_lists[tile];
+      chunks.lists[slot[tile]++] = {chunk.setups.data(), list.data(), list.size()};
+    }
+  }
+  // Each tile's slot is now its lists' end, which is where the next listed tile's begin.
+  chunks.list_begin.resize(chunks.tiles.size() + 1);
+  chunks.list_begin[0] = 0;
+  for (std::size_t i = 0; i < chunks.tiles.size(); ++i) chunks.list_begin[i + 1] = slot[chunks.tiles[i]];
+}
+
 void rasterizeBinnedTiles(const ChunkSet& chunks, const TileGrid& grid, const FragmentState& fragment,
                           Framebuffer& framebuffer) {
   // Only the tiles some chunk binned a triangle to (a batch covers a small part of the
   // screen), in any order: each tile still takes the chunks in primitive order.
-  std::vector<std::uint8_t> listed(grid.count(), 0);
-  std::vector<int> tiles;
-  for (const ChunkBins& chunk : chunks) {
-    for (std::uint32_t tile : chunk.touched_tiles) {
-      if (!listed[tile]) tiles.push_back(int(tile));
-      listed[tile] = 1;
-    }
-  }
-  tbb::parallel_for(std::size_t(0), tiles.size(), [&](std::size_t i) {
-    const int tile = tiles[i];
+  tbb::parallel_for(std::size_t(0), chunks.tiles.size(), [&](std::size_t i) {
+    const int tile = int(chunks.tiles[i]);
     // Every triangle binned here has bounds meeting the tile, so the tile's pending
     // clear is done once for all of them.
     const PreparedTile prepared = prepareTile(grid.rect(tile, framebuffer), framebuffer);
-    for (const ChunkBins& chunk : chunks) {
-      const std::vector<std::uint32_t>& list = chunk.tile_lists[tile];  // all < setup_count
-      rasterizeTriangles(chunk.setups.data(), list.data(), list.size(), fragment, prepared);
-    }
+    const std::uint32_t begin = chunks.list_begin[i];
+    rasterizeTriangleLists(chunks.lists.data() + begin, chunks.list_begin[i + 1] - begin, fragment, prepared);
   });
 }
 

@@ -43,6 +43,13 @@ struct ChunkBins {
 struct ChunkSet {
   std::vector<ChunkBins> chunks;
   std::size_t count = 0;
+  // The tile index (indexTileLists): the tiles some chunk binned to, ascending, and for
+  // tiles[i] its chunks' lists in chunk order, lists[list_begin[i], list_begin[i + 1]).
+  // The tile pass reads only these, not every chunk's list of every tile.
+  std::vector<std::uint32_t> tiles;
+  std::vector<std::uint32_t> list_begin;
+  std::vector<TriangleList> lists;
+  std::vector<std::uint32_t> next_list;  // indexTileLists' per-tile cursor (capacity kept)
   void use(std::size_t n) {
     if (chunks.size() < n) chunks.resize(n);
     count = n;
@@ -81,6 +88,10 @@ inline void bin(const TriangleSetup& setup, ChunkBins& chunk, const TileGrid& gr
   }
 }
 
+// Builds chunks' tile index from their bins (after every chunk is binned).
+void indexTileLists(ChunkSet& chunks, const TileGrid& grid);
+
+// Rasterizes an indexed chunk set's tiles.
 void rasterizeBinnedTiles(const ChunkSet& chunks, const TileGrid& grid, const FragmentState& fragment,
                           Framebuffer& framebuffer);
 

@@ -86,6 +86,7 @@ class DrawContext {
     stats.vertex_seconds += secondsSince(start);
     start = Clock::now();
     setUpAndBinChunks(setup_, vertices_, viewport_, indices, grid_, chunks, first_triangle);
+    indexTileLists(chunks, grid_);
     stats.setup_seconds += secondsSince(start);
     stats.triangles_in += triangle_count;
     std::size_t bounds_pixels = 0;

@@ -125,17 +125,15 @@ void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state, c
   if (raster_detail::boundsInTile(setup, tile.rect, r)) rasterizeRect(setup, state, r, tile.target);
 }
 
-void rasterizeTriangles(const TriangleSetup* setups, const std::uint32_t* indices, std::size_t count,
-                        const FragmentState& state, const PreparedTile& tile) {
-  if (raster_detail::rasterizeTrianglesSimd(setups, indices, count, state, tile)) return;
-  // The kernel declined the list (AOVs, or no SIMD target): it would decline each of its
+void rasterizeTriangleLists(const TriangleList* lists, std::size_t list_count, const FragmentState& state,
+                            const PreparedTile& tile) {
+  if (raster_detail::rasterizeTriangleListsSimd(lists, list_count, state, tile)) return;
+  // The kernel declined the lists (AOVs, or no SIMD target): it would decline each of their
   // rectangles too, so they go straight to the portable loop, without a dispatch apiece.
-  for (std::size_t k = 0; k < count; ++k) {
-    if (k + 2 < count) raster_detail::prefetchSetup(setups[indices[k + 2]]);
-    const TriangleSetup& setup = setups[indices[k]];
+  raster_detail::forEachTriangle(lists, list_count, [&](const TriangleSetup& setup) {
     PixelRect r;
     if (raster_detail::boundsInTile(setup, tile.rect, r)) rasterizeRectScalar(setup, state, r.x0, r.x1, r.y0, r.y1, tile.target);
-  }
+  });
 }
 
 }  // namespace ffraster

@@ -42,11 +42,18 @@ struct PreparedTile {
 };
 PreparedTile prepareTile(const PixelRect& tile, Framebuffer& framebuffer);
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state, const PreparedTile& tile);
-// The triangles setups[indices[0]], ..., setups[indices[count - 1]] in that order (a tile's
-// list), with the same pixels as rasterizeTriangle of each in turn: one call into the SIMD
-// kernel for the whole list instead of one per triangle.
-void rasterizeTriangles(const TriangleSetup* setups, const std::uint32_t* indices, std::size_t count,
-                        const FragmentState& state, const PreparedTile& tile);
+// The triangles setups[indices[0]], ..., setups[indices[count - 1]] in that order (one
+// chunk's list for a tile).
+struct TriangleList {
+  const TriangleSetup* setups;
+  const std::uint32_t* indices;
+  std::size_t count;
+};
+// The triangles of lists[0], ..., lists[list_count - 1] in that order (a tile's lists, one
+// per chunk), with the same pixels as rasterizeTriangle of each in turn: one call into the
+// SIMD kernel for the tile, so that set-ups are fetched ahead across the lists' ends.
+void rasterizeTriangleLists(const TriangleList* lists, std::size_t list_count, const FragmentState& state,
+                            const PreparedTile& tile);
 
 namespace raster_detail {
 // The portable one-pixel-at-a-time loop alone (no SIMD kernel), the reference the tests
@@ -66,11 +73,50 @@ inline bool boundsInTile(const TriangleSetup& setup, const PixelRect& tile, Pixe
   return rect.x0 < rect.x1 && rect.y0 < rect.y1;
 }
 
-// The set-up two triangles ahead in a tile's list, often written by the other core: its
+// The set-up two triangles ahead in a tile's lists, often written by the other core: its
 // lines arrive while this one is drawn (4k_262k -2 %, hd_262k -3 %, 2 threads).
 inline void prefetchSetup(const TriangleSetup& setup) {
   const char* bytes = reinterpret_cast<const char*>(&setup);
   for (std::size_t line = 0; line < sizeof(TriangleSetup); line += 64) __builtin_prefetch(bytes + line);
+}
+
+// A tile's triangles one after another across its lists (empty lists are stepped over),
+// and a second cursor kAhead triangles further on whose set-up is prefetched.
+class TriangleCursor {
+ public:
+  TriangleCursor(const TriangleList* lists, std::size_t list_count) : list_(lists), end_(lists + list_count) {
+    skipEmpty();
+  }
+  bool done() const { return list_ == end_; }
+  const TriangleSetup& setup() const { return list_->setups[list_->indices[k_]]; }
+  void next() {
+    if (++k_ < list_->count) return;
+    ++list_;
+    k_ = 0;
+    skipEmpty();
+  }
+
+ private:
+  void skipEmpty() {
+    while (list_ != end_ && list_->count == 0) ++list_;
+  }
+  const TriangleList* list_;
+  const TriangleList* end_;
+  std::size_t k_ = 0;
+};
+
+// Calls draw(setup) for every triangle of the lists in order, prefetching two ahead.
+template <class Draw>
+inline void forEachTriangle(const TriangleList* lists, std::size_t list_count, Draw&& draw) {
+  TriangleCursor current(lists, list_count), ahead = current;
+  for (int k = 0; k < 2 && !ahead.done(); ++k) ahead.next();
+  for (; !current.done(); current.next()) {
+    if (!ahead.done()) {
+      prefetchSetup(ahead.setup());
+      ahead.next();
+    }
+    draw(current.setup());
+  }
 }
 }  // namespace raster_detail
 

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -78,8 +79,21 @@ std::vector<TriangleSetup> randomSetups(const Options& options, std::uint32_t se
   return setups;
 }
 
-// kDispatched: each tile's list in one rasterizeTriangles call, as the pipeline draws it.
+// kDispatched: each tile's triangles in one rasterizeTriangleLists call, as the pipeline
+// draws them, cut into lists of 0 to 12 triangles (the pipeline's are one per chunk).
 enum class Path { kPortable, kDispatched };
+
+std::vector<TriangleList> cutIntoLists(const std::vector<TriangleSetup>& setups,
+                                       const std::vector<std::uint32_t>& indices) {
+  std::vector<TriangleList> lists;
+  for (std::size_t begin = 0, k = 0; begin < indices.size(); ++k) {
+    const std::size_t count = std::min(indices.size() - begin, k % 4 == 1 ? 0 : k * 7 % 13);  // runs of empty lists too
+    lists.push_back({setups.data(), indices.data() + begin, count});
+    begin += count;
+  }
+  lists.push_back({setups.data(), indices.data() + indices.size(), 0});
+  return lists;
+}
 
 // Draws every setup tile by tile, triangles in order within a tile, like the pipeline.
 Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& options, Path path) {
@@ -91,11 +105,12 @@ Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& option
   state.layout = options.layout;
   std::vector<std::uint32_t> in_order(setups.size());
   for (std::size_t i = 0; i < in_order.size(); ++i) in_order[i] = std::uint32_t(i);
+  const std::vector<TriangleList> lists = cutIntoLists(setups, in_order);
   for (int ty = 0; ty < framebuffer.tileRows(); ++ty) {
     for (int tx = 0; tx < framebuffer.tileColumns(); ++tx) {
       const PixelRect tile = framebuffer.tileRect(tx, ty);
       if (path == Path::kDispatched) {
-        rasterizeTriangles(setups.data(), in_order.data(), in_order.size(), state, prepareTile(tile, framebuffer));
+        rasterizeTriangleLists(lists.data(), lists.size(), state, prepareTile(tile, framebuffer));
         continue;
       }
       for (const TriangleSetup& setup : setups) raster_detail::rasterizeTrianglePortable(setup, state, tile, framebuffer);

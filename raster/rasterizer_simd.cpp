@@ -351,20 +351,18 @@ bool RasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, c
 #endif
 }
 
-bool RasterizeTrianglesSimd(const TriangleSetup* setups, const std::uint32_t* indices, std::size_t count,
-                            const FragmentState& state, const PreparedTile& tile) {
+bool RasterizeTriangleListsSimd(const TriangleList* lists, std::size_t list_count, const FragmentState& state,
+                                const PreparedTile& tile) {
 #if FFRASTER_SIMD_KERNEL_TARGET
   if (state.layout.aovs) return false;
-  for (std::size_t k = 0; k < count; ++k) {
-    if (k + 2 < count) raster_detail::prefetchSetup(setups[indices[k + 2]]);
-    const TriangleSetup& setup = setups[indices[k]];
+  raster_detail::forEachTriangle(lists, list_count, [&](const TriangleSetup& setup) {
     PixelRect r;
-    if (!raster_detail::boundsInTile(setup, tile.rect, r)) continue;
+    if (!raster_detail::boundsInTile(setup, tile.rect, r)) return;
     if (!rasterizeRect(setup, state, r, tile.target)) raster_detail::rasterizeRectPortable(setup, state, r, tile.target);
-  }
+  });
   return true;
 #else
-  (void)setups, (void)indices, (void)count, (void)state, (void)tile;
+  (void)lists, (void)list_count, (void)state, (void)tile;
   return false;
 #endif
 }
@@ -376,7 +374,7 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace ffraster {
 HWY_EXPORT(RasterizeRectSimd);
-HWY_EXPORT(RasterizeTrianglesSimd);
+HWY_EXPORT(RasterizeTriangleListsSimd);
 
 namespace raster_detail {
 bool rasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, const PixelRect& rect,
@@ -384,9 +382,9 @@ bool rasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, c
   return HWY_DYNAMIC_DISPATCH(RasterizeRectSimd)(setup, state, rect, target);
 }
 
-bool rasterizeTrianglesSimd(const TriangleSetup* setups, const std::uint32_t* indices, std::size_t count,
-                            const FragmentState& state, const PreparedTile& tile) {
-  return HWY_DYNAMIC_DISPATCH(RasterizeTrianglesSimd)(setups, indices, count, state, tile);
+bool rasterizeTriangleListsSimd(const TriangleList* lists, std::size_t list_count, const FragmentState& state,
+                                const PreparedTile& tile) {
+  return HWY_DYNAMIC_DISPATCH(RasterizeTriangleListsSimd)(lists, list_count, state, tile);
 }
 }  // namespace raster_detail
 }  // namespace ffraster

@@ -5,7 +5,7 @@
 // for bit, on the best SIMD target this CPU runs (raster/simd_kernels.h), and returns
 // true; it draws nothing and returns false where it does not apply: a target without a
 // fused multiply-add, a draw with AOVs, or edge values that leave int32 in the rectangle.
-// rasterizeTrianglesSimd does the same for a tile's whole list, with one dispatch.
+// rasterizeTriangleListsSimd does the same for a tile's whole lists, with one dispatch.
 #ifndef FFRASTER_RASTER_RASTERIZER_SIMD_H
 #define FFRASTER_RASTER_RASTERIZER_SIMD_H
 
@@ -15,11 +15,11 @@ namespace ffraster::raster_detail {
 
 bool rasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, const PixelRect& rect,
                        const RasterTarget& target);
-// rasterizeTriangles' list in one call: each triangle as rasterizeRectSimd would draw its
-// rectangle in the tile, or by the portable loop where that declines. False (nothing
-// drawn) where the kernel does not apply to the whole list: no SIMD target, or AOVs.
-bool rasterizeTrianglesSimd(const TriangleSetup* setups, const std::uint32_t* indices, std::size_t count,
-                            const FragmentState& state, const PreparedTile& tile);
+// rasterizeTriangleLists' lists in one call: each triangle as rasterizeRectSimd would draw
+// its rectangle in the tile, or by the portable loop where that declines. False (nothing
+// drawn) where the kernel does not apply to the whole lists: no SIMD target, or AOVs.
+bool rasterizeTriangleListsSimd(const TriangleList* lists, std::size_t list_count, const FragmentState& state,
+                                const PreparedTile& tile);
 
 }  // namespace ffraster::raster_detail
 
