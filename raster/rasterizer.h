@@ -73,15 +73,19 @@ inline bool boundsInTile(const TriangleSetup& setup, const PixelRect& tile, Pixe
   return rect.x0 < rect.x1 && rect.y0 < rect.y1;
 }
 
-// The set-up two triangles ahead in a tile's lists, often written by the other core: its
-// lines arrive while this one is drawn (4k_262k -2 %, hd_262k -3 %, 2 threads).
+// How far ahead in a tile's lists set-ups are prefetched. They are often written by the
+// other core, or long enough ago to have left its caches; dense meshes' pixel-sized
+// triangles take a fraction of a miss's latency each (hd_4m raster 25.3 ms two ahead,
+// 23.5 six, 21.7 ten; the 262k scenes within the spread).
+inline constexpr int kPrefetchAhead = 8;
+
+// A set-up's lines, asked for kPrefetchAhead triangles before it is drawn.
 inline void prefetchSetup(const TriangleSetup& setup) {
   const char* bytes = reinterpret_cast<const char*>(&setup);
   for (std::size_t line = 0; line < sizeof(TriangleSetup); line += 64) __builtin_prefetch(bytes + line);
 }
 
-// A tile's triangles one after another across its lists (empty lists are stepped over),
-// and a second cursor kAhead triangles further on whose set-up is prefetched.
+// A tile's triangles one after another across its lists (empty lists are stepped over).
 class TriangleCursor {
  public:
   TriangleCursor(const TriangleList* lists, std::size_t list_count) : list_(lists), end_(lists + list_count) {
@@ -105,11 +109,11 @@ class TriangleCursor {
   std::size_t k_ = 0;
 };
 
-// Calls draw(setup) for every triangle of the lists in order, prefetching two ahead.
+// Calls draw(setup) for every triangle of the lists in order, prefetching ahead.
 template <class Draw>
 inline void forEachTriangle(const TriangleList* lists, std::size_t list_count, Draw&& draw) {
   TriangleCursor current(lists, list_count), ahead = current;
-  for (int k = 0; k < 2 && !ahead.done(); ++k) ahead.next();
+  for (int k = 0; k < kPrefetchAhead && !ahead.done(); ++k) ahead.next();
   for (; !current.done(); current.next()) {
     if (!ahead.done()) {
       prefetchSetup(ahead.setup());
