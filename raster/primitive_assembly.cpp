@@ -38,6 +38,7 @@ class ChunkAssembly {
         const std::size_t slot = vertices_.slotOf(tri[k]);
         const CullVertex& cull = vertices_.cullVertexAt(slot);
         next.v[k] = &vertices_.vertexAt(slot);
+        __builtin_prefetch(next.v[k]);  // window and colour, read when the group is set up
         next.s[k] = snappedPosition(cull);
         inside = inside && !cull.flagged();
       }
