@@ -2,6 +2,7 @@
 // set-up it relies on) against the portable one-pixel loop, bit for bit: colour, depth and
 // AOV bytes of whole sequences of overlapping triangles, drawn tile by tile as the pipeline
 // does. A target this CPU lacks, or one without a kernel, is skipped.
+#include <raster/plane_test_util.h>
 #include <raster/rasterizer.h>
 #include <raster/simd_targets_test_util.h>
 #include <raster/triangle_setup.h>
@@ -11,7 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <random>
 #include <vector>
 
@@ -117,11 +117,6 @@ Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& option
     }
   }
   return framebuffer;
-}
-
-template <typename T>
-bool sameBytes(const Plane<T>& a, const Plane<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
 std::size_t drawnPixels(const Framebuffer& framebuffer) {

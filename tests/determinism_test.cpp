@@ -10,6 +10,7 @@
 // the same scene; the test of all candidates keeps that search reproducible.
 // The cross-build part (GCC vs Clang, -O0 vs -O2) is tools/determinism-check.sh.
 #include <apps/image_compare.h>
+#include <raster/plane_test_util.h>
 #include <scene/render.h>
 #include <scene/scene_file.h>
 #include <scene/surface.h>
@@ -17,7 +18,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <limits>
@@ -29,12 +29,6 @@ namespace {
 
 Scene referenceScene(const std::string& name) {
   return loadSceneFile((std::filesystem::path(FFRASTER_SOURCE_DIR) / "reference" / (name + ".json")).string());
-}
-
-// Bitwise equality of two arrays of trivially copyable values (floats compared as bits).
-template <typename T>
-bool sameBytes(const Plane<T>& a, const Plane<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 void expectSameFramebuffer(const Framebuffer& a, const Framebuffer& b) {
