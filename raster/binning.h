@@ -5,10 +5,11 @@
 // Contract: a batch is cut into chunks of kChunkTriangles triangles, each with its own
 // ChunkBins, so chunks are set up and binned in parallel. bin() appends a set-up (the
 // chunk's next record) to the list of every tile its pixel bounds touch; within a chunk
-// the lists are in the order bin() was called. rasterizeBinnedTiles() rasterizes every tile
-// some chunk binned to, tiles in parallel and in any order, each taking the chunks in
-// order and each chunk's list in order, so every pixel sees its triangles in primitive
-// order and the bytes do not depend on the threads.
+// the lists are in the order bin() was called. Once every chunk is binned,
+// indexTileLists() lists, per tile, its chunks' non-empty lists in chunk order.
+// rasterizeBinnedTiles() rasterizes every tile some chunk binned to, tiles in parallel and
+// in any order, each taking its lists in that order and each list in order, so every
+// pixel sees its triangles in primitive order and the bytes do not depend on the threads.
 #ifndef FFRASTER_RASTER_BINNING_H
 #define FFRASTER_RASTER_BINNING_H
 

@@ -216,20 +216,20 @@ HWY_INLINE std::uint64_t survivors(D d, const GroupRules& rules, const SetupCont
       return both(few_samples, both(hn::Not(hn::Gt(columns, hn::Set(d, max_columns))),
                                     hn::Not(hn::Gt(rows, hn::Set(d, max_rows)))));
     };
-    auto test = [&](auto window, hn::Mask<D>& left) {
+    auto test = [&](auto window) {
       constexpr int kColumns = decltype(window)::first_type::value, kRows = decltype(window)::second_type::value;
       const auto candidates = both(left, within(kColumns, kRows));
       if (hn::AllFalse(d, candidates)) return;
       left = hn::AndNot(candidates, left);
       result = hn::Or(result, coversSample<kColumns, kRows>(d, p, swap, bx0, by0, columns, rows, candidates));
     };
-    test(Window<4, 4>(), left);
-    test(Window<8, 2>(), left);
-    test(Window<2, 8>(), left);
-    test(Window<16, 1>(), left);
-    test(Window<1, 16>(), left);
-    test(Window<5, 3>(), left);
-    test(Window<3, 5>(), left);
+    test(Window<4, 4>());
+    test(Window<8, 2>());
+    test(Window<2, 8>());
+    test(Window<16, 1>());
+    test(Window<1, 16>());
+    test(Window<5, 3>());
+    test(Window<3, 5>());
   }
   // Undecided: extents too large for 32-bit edge values (and, were a shape of at most 16
   // samples missing from the windows above, its lanes).
