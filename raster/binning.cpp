@@ -25,10 +25,15 @@ void indexTileLists(ChunkSet& chunks, const TileGrid& grid) {
     for (std::uint32_t tile : chunk.touched_tiles) ++slot[tile + 1];
   }
   chunks.tiles.clear();
-  for (int tile = 0; tile < grid.count(); ++tile) {
-    if (slot[tile + 1] != 0) chunks.tiles.push_back(std::uint32_t(tile));
+  chunks.list_begin.clear();
+  for (int tile = 0; tile < grid.count(); ++tile) {  // slot[tile] is now where its lists begin
+    if (slot[tile + 1] != 0) {
+      chunks.tiles.push_back(std::uint32_t(tile));
+      chunks.list_begin.push_back(slot[tile]);
+    }
     slot[tile + 1] += slot[tile];
   }
+  chunks.list_begin.push_back(slot[grid.count()]);
   chunks.lists.resize(slot[grid.count()]);
   for (const ChunkBins& chunk : chunks) {
     for (std::uint32_t tile : chunk.touched_tiles) {
@@ -36,10 +41,6 @@ void indexTileLists(ChunkSet& chunks, const TileGrid& grid) {
       chunks.lists[slot[tile]++] = {chunk.setups.data(), list.data(), list.size()};
     }
   }
-  // Each tile's slot is now its lists' end, which is where the next listed tile's begin.
-  chunks.list_begin.resize(chunks.tiles.size() + 1);
-  chunks.list_begin[0] = 0;
-  for (std::size_t i = 0; i < chunks.tiles.size(); ++i) chunks.list_begin[i + 1] = slot[chunks.tiles[i]];
 }
 
 void rasterizeBinnedTiles(const ChunkSet& chunks, const TileGrid& grid, const FragmentState& fragment,

@@ -213,8 +213,7 @@ HWY_INLINE std::uint64_t survivors(D d, const GroupRules& rules, const SetupCont
     // Every bounds of at most 16 samples fits one of these windows: at most 4 x 4; 5 to 8
     // columns in at most 2 rows; 9 to 16 columns in one row; 5 x 3; and the transposes.
     auto within = [&](int max_columns, int max_rows) {
-      return both(few_samples, both(hn::Not(hn::Gt(columns, hn::Set(d, max_columns))),
-                                    hn::Not(hn::Gt(rows, hn::Set(d, max_rows)))));
+      return both(hn::Not(hn::Gt(columns, hn::Set(d, max_columns))), hn::Not(hn::Gt(rows, hn::Set(d, max_rows))));
     };
     auto test = [&](auto window) {
       constexpr int kColumns = decltype(window)::first_type::value, kRows = decltype(window)::second_type::value;

@@ -285,30 +285,9 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading
 #endif  // FFRASTER_SIMD_KERNEL_TARGET
 
 #if FFRASTER_SIMD_KERNEL_TARGET
-// rasterizeBlocks in the block shape rasterizeRect chose: all lanes or half of them, in
-// block_rows rows.
-template <class Shading>
-HWY_INLINE void rasterizeShaped(bool half, int block_rows, const TriangleSetup& setup, const Shading& shading,
-                                const PixelRect& r, const std::int32_t start[3], const RasterTarget& target) {
-  const BlockTag d;
-  if (half) {
-    const hn::Half<BlockTag> dh;
-    if (block_rows == 2) {
-      rasterizeBlocks<2>(dh, setup, shading, r, start, target);
-    } else {
-      rasterizeBlocks<1>(dh, setup, shading, r, start, target);
-    }
-  } else if (block_rows == 4) {
-    rasterizeBlocks<4>(d, setup, shading, r, start, target);
-  } else if (block_rows == 2) {
-    rasterizeBlocks<2>(d, setup, shading, r, start, target);
-  } else {
-    rasterizeBlocks<1>(d, setup, shading, r, start, target);
-  }
-}
-
 // The rectangle in the block shape that fits it; false where the edges may leave int32.
-HWY_INLINE bool rasterizeRect(const TriangleSetup& setup, const FragmentState& state, const PixelRect& r,
+template <class Shading>
+HWY_INLINE bool rasterizeRect(const TriangleSetup& setup, const Shading& shading, const PixelRect& r,
                               const RasterTarget& target) {
   const BlockTag d;
   const int lanes = int(hn::Lanes(d));
@@ -332,19 +311,41 @@ HWY_INLINE bool rasterizeRect(const TriangleSetup& setup, const FragmentState& s
     const EdgeFunction& e = setup.edges[i];
     start[i] = std::int32_t(e.c + e.step_x * r.x0 + e.step_y * r.y0);
   }
-  if (CommonShading::covers(state)) {
-    rasterizeShaped(half, block_rows, setup, CommonShading(), r, start, target);
+  if (half) {
+    const hn::Half<BlockTag> dh;
+    if (block_rows == 2) {
+      rasterizeBlocks<2>(dh, setup, shading, r, start, target);
+    } else {
+      rasterizeBlocks<1>(dh, setup, shading, r, start, target);
+    }
+  } else if (block_rows == 4) {
+    rasterizeBlocks<4>(d, setup, shading, r, start, target);
+  } else if (block_rows == 2) {
+    rasterizeBlocks<2>(d, setup, shading, r, start, target);
   } else {
-    rasterizeShaped(half, block_rows, setup, AnyShading(state), r, start, target);
+    rasterizeBlocks<1>(d, setup, shading, r, start, target);
   }
   return true;
+}
+
+// draw(shading) with the draw's shading, chosen once per call, not per triangle.
+template <class Draw>
+HWY_INLINE void withShading(const FragmentState& state, Draw&& draw) {
+  if (CommonShading::covers(state)) {
+    draw(CommonShading());
+  } else {
+    draw(AnyShading(state));
+  }
 }
 #endif  // FFRASTER_SIMD_KERNEL_TARGET
 
 bool RasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, const PixelRect& r,
                        const RasterTarget& target) {
 #if FFRASTER_SIMD_KERNEL_TARGET
-  return !state.layout.aovs && rasterizeRect(setup, state, r, target);
+  if (state.layout.aovs) return false;
+  bool drawn = false;
+  withShading(state, [&](const auto& shading) { drawn = rasterizeRect(setup, shading, r, target); });
+  return drawn;
 #else
   (void)setup, (void)state, (void)r, (void)target;
   return false;
@@ -355,10 +356,12 @@ bool RasterizeTriangleListsSimd(const TriangleList* lists, std::size_t list_coun
                                 const PreparedTile& tile) {
 #if FFRASTER_SIMD_KERNEL_TARGET
   if (state.layout.aovs) return false;
-  raster_detail::forEachTriangle(lists, list_count, [&](const TriangleSetup& setup) {
-    PixelRect r;
-    if (!raster_detail::boundsInTile(setup, tile.rect, r)) return;
-    if (!rasterizeRect(setup, state, r, tile.target)) raster_detail::rasterizeRectPortable(setup, state, r, tile.target);
+  withShading(state, [&](const auto& shading) {
+    raster_detail::forEachTriangle(lists, list_count, [&](const TriangleSetup& setup) {
+      PixelRect r;
+      if (!raster_detail::boundsInTile(setup, tile.rect, r)) return;
+      if (!rasterizeRect(setup, shading, r, tile.target)) raster_detail::rasterizeRectPortable(setup, state, r, tile.target);
+    });
   });
   return true;
 #else
