@@ -44,16 +44,20 @@ void indexTileLists(ChunkSet& chunks, const TileGrid& grid) {
 }
 
 void rasterizeBinnedTiles(const ChunkSet& chunks, const TileGrid& grid, const FragmentState& fragment,
-                          Framebuffer& framebuffer) {
+                          Framebuffer& framebuffer, TileBuffers& tile_buffers) {
   // Only the tiles some chunk binned a triangle to (a batch covers a small part of the
   // screen), in any order: each tile still takes the chunks in primitive order.
   tbb::parallel_for(std::size_t(0), chunks.tiles.size(), [&](std::size_t i) {
-    const int tile = int(chunks.tiles[i]);
-    // Every triangle binned here has bounds meeting the tile, so the tile's pending
-    // clear is done once for all of them.
-    const PreparedTile prepared = prepareTile(grid.rect(tile, framebuffer), framebuffer);
-    const std::uint32_t begin = chunks.list_begin[i];
-    rasterizeTriangleLists(chunks.lists.data() + begin, chunks.list_begin[i + 1] - begin, fragment, prepared);
+    const PixelRect rect = grid.rect(int(chunks.tiles[i]), framebuffer);
+    const TriangleList* lists = chunks.lists.data() + chunks.list_begin[i];
+    const std::size_t list_count = chunks.list_begin[i + 1] - chunks.list_begin[i];
+    if (framebuffer.hasAovs()) {  // every triangle here meets the tile: its clear is done once
+      rasterizeTriangleLists(lists, list_count, fragment, prepareTile(rect, framebuffer));
+      return;
+    }
+    TileBuffer& buffer = tile_buffers.local();
+    rasterizeTriangleLists(lists, list_count, fragment, PreparedTile{rect, framebuffer.loadTile(rect, buffer)});
+    framebuffer.storeTile(rect, buffer);
   });
 }
 

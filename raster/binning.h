@@ -18,6 +18,8 @@
 #include <raster/rasterizer.h>
 #include <raster/triangle_setup.h>
 
+#include <tbb/enumerable_thread_specific.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -92,9 +94,13 @@ inline void bin(const TriangleSetup& setup, ChunkBins& chunk, const TileGrid& gr
 // Builds chunks' tile index from their bins (after every chunk is binned).
 void indexTileLists(ChunkSet& chunks, const TileGrid& grid);
 
-// Rasterizes an indexed chunk set's tiles.
+// Each raster thread's tile buffer, kept from batch to batch and draw to draw.
+using TileBuffers = tbb::enumerable_thread_specific<TileBuffer>;
+
+// Rasterizes an indexed chunk set's tiles; without AOVs each in its thread's tile buffer
+// (Framebuffer::loadTile), with them in the framebuffer's planes.
 void rasterizeBinnedTiles(const ChunkSet& chunks, const TileGrid& grid, const FragmentState& fragment,
-                          Framebuffer& framebuffer);
+                          Framebuffer& framebuffer, TileBuffers& tile_buffers);
 
 }  // namespace ffraster
 

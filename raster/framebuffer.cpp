@@ -82,6 +82,18 @@ void fill4(std::uint8_t* out, std::size_t count, const std::uint8_t (&value)[4],
   for (; i < count; ++i) std::memcpy(out + 4 * i, value, 4);
 }
 
+// in[0, count) to out, with streaming stores (see fill4); the caller fences.
+void copyStreaming(std::uint32_t* out, const std::uint32_t* in, std::size_t count) {
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  for (; i < count && (reinterpret_cast<std::uintptr_t>(out + i) & 15) != 0; ++i) out[i] = in[i];
+  for (; i + 4 <= count; i += 4) {
+    _mm_stream_si128(reinterpret_cast<__m128i*>(out + i), _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + i)));
+  }
+#endif
+  std::copy(in + i, in + count, out + i);
+}
+
 }  // namespace
 
 // Pixels [x0, x1) of rows [y0, y1) take the clear values.
@@ -103,6 +115,41 @@ void Framebuffer::clearAovSpan(std::size_t first, std::size_t count) const {
   std::fill_n(aovs_.uv.data() + first, count, glm::vec2(0.0f));
   std::fill_n(aovs_.object_id.data() + first, count, 0u);
   std::fill_n(aovs_.primitive_id.data() + first, count, 0u);
+}
+
+RasterTarget Framebuffer::loadTile(const PixelRect& rect, TileBuffer& buffer) {
+  std::uint8_t& pending = pending_.tiles[std::size_t(rect.y0 >> kTileBits) * tileColumns() + (rect.x0 >> kTileBits)];
+  const bool clearing = pending_.any.load(std::memory_order_relaxed) && pending != 0;
+  pending = 0;
+  const RasterTarget target{reinterpret_cast<std::uint8_t*>(buffer.color.data()), buffer.depth.data(), nullptr,
+                            kTileSize, rect.x0, rect.y0};
+  std::uint32_t clear_word;
+  std::memcpy(&clear_word, clear_rgba_, 4);
+  const std::size_t n = std::size_t(rect.x1 - rect.x0);
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    auto* color = reinterpret_cast<std::uint32_t*>(target.colorRow(y));
+    const std::size_t first = std::size_t(y) * width_ + rect.x0;
+    if (clearing) {
+      std::fill_n(color, n, clear_word);
+      std::fill_n(target.depthRow(y), n, kDepthMax);
+    } else {
+      std::memcpy(color, color_.data() + 4 * first, 4 * n);
+      std::memcpy(target.depthRow(y), depth_.data() + first, 4 * n);
+    }
+  }
+  return target;
+}
+
+void Framebuffer::storeTile(const PixelRect& rect, const TileBuffer& buffer) {
+  const std::size_t n = std::size_t(rect.x1 - rect.x0);
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    const std::size_t first = std::size_t(y) * width_ + rect.x0, at = std::size_t(y - rect.y0) * kTileSize;
+    copyStreaming(reinterpret_cast<std::uint32_t*>(color_.data() + 4 * first), buffer.color.data() + at, n);
+    copyStreaming(depth_.data() + first, buffer.depth.data() + at, n);
+  }
+#if defined(__SSE2__)
+  _mm_sfence();  // the streaming stores are visible before the tile's task ends
+#endif
 }
 
 // Cached stores: the raster stage draws into the tile right after.

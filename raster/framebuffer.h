@@ -56,14 +56,27 @@ struct AovBuffers {
   Plane<std::uint32_t> primitive_id;
 };
 
-// Raw pixel access for the raster stage, valid inside the rectangle it was prepared for.
+// Raw pixel access for the raster stage, valid inside the rectangle it was prepared for:
+// pixel (x, y) is colorRow(y)[4 * (x - x_origin)] and depthRow(y)[x - x_origin]. The
+// framebuffer's own planes have origin (0, 0) and a stride of its width; a tile buffer's
+// origin is its tile's corner.
 struct RasterTarget {
   std::uint8_t* color;   // RGBA8, row-major
   std::uint32_t* depth;  // row-major
-  AovBuffers* aovs;      // nullptr without AOVs
-  int width;
-  std::uint8_t* colorRow(int y) const { return color + std::size_t(y) * width * 4; }
-  std::uint32_t* depthRow(int y) const { return depth + std::size_t(y) * width; }
+  AovBuffers* aovs;      // nullptr without AOVs (only the framebuffer's own planes have them)
+  int stride;            // pixels from one row to the next
+  int x_origin = 0, y_origin = 0;
+  std::uint8_t* colorRow(int y) const { return color + std::size_t(y - y_origin) * stride * 4; }
+  std::uint32_t* depthRow(int y) const { return depth + std::size_t(y - y_origin) * stride; }
+};
+
+// One tile's colour and depth in buffers of their own (Framebuffer::loadTile, storeTile).
+// A raster thread reuses its buffer from tile to tile, so it stays in cache: the tile's
+// clear is written there, not to the framebuffer (which would read every line for
+// ownership first), and the framebuffer is written once, with streaming stores.
+struct TileBuffer {
+  std::vector<std::uint32_t> color = std::vector<std::uint32_t>(std::size_t(kTileSize) * kTileSize);  // RGBA8
+  std::vector<std::uint32_t> depth = std::vector<std::uint32_t>(std::size_t(kTileSize) * kTileSize);
 };
 
 class Framebuffer {
@@ -96,6 +109,13 @@ class Framebuffer {
     if (pending_.any.load(std::memory_order_relaxed)) clearPendingTiles(rect);
     return {color_.data(), depth_.data(), has_aovs_ ? &aovs_ : nullptr, width_};
   }
+  // For the raster stage, without AOVs: tile `rect` (tileRect of one tile) in `buffer`,
+  // cleared there if its clear is pending (it no longer is), else copied from the planes;
+  // then, once drawn, written back with streaming stores. Until storeTile the planes keep
+  // the tile's old pixels (or its pending clear's place in them). Callers drawing
+  // concurrently must work on different tiles.
+  RasterTarget loadTile(const PixelRect& rect, TileBuffer& buffer);
+  void storeTile(const PixelRect& rect, const TileBuffer& buffer);
   // Clears every tile still pending, in parallel on the calling task arena's threads.
   // Safe to call from several readers at once.
   void resolveClears() const;

@@ -101,6 +101,46 @@ TEST(FramebufferClear, PrepareRectClearsOnlyTheTilesItMeets) {
   EXPECT_EQ(framebuffer.depth()[1 * framebuffer.width() + 1], kDepthMax);  // resolved by depth()
 }
 
+// A tile buffer takes its tile's pending clear (the planes are not written until
+// storeTile), or the tile's pixels when none is pending; storeTile writes back exactly
+// the tile's rectangle, a partial edge tile included, and nothing around it.
+TEST(FramebufferTileBuffer, LoadsTheClearOrThePixelsAndStoresOnlyItsTile) {
+  Framebuffer framebuffer(2 * kTileSize + 5, kTileSize + 3);  // the tiles at x 256 and y 128 are partial
+  scribble(framebuffer);
+  const PixelRect drawn = framebuffer.tileRect(0, 0), edge = framebuffer.tileRect(2, 1);
+  TileBuffer buffer;
+  // No clear pending: the tile's scribbled pixels come in; drawing and storing changes them.
+  RasterTarget target = framebuffer.loadTile(drawn, buffer);
+  EXPECT_EQ(target.depthRow(5)[9 - drawn.x0], 5u * 9u);
+  EXPECT_EQ(target.colorRow(3)[4 * 7 + 1], std::uint8_t(4 * 7 + 1 + 3));
+  target.depthRow(5)[9] = 77;
+  framebuffer.storeTile(drawn, buffer);
+  EXPECT_EQ(framebuffer.depthRow(5)[9], 77u);
+  EXPECT_EQ(framebuffer.depthRow(6)[9], 6u * 9u);  // a pixel the "draw" left
+  // A pending clear goes to the buffer, not to the planes, until the tile is stored.
+  framebuffer.clear(glm::vec4(0.0f, 0.0f, 1.0f, 1.0f));
+  target = framebuffer.loadTile(edge, buffer);
+  for (int y = edge.y0; y < edge.y1; ++y) {
+    for (int x = edge.x0; x < edge.x1; ++x) {
+      ASSERT_EQ(target.depthRow(y)[x - edge.x0], kDepthMax);
+      ASSERT_EQ(target.colorRow(y)[4 * (x - edge.x0) + 2], 255);
+    }
+  }
+  target.depthRow(edge.y1 - 1)[edge.x1 - 1 - edge.x0] = 5;
+  framebuffer.storeTile(edge, buffer);
+  // Only now are the other tiles cleared (by the accessor): the edge tile keeps its pixel.
+  const std::uint8_t* color = framebuffer.color().data();
+  const std::uint32_t* depth = framebuffer.depth().data();
+  for (int y = 0; y < framebuffer.height(); ++y) {
+    for (int x = 0; x < framebuffer.width(); ++x) {
+      const std::size_t i = std::size_t(y) * framebuffer.width() + x;
+      const bool marked = x == edge.x1 - 1 && y == edge.y1 - 1;
+      ASSERT_EQ(depth[i], marked ? 5u : kDepthMax) << x << ", " << y;
+      ASSERT_EQ(color[4 * i + 2], 255) << x << ", " << y;
+    }
+  }
+}
+
 TEST(FramebufferClear, RectangleAcrossTilesClearsEachOfThem) {
   Framebuffer framebuffer(2 * kTileSize + 5, 2 * kTileSize + 5);
   scribble(framebuffer);

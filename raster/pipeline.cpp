@@ -18,10 +18,13 @@ namespace ffraster {
 
 namespace {
 
-// Triangles per batch (docs/benchmarks.md: with two threads 2^16 is 2-8 % slower, 2^18
-// needs up to twice the working set; with one thread 2^16 would be 4-9 % faster). The
+// Triangles per batch. A batch rasterizes each of its tiles once, through a tile buffer
+// (a tile's pixels read in, unless its clear is pending, and written back); fewer, larger
+// batches read and write the framebuffer less, and 2^18 makes the 262k bench meshes one
+// batch (docs/benchmarks.md, session 9: 2^17 -> 2^18 took 4k_262k -4 %, hd_262k -4 %;
+// earlier, without tile buffers, 2^16 was 2-8 % slower and 2^18 within the spread). The
 // batch size changes no byte of the output.
-constexpr std::size_t kBatchTriangles = 1 << 17;
+constexpr std::size_t kBatchTriangles = 1 << 18;
 // Overlap a batch's raster stage with the next batch's front end when its set-ups' bounds
 // hold fewer pixels than this per triangle of the batch (the front end dominates).
 constexpr std::size_t kOverlapBelowPixelsPerTriangle = 4;
@@ -36,6 +39,7 @@ double secondsSince(Clock::time_point start) {
 struct DrawWorkspace {
   BatchVertexBuffers vertices;
   ChunkSet chunk_sets[2];  // one batch is set up while the previous rasterizes
+  TileBuffers tile_buffers;
 };
 
 SetupContext makeSetupContext(const PipelineState& state, const Framebuffer& framebuffer) {
@@ -64,7 +68,8 @@ class DrawContext {
       : framebuffer_(framebuffer), grid_(framebuffer), viewport_{framebuffer.width(), framebuffer.height()},
         setup_(makeSetupContext(state, framebuffer)),
         fragment_{state.raster.depth_test, setup_.layout},
-        vertices_(shader, viewport_, setup_.layout, workspace.vertices), chunk_sets_(workspace.chunk_sets) {}
+        vertices_(shader, viewport_, setup_.layout, workspace.vertices), chunk_sets_(workspace.chunk_sets),
+        tile_buffers_(workspace.tile_buffers) {}
 
   // The id.object value of this draw's fragments (AOVs only).
   void setObjectId(std::uint32_t object_id) { fragment_.object_id = object_id; }
@@ -101,7 +106,7 @@ class DrawContext {
   // set-ups, so it may run while the next batch is prepared into the other set.
   void rasterizeBatch(int set, double& seconds) {
     const auto start = Clock::now();
-    rasterizeBinnedTiles(chunk_sets_[set], grid_, fragment_, framebuffer_);
+    rasterizeBinnedTiles(chunk_sets_[set], grid_, fragment_, framebuffer_, tile_buffers_);
     seconds += secondsSince(start);
   }
 
@@ -113,6 +118,7 @@ class DrawContext {
   FragmentState fragment_;
   BatchVertices vertices_;
   ChunkSet (&chunk_sets_)[2];
+  TileBuffers& tile_buffers_;
 };
 
 }  // namespace

@@ -65,14 +65,15 @@ void rasterizeRectScalar(const TriangleSetup& setup, const FragmentState& state,
       if (!covered) continue;
       const float fx = float(px), fy = float(py);
       const std::uint32_t depth = depthToUnorm24(setup.z.at(fx, fy));
+      const std::size_t at = std::size_t(px - target.x_origin);
       if (state.depth_test) {
-        if (!(depth < depth_row[px])) continue;
-        depth_row[px] = depth;
+        if (!(depth < depth_row[at])) continue;
+        depth_row[at] = depth;
       }
       const float w = 1.0f / setup.one_over_w.at(fx, fy);
-      shadeColor(setup, state.layout, fx, fy, w, color_row + std::size_t(px) * 4);
-      if (state.layout.aovs) {
-        writeAovs(setup, fx, fy, w, std::size_t(py) * target.width + px, state.object_id, *target.aovs);
+      shadeColor(setup, state.layout, fx, fy, w, color_row + at * 4);
+      if (state.layout.aovs) {  // the framebuffer's own planes: origin (0, 0)
+        writeAovs(setup, fx, fy, w, std::size_t(py) * target.stride + px, state.object_id, *target.aovs);
       }
     }
   }

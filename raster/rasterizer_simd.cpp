@@ -262,8 +262,8 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading
       std::uint32_t* depth_at[kRows];
       std::uint32_t* color_at[kRows];
       for (int row = 0; row < kRows; ++row) {
-        depth_at[row] = depth_rows[row] + px;
-        color_at[row] = color_rows[row] + px;
+        depth_at[row] = depth_rows[row] + (px - target.x_origin);
+        color_at[row] = color_rows[row] + (px - target.x_origin);
       }
       const auto fx = hn::ConvertTo(df, xs);
       const auto depth = depthToUnorm24Lanes(df, planeAt(df, setup.z, fx, fy));
