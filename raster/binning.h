@@ -10,6 +10,8 @@
 // rasterizeBinnedTiles() rasterizes every tile some chunk binned to, tiles in parallel and
 // in any order, each taking its lists in that order and each list in order, so every
 // pixel sees its triangles in primitive order and the bytes do not depend on the threads.
+// Without AOVs a tile is drawn in its thread's tile buffer (Framebuffer::loadTile) and
+// written back once, after its last triangle.
 #ifndef FFRASTER_RASTER_BINNING_H
 #define FFRASTER_RASTER_BINNING_H
 

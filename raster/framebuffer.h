@@ -15,7 +15,9 @@
 // its end, in parallel). Every accessor that exposes pixels resolves first, so no caller
 // ever sees a pixel from before the clear. A new framebuffer starts with a pending clear
 // to colour (0, 0, 0, 0) and depth 1.0, so its planes are first written where they are
-// drawn, not when they are allocated.
+// drawn, not when they are allocated. The raster stage may instead draw a tile in a
+// TileBuffer of its own (loadTile takes the tile's pending clear into the buffer) and
+// write it back with storeTile.
 #ifndef FFRASTER_RASTER_FRAMEBUFFER_H
 #define FFRASTER_RASTER_FRAMEBUFFER_H
 
