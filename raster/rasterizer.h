@@ -92,6 +92,7 @@ class TriangleCursor {
     skipEmpty();
   }
   bool done() const { return list_ == end_; }
+  const TriangleList* list() const { return list_; }
   const TriangleSetup& setup() const { return list_->setups[list_->indices[k_]]; }
   void next() {
     if (++k_ < list_->count) return;
@@ -109,13 +110,26 @@ class TriangleCursor {
   std::size_t k_ = 0;
 };
 
-// Calls draw(setup) for every triangle of the lists in order, prefetching ahead.
+// How many lists past the ahead cursor's have their index arrays asked for.
+inline constexpr int kListsAhead = 3;
+
+// Calls draw(setup) for every triangle of the lists in order, prefetching ahead: the
+// set-ups kPrefetchAhead triangles ahead, and the index arrays of the lists after the
+// ahead cursor's (each list its own small allocation, written by binning on any core:
+// the ahead cursor's index load missed otherwise).
 template <class Draw>
 inline void forEachTriangle(const TriangleList* lists, std::size_t list_count, Draw&& draw) {
+  const TriangleList* const end = lists + list_count;
+  const TriangleList* asked = lists;  // the index arrays of [lists, asked) were asked for
+  auto askUpTo = [&](const TriangleList* last) {
+    for (; asked < end && asked <= last; ++asked) __builtin_prefetch(asked->indices);
+  };
+  askUpTo(lists + kListsAhead);
   TriangleCursor current(lists, list_count), ahead = current;
   for (int k = 0; k < kPrefetchAhead && !ahead.done(); ++k) ahead.next();
   for (; !current.done(); current.next()) {
     if (!ahead.done()) {
+      askUpTo(ahead.list() + kListsAhead);
       prefetchSetup(ahead.setup());
       ahead.next();
     }
