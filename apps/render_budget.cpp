@@ -11,9 +11,6 @@ namespace ffraster {
 
 namespace {
 
-// The pipeline's per-batch buffers (shaded vertices, setups, tile bins) stay below this.
-constexpr std::uint64_t kPipelineWorkingSet = 64ull << 20;
-
 std::uint64_t meshBytes(const SurfaceObject& object) {
   if (object.shape == Shape::kMesh) return 0;  // known once read: the loaded_mesh_bytes
   const std::uint64_t su = std::uint64_t(object.segments.x), sv = std::uint64_t(object.segments.y);
@@ -37,7 +34,7 @@ std::uint64_t estimateRenderBytes(const Scene& scene, bool aovs, std::uint64_t l
   std::uint64_t generated = 0;
   for (const SurfaceObject& object : scene.objects) generated += meshBytes(object);
   return Framebuffer::bytesNeeded(scene.image.width, scene.image.height, aovs) + generated +
-         loaded_mesh_bytes + kPipelineWorkingSet;
+         loaded_mesh_bytes + kPipelineWorkingSetBytes;
 }
 
 std::uint64_t defaultMemoryLimit() {

@@ -11,7 +11,7 @@
 // in any order, each taking its lists in that order and each list in order, so every
 // pixel sees its triangles in primitive order and the bytes do not depend on the threads.
 // Without AOVs a tile is drawn in its thread's tile buffer (Framebuffer::loadTile) and
-// written back once, after its last triangle.
+// written back after its last triangle of the batch.
 #ifndef FFRASTER_RASTER_BINNING_H
 #define FFRASTER_RASTER_BINNING_H
 

@@ -8,6 +8,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cstring>
 #include <stdexcept>
 #include <type_traits>
@@ -35,8 +36,8 @@ PixelRect Framebuffer::tileRect(int tile_x, int tile_y) const {
           std::min((tile_y + 1) * kTileSize, height_)};
 }
 
-// Records the values and marks every tile: the pixels are written by prepareRect or
-// resolveClears, whichever reaches a tile first.
+// Records the values and marks every tile: the pixels are written by prepareRect, loadTile
+// (into the tile's buffer) or resolveClears, whichever reaches a tile first.
 // A clear still pending is dropped, not resolved: every tile takes the new values.
 void Framebuffer::clear(const glm::vec4& clear_color) {
   const std::uint8_t rgba[4] = {colorToUnorm8(clear_color.r), colorToUnorm8(clear_color.g),
@@ -48,10 +49,9 @@ void Framebuffer::clear(const glm::vec4& clear_color) {
 
 // The tiles meeting `rect` (one tile for the pipeline's calls), each cleared once.
 void Framebuffer::clearPendingTiles(const PixelRect& rect) {
-  const int columns = tileColumns();
   for (int ty = rect.y0 >> kTileBits; ty <= (rect.y1 - 1) >> kTileBits; ++ty) {
     for (int tx = rect.x0 >> kTileBits; tx <= (rect.x1 - 1) >> kTileBits; ++tx) {
-      std::uint8_t& pending = pending_.tiles[std::size_t(ty) * columns + tx];
+      std::uint8_t& pending = pendingFlag(tx, ty);
       if (!pending) continue;
       clearTile(tx, ty);
       pending = 0;
@@ -61,6 +61,12 @@ void Framebuffer::clearPendingTiles(const PixelRect& rect) {
 
 namespace {
 
+// How many of `count` 4-byte pixels from `out` come before a 16-byte boundary.
+std::size_t pixelsBeforeAligned(const std::uint8_t* out, std::size_t count) {
+  const std::size_t misaligned = reinterpret_cast<std::uintptr_t>(out) & 15;
+  return std::min(count, misaligned == 0 ? 0 : (16 - misaligned) / 4);
+}
+
 // `count` copies of the 4 bytes `value` from `out`. Streaming: with non-temporal stores
 // for spans no draw is about to read (no read-for-ownership, no cache pollution); the
 // caller fences before anyone else reads them.
@@ -68,9 +74,7 @@ void fill4(std::uint8_t* out, std::size_t count, const std::uint8_t (&value)[4],
   std::size_t i = 0;
 #if defined(__SSE2__)
   if (streaming) {
-    for (; i < count && (reinterpret_cast<std::uintptr_t>(out + 4 * i) & 15) != 0; ++i) {
-      std::memcpy(out + 4 * i, value, 4);
-    }
+    for (const std::size_t head = pixelsBeforeAligned(out, count); i < head; ++i) std::memcpy(out + 4 * i, value, 4);
     std::int32_t word;
     std::memcpy(&word, value, 4);
     const __m128i v = _mm_set1_epi32(word);
@@ -82,29 +86,35 @@ void fill4(std::uint8_t* out, std::size_t count, const std::uint8_t (&value)[4],
   for (; i < count; ++i) std::memcpy(out + 4 * i, value, 4);
 }
 
-// in[0, count) to out, with streaming stores (see fill4); the caller fences.
-void copyStreaming(std::uint32_t* out, const std::uint32_t* in, std::size_t count) {
+// The `count` 4-byte pixels at `in` to `out`, with streaming stores (see fill4).
+void copyStreaming(std::uint8_t* out, const std::uint8_t* in, std::size_t count) {
   std::size_t i = 0;
 #if defined(__SSE2__)
-  for (; i < count && (reinterpret_cast<std::uintptr_t>(out + i) & 15) != 0; ++i) out[i] = in[i];
+  i = pixelsBeforeAligned(out, count);
+  std::memcpy(out, in, 4 * i);
   for (; i + 4 <= count; i += 4) {
-    _mm_stream_si128(reinterpret_cast<__m128i*>(out + i), _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + i)));
+    _mm_stream_si128(reinterpret_cast<__m128i*>(out + 4 * i), _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + 4 * i)));
   }
 #endif
-  std::copy(in + i, in + count, out + i);
+  std::memcpy(out + 4 * i, in + 4 * i, 4 * (count - i));
 }
 
 }  // namespace
 
-// Pixels [x0, x1) of rows [y0, y1) take the clear values.
-void Framebuffer::clearSpan(int x0, int x1, int y0, int y1, bool streaming) const {
+// `count` pixels of colour and depth (RGBA8 and uint32) take the clear values.
+void Framebuffer::clearPixels(std::uint8_t* color, std::uint32_t* depth, std::size_t count, bool streaming) const {
   std::uint8_t depth_bytes[4];
   std::memcpy(depth_bytes, &kDepthMax, 4);
+  fill4(color, count, clear_rgba_, streaming);
+  fill4(reinterpret_cast<std::uint8_t*>(depth), count, depth_bytes, streaming);
+}
+
+// Pixels [x0, x1) of rows [y0, y1) take the clear values.
+void Framebuffer::clearSpan(int x0, int x1, int y0, int y1, bool streaming) const {
   const std::size_t n = std::size_t(x1 - x0);
   for (int y = y0; y < y1; ++y) {
     const std::size_t first = std::size_t(y) * width_ + x0;
-    fill4(color_.data() + 4 * first, n, clear_rgba_, streaming);
-    fill4(reinterpret_cast<std::uint8_t*>(depth_.data() + first), n, depth_bytes, streaming);
+    clearPixels(color_.data() + 4 * first, depth_.data() + first, n, streaming);
     if (has_aovs_) clearAovSpan(first, n);
   }
 }
@@ -117,25 +127,23 @@ void Framebuffer::clearAovSpan(std::size_t first, std::size_t count) const {
   std::fill_n(aovs_.primitive_id.data() + first, count, 0u);
 }
 
+// The tile's pending flag stays set until storeTile: until then the planes do not hold
+// the tile's clear, and an accessor resolving meanwhile must still clear them.
 RasterTarget Framebuffer::loadTile(const PixelRect& rect, TileBuffer& buffer) {
-  std::uint8_t& pending = pending_.tiles[std::size_t(rect.y0 >> kTileBits) * tileColumns() + (rect.x0 >> kTileBits)];
-  const bool clearing = pending_.any.load(std::memory_order_relaxed) && pending != 0;
-  pending = 0;
+  assert(rect.x0 % kTileSize == 0 && rect.y0 % kTileSize == 0 && rect.x1 - rect.x0 <= kTileSize &&
+         rect.y1 - rect.y0 <= kTileSize);
+  const bool clearing = pending_.any.load(std::memory_order_relaxed) && pendingFlag(rect.x0 >> kTileBits, rect.y0 >> kTileBits);
   const RasterTarget target{reinterpret_cast<std::uint8_t*>(buffer.color.data()), buffer.depth.data(), nullptr,
                             kTileSize, rect.x0, rect.y0};
-  std::uint32_t clear_word;
-  std::memcpy(&clear_word, clear_rgba_, 4);
   const std::size_t n = std::size_t(rect.x1 - rect.x0);
   for (int y = rect.y0; y < rect.y1; ++y) {
-    auto* color = reinterpret_cast<std::uint32_t*>(target.colorRow(y));
-    const std::size_t first = std::size_t(y) * width_ + rect.x0;
     if (clearing) {
-      std::fill_n(color, n, clear_word);
-      std::fill_n(target.depthRow(y), n, kDepthMax);
-    } else {
-      std::memcpy(color, color_.data() + 4 * first, 4 * n);
-      std::memcpy(target.depthRow(y), depth_.data() + first, 4 * n);
+      clearPixels(target.colorRow(y), target.depthRow(y), n, false);
+      continue;
     }
+    const std::size_t first = std::size_t(y) * width_ + rect.x0;
+    std::memcpy(target.colorRow(y), color_.data() + 4 * first, 4 * n);
+    std::memcpy(target.depthRow(y), depth_.data() + first, 4 * n);
   }
   return target;
 }
@@ -144,15 +152,19 @@ void Framebuffer::storeTile(const PixelRect& rect, const TileBuffer& buffer) {
   const std::size_t n = std::size_t(rect.x1 - rect.x0);
   for (int y = rect.y0; y < rect.y1; ++y) {
     const std::size_t first = std::size_t(y) * width_ + rect.x0, at = std::size_t(y - rect.y0) * kTileSize;
-    copyStreaming(reinterpret_cast<std::uint32_t*>(color_.data() + 4 * first), buffer.color.data() + at, n);
-    copyStreaming(depth_.data() + first, buffer.depth.data() + at, n);
+    copyStreaming(color_.data() + 4 * first, reinterpret_cast<const std::uint8_t*>(buffer.color.data() + at), n);
+    copyStreaming(reinterpret_cast<std::uint8_t*>(depth_.data() + first),
+                  reinterpret_cast<const std::uint8_t*>(buffer.depth.data() + at), n);
   }
 #if defined(__SSE2__)
   _mm_sfence();  // the streaming stores are visible before the tile's task ends
 #endif
+  std::uint8_t& pending = pendingFlag(rect.x0 >> kTileBits, rect.y0 >> kTileBits);
+  if (pending) pending = 0;  // written only when set: the flags of neighbouring tiles share a line
 }
 
-// Cached stores: the raster stage draws into the tile right after.
+// Cached stores: the raster stage draws into the tile's planes right after (with AOVs, or
+// through the per-triangle entry points; other draws go through loadTile).
 void Framebuffer::clearTile(int tile_x, int tile_y) const {
   const PixelRect r = tileRect(tile_x, tile_y);
   clearSpan(r.x0, r.x1, r.y0, r.y1, false);
@@ -199,10 +211,9 @@ void Framebuffer::enableAovs() {
   aovs_.object_id.resize(pixels);
   aovs_.primitive_id.resize(pixels);
   has_aovs_ = true;
-  const int columns = tileColumns();
   for (int ty = 0; ty < tileRows(); ++ty) {
-    for (int tx = 0; tx < columns; ++tx) {
-      if (pending_.tiles[std::size_t(ty) * columns + tx]) continue;
+    for (int tx = 0; tx < tileColumns(); ++tx) {
+      if (pendingFlag(tx, ty)) continue;
       const PixelRect r = tileRect(tx, ty);
       for (int y = r.y0; y < r.y1; ++y) clearAovSpan(std::size_t(y) * width_ + r.x0, std::size_t(r.x1 - r.x0));
     }

@@ -10,14 +10,12 @@
 // cleared to 0.
 //
 // clear() is deferred: it records the clear values and marks every kTileSize tile
-// pending. The raster stage clears a tile (in cache) just before it first draws into it
-// (prepareRect); resolveClears() clears whatever is still pending (the draw calls it at
+// pending. The raster stage clears a tile just before it first draws into it (in its
+// TileBuffer with loadTile, or in cache in the planes with prepareRect); resolveClears() clears whatever is still pending (the draw calls it at
 // its end, in parallel). Every accessor that exposes pixels resolves first, so no caller
 // ever sees a pixel from before the clear. A new framebuffer starts with a pending clear
 // to colour (0, 0, 0, 0) and depth 1.0, so its planes are first written where they are
-// drawn, not when they are allocated. The raster stage may instead draw a tile in a
-// TileBuffer of its own (loadTile takes the tile's pending clear into the buffer) and
-// write it back with storeTile.
+// drawn, not when they are allocated.
 #ifndef FFRASTER_RASTER_FRAMEBUFFER_H
 #define FFRASTER_RASTER_FRAMEBUFFER_H
 
@@ -75,7 +73,8 @@ struct RasterTarget {
 // One tile's colour and depth in buffers of their own (Framebuffer::loadTile, storeTile).
 // A raster thread reuses its buffer from tile to tile, so it stays in cache: the tile's
 // clear is written there, not to the framebuffer (which would read every line for
-// ownership first), and the framebuffer is written once, with streaming stores.
+// ownership first), and the framebuffer is written once per visit of the tile (per batch
+// that reaches it), with streaming stores.
 struct TileBuffer {
   std::vector<std::uint32_t> color = std::vector<std::uint32_t>(std::size_t(kTileSize) * kTileSize);  // RGBA8
   std::vector<std::uint32_t> depth = std::vector<std::uint32_t>(std::size_t(kTileSize) * kTileSize);
@@ -112,10 +111,10 @@ class Framebuffer {
     return {color_.data(), depth_.data(), has_aovs_ ? &aovs_ : nullptr, width_};
   }
   // For the raster stage, without AOVs: tile `rect` (tileRect of one tile) in `buffer`,
-  // cleared there if its clear is pending (it no longer is), else copied from the planes;
-  // then, once drawn, written back with streaming stores. Until storeTile the planes keep
-  // the tile's old pixels (or its pending clear's place in them). Callers drawing
-  // concurrently must work on different tiles.
+  // cleared there if its clear is pending, else copied from the planes; once drawn,
+  // storeTile writes it back with streaming stores and only then marks the tile's clear
+  // done (until then the planes keep the tile's old pixels, and an accessor would still
+  // clear them). Callers drawing concurrently must work on different tiles.
   RasterTarget loadTile(const PixelRect& rect, TileBuffer& buffer);
   void storeTile(const PixelRect& rect, const TileBuffer& buffer);
   // Clears every tile still pending, in parallel on the calling task arena's threads.
@@ -148,8 +147,12 @@ class Framebuffer {
     }
   };
 
+  std::uint8_t& pendingFlag(int tile_x, int tile_y) const {
+    return pending_.tiles[std::size_t(tile_y) * tileColumns() + tile_x];
+  }
   void clearPendingTiles(const PixelRect& rect);
   void clearTile(int tile_x, int tile_y) const;
+  void clearPixels(std::uint8_t* color, std::uint32_t* depth, std::size_t count, bool streaming) const;
   void clearSpan(int x0, int x1, int y0, int y1, bool streaming) const;
   void clearAovSpan(std::size_t first, std::size_t count) const;
 

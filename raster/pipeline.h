@@ -5,7 +5,7 @@
 //
 // Contract: drawTriangles reads `indices` (three per triangle) into vertices produced by
 // `shader`, and renders them into `framebuffer` (not cleared here). Work is split into
-// batches of 128K triangles; each batch is shaded in
+// batches of 256K triangles; each batch is shaded in
 // parallel, its triangles are set up in fixed chunks and binned to screen tiles in
 // primitive order, and tiles are rasterized in parallel, while the next batch is
 // prepared. Every triangle is set up and rasterized the same way whatever batch or chunk

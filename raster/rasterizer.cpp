@@ -4,6 +4,7 @@
 #include <raster/fragment_output.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -72,7 +73,8 @@ void rasterizeRectScalar(const TriangleSetup& setup, const FragmentState& state,
       }
       const float w = 1.0f / setup.one_over_w.at(fx, fy);
       shadeColor(setup, state.layout, fx, fy, w, color_row + at * 4);
-      if (state.layout.aovs) {  // the framebuffer's own planes: origin (0, 0)
+      if (state.layout.aovs) {
+        assert(target.x_origin == 0 && target.y_origin == 0);  // AOVs: the framebuffer's own planes
         writeAovs(setup, fx, fy, w, std::size_t(py) * target.stride + px, state.object_id, *target.aovs);
       }
     }

@@ -32,10 +32,11 @@ struct FragmentState {
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,
                        const PixelRect& tile, Framebuffer& framebuffer);
 
-// A tile whose pending clear is done (Framebuffer::prepareRect of the whole tile), for
-// drawing all the triangles binned to it without asking the framebuffer per triangle.
-// The same pixels as rasterizeTriangle(setup, state, tile.rect, framebuffer) when the
-// tile is one of the framebuffer's tiles and the triangle's bounds meet it.
+// A tile ready to draw all the triangles binned to it without asking the framebuffer per
+// triangle: its planes with the pending clear done (prepareTile: the same pixels as
+// rasterizeTriangle(setup, state, tile.rect, framebuffer) when the tile is one of the
+// framebuffer's and the triangle's bounds meet it), or its TileBuffer
+// (Framebuffer::loadTile, whose pixels reach the planes at storeTile).
 struct PreparedTile {
   PixelRect rect;
   RasterTarget target;
@@ -119,17 +120,16 @@ inline constexpr int kListsAhead = 3;
 // the ahead cursor's index load missed otherwise).
 template <class Draw>
 inline void forEachTriangle(const TriangleList* lists, std::size_t list_count, Draw&& draw) {
-  const TriangleList* const end = lists + list_count;
-  const TriangleList* asked = lists;  // the index arrays of [lists, asked) were asked for
-  auto askUpTo = [&](const TriangleList* last) {
-    for (; asked < end && asked <= last; ++asked) __builtin_prefetch(asked->indices);
+  std::size_t asked = 0;  // the index arrays of lists [0, asked) were asked for
+  auto askUpTo = [&](std::size_t last) {
+    for (; asked < list_count && asked <= last; ++asked) __builtin_prefetch(lists[asked].indices);
   };
-  askUpTo(lists + kListsAhead);
+  askUpTo(kListsAhead);
   TriangleCursor current(lists, list_count), ahead = current;
   for (int k = 0; k < kPrefetchAhead && !ahead.done(); ++k) ahead.next();
   for (; !current.done(); current.next()) {
     if (!ahead.done()) {
-      askUpTo(ahead.list() + kListsAhead);
+      askUpTo(std::size_t(ahead.list() - lists) + kListsAhead);
       prefetchSetup(ahead.setup());
       ahead.next();
     }

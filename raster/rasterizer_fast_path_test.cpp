@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <utility>
 #include <vector>
 
 namespace ffraster {
@@ -79,8 +80,11 @@ std::vector<TriangleSetup> randomSetups(const Options& options, std::uint32_t se
   return setups;
 }
 
-// kDispatched: each tile's triangles in one rasterizeTriangleLists call, as the pipeline
-// draws them, cut into lists of 0 to 12 triangles (the pipeline's are one per chunk).
+// kDispatched: each tile's triangles through rasterizeTriangleLists, as the pipeline draws
+// them, cut into lists of 0 to 12 triangles (the pipeline's are one per chunk). Without
+// AOVs in the tile's buffer (Framebuffer::loadTile) in two visits, as two batches would
+// (the first takes the tile's clear, the second copies the tile in); with AOVs in one call
+// on the framebuffer's planes.
 enum class Path { kPortable, kDispatched };
 
 std::vector<TriangleList> cutIntoLists(const std::vector<TriangleSetup>& setups,
@@ -109,8 +113,18 @@ Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& option
   for (int ty = 0; ty < framebuffer.tileRows(); ++ty) {
     for (int tx = 0; tx < framebuffer.tileColumns(); ++tx) {
       const PixelRect tile = framebuffer.tileRect(tx, ty);
-      if (path == Path::kDispatched) {
+      if (path == Path::kDispatched && options.layout.aovs) {
         rasterizeTriangleLists(lists.data(), lists.size(), state, prepareTile(tile, framebuffer));
+        continue;
+      }
+      if (path == Path::kDispatched) {
+        TileBuffer buffer;
+        const std::size_t first_visit = lists.size() / 2;
+        for (const auto& [begin, count] : {std::pair{std::size_t(0), first_visit},
+                                           std::pair{first_visit, lists.size() - first_visit}}) {
+          rasterizeTriangleLists(lists.data() + begin, count, state, {tile, framebuffer.loadTile(tile, buffer)});
+          framebuffer.storeTile(tile, buffer);
+        }
         continue;
       }
       for (const TriangleSetup& setup : setups) raster_detail::rasterizeTrianglePortable(setup, state, tile, framebuffer);

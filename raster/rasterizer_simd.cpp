@@ -9,8 +9,8 @@
 // each colour plane times w, the colour sum, and the 8-bit conversion. Edge values step in
 // wrapping 32-bit arithmetic: a lane's value is exact wherever the pixel lies in the
 // rectangle, which the caller checked fits int32; other lanes are masked out, and masked
-// lanes neither read nor write memory (so neighbouring tiles, drawn by other threads,
-// are never touched).
+// lanes neither read nor write memory (so neighbouring tiles, drawn by other threads, are
+// never touched, and in a tile buffer nothing past its rows is).
 #include <raster/rasterizer_simd.h>
 
 #include <raster/simd_kernels.h>

@@ -5,6 +5,8 @@
 // the tool exit with status 2 and print to stderr a message starting with
 // `ffraster: error:` that names the file, JSON path or option at fault; the output file
 // is neither created nor, when it already exists, touched (same bytes, same mtime).
+#include <apps/render_budget.h>
+
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -369,9 +371,9 @@ TEST_F(BadInputTest, BadMeshFilesAreRefusedAndNothingIsWritten) {
     expectSceneRefused(R"({"objects": [{}, {"shape": "mesh", "file": ")" + file + R"("}]})", expected);
   }
   // Over --max-memory: the file (68484 bytes) fits what the framebuffer (640 x 480) and the
-  // pipeline's 64 MiB leave, its arrays (4104 vertices, 1368 triangles) do not.
+  // pipeline's working set leave, its arrays (4104 vertices, 1368 triangles) do not.
   write("scene.json", R"({"objects": [{"shape": "mesh", "file": ")" + models + R"(/STL/Spider_binary.stl"}]})");
-  const std::uint64_t before_meshes = 640ull * 480 * 8 + (64ull << 20);
+  const std::uint64_t before_meshes = 640ull * 480 * 8 + kPipelineWorkingSetBytes;
   expectRefused({"render", "scene.json", "-o", "out.png", "--max-memory", std::to_string(before_meshes + 90000)},
                 "1368 triangles and 4104 vertices need");
 }

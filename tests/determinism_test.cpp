@@ -1,7 +1,8 @@
 // Determinism: the guarantee of docs/determinism.md, tested inside one build.
 //
 // Contract: (1) renders of a reference scene with 1, 2, 3 and 4 threads are byte-identical
-// in colour, depth and every AOV plane; (2) the mesh path drawn from an explicitly built
+// in colour, depth and every AOV plane, and without AOVs (tile buffers, SIMD kernel) in
+// colour and depth to those with them (the planes, portable loop), one batch or two; (2) the mesh path drawn from an explicitly built
 // mesh equals renderScene and a repeated renderScene; (3) the exact comparison that the
 // golden tests and the GCC/Clang matrix rely on is sensitive to a one-ulp change of a
 // single input: the pinned perturbation below (one float of the scene moved to its next
@@ -40,10 +41,10 @@ void expectSameFramebuffer(const Framebuffer& a, const Framebuffer& b) {
   EXPECT_TRUE(sameBytes(a.aovs().uv, b.aovs().uv));
 }
 
-Framebuffer renderWithThreads(const Scene& scene, int threads) {
+Framebuffer renderWithThreads(const Scene& scene, int threads, bool aovs = true) {
   RenderOptions options;
   options.threads = threads;
-  options.aovs = true;
+  options.aovs = aovs;
   return renderScene(scene, options);
 }
 
@@ -56,6 +57,27 @@ TEST(Determinism, AnyThreadCountGivesTheSameBytes) {
     for (int threads : {2, 3, 4}) {
       SCOPED_TRACE(threads);
       expectSameFramebuffer(one, renderWithThreads(scene, threads));
+    }
+  }
+}
+
+// Without AOVs the raster stage draws each tile in a tile buffer with the SIMD kernel;
+// with them, in the planes with the portable loop: colour and depth are the same bytes,
+// for any thread count. The dense torus is two batches (pipeline.cpp's kBatchTriangles,
+// 2^18), so the second batch's tiles are copied back into their buffers.
+TEST(Determinism, TileBuffersGiveThePlanesBytesForAnyThreadCount) {
+  Scene dense = referenceScene("default_scene");
+  dense.objects.front().segments = {512, 512};  // 524288 triangles
+  for (const Scene& scene : {referenceScene("default_scene"), dense}) {
+    SCOPED_TRACE(scene.objects.front().segments.x);
+    const Framebuffer planes = renderWithThreads(scene, 1, true);
+    for (int threads : {1, 2, 3}) {
+      SCOPED_TRACE(threads);
+      const Framebuffer buffered = renderWithThreads(scene, threads, false);
+      ASSERT_FALSE(buffered.hasAovs());
+      EXPECT_TRUE(sameBytes(planes.color(), buffered.color()))
+          << compareImages(imageFromFramebuffer(planes), imageFromFramebuffer(buffered)).summary();
+      EXPECT_TRUE(sameBytes(planes.depth(), buffered.depth()));
     }
   }
 }
