@@ -93,7 +93,8 @@ void copyStreaming(std::uint8_t* out, const std::uint8_t* in, std::size_t count)
   i = pixelsBeforeAligned(out, count);
   std::memcpy(out, in, 4 * i);
   for (; i + 4 <= count; i += 4) {
-    _mm_stream_si128(reinterpret_cast<__m128i*>(out + 4 * i), _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + 4 * i)));
+    const __m128i pixels = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + 4 * i));
+    _mm_stream_si128(reinterpret_cast<__m128i*>(out + 4 * i), pixels);
   }
 #endif
   std::memcpy(out + 4 * i, in + 4 * i, 4 * (count - i));
@@ -132,7 +133,8 @@ void Framebuffer::clearAovSpan(std::size_t first, std::size_t count) const {
 RasterTarget Framebuffer::loadTile(const PixelRect& rect, TileBuffer& buffer) {
   assert(rect.x0 % kTileSize == 0 && rect.y0 % kTileSize == 0 && rect.x1 - rect.x0 <= kTileSize &&
          rect.y1 - rect.y0 <= kTileSize);
-  const bool clearing = pending_.any.load(std::memory_order_relaxed) && pendingFlag(rect.x0 >> kTileBits, rect.y0 >> kTileBits);
+  const bool clearing =
+      pending_.any.load(std::memory_order_relaxed) && pendingFlag(rect.x0 >> kTileBits, rect.y0 >> kTileBits);
   const RasterTarget target{reinterpret_cast<std::uint8_t*>(buffer.color.data()), buffer.depth.data(), nullptr,
                             kTileSize, rect.x0, rect.y0};
   const std::size_t n = std::size_t(rect.x1 - rect.x0);

@@ -11,11 +11,12 @@
 //
 // clear() is deferred: it records the clear values and marks every kTileSize tile
 // pending. The raster stage clears a tile just before it first draws into it (in its
-// TileBuffer with loadTile, or in cache in the planes with prepareRect); resolveClears() clears whatever is still pending (the draw calls it at
-// its end, in parallel). Every accessor that exposes pixels resolves first, so no caller
-// ever sees a pixel from before the clear. A new framebuffer starts with a pending clear
-// to colour (0, 0, 0, 0) and depth 1.0, so its planes are first written where they are
-// drawn, not when they are allocated.
+// TileBuffer with loadTile, or in cache in the planes with prepareRect); resolveClears()
+// clears whatever is still pending (the draw calls it at its end, in parallel). Every
+// accessor that exposes pixels resolves first, so no caller ever sees a pixel from before
+// the clear. A new framebuffer starts with a pending clear to colour (0, 0, 0, 0) and
+// depth 1.0, so its planes are first written where they are drawn, not when they are
+// allocated.
 #ifndef FFRASTER_RASTER_FRAMEBUFFER_H
 #define FFRASTER_RASTER_FRAMEBUFFER_H
 
