@@ -100,6 +100,14 @@ void copyStreaming(std::uint8_t* out, const std::uint8_t* in, std::size_t count)
   std::memcpy(out + 4 * i, in + 4 * i, 4 * (count - i));
 }
 
+// Makes this thread's streaming stores (fill4, copyStreaming) visible to whoever reads
+// the pixels next.
+void fenceStreamingStores() {
+#if defined(__SSE2__)
+  _mm_sfence();
+#endif
+}
+
 }  // namespace
 
 // `count` pixels of colour and depth (RGBA8 and uint32) take the clear values.
@@ -158,9 +166,7 @@ void Framebuffer::storeTile(const PixelRect& rect, const TileBuffer& buffer) {
     copyStreaming(reinterpret_cast<std::uint8_t*>(depth_.data() + first),
                   reinterpret_cast<const std::uint8_t*>(buffer.depth.data() + at), n);
   }
-#if defined(__SSE2__)
-  _mm_sfence();  // the streaming stores are visible before the tile's task ends
-#endif
+  fenceStreamingStores();  // before the tile's task ends
   std::uint8_t& pending = pendingFlag(rect.x0 >> kTileBits, rect.y0 >> kTileBits);
   if (pending) pending = 0;  // written only when set: the flags of neighbouring tiles share a line
 }
@@ -194,9 +200,7 @@ void Framebuffer::resolveClears() const {
         clearSpan(first.x0, last.x1, first.y0, first.y1, true);
         tx = end;
       }
-#if defined(__SSE2__)
-      _mm_sfence();  // the streaming stores are visible before the draw returns
-#endif
+      fenceStreamingStores();  // before the draw returns
     });
   });
   pending_.any.store(false, std::memory_order_release);
