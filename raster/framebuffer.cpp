@@ -27,8 +27,8 @@ Framebuffer::Framebuffer(int width, int height) : width_(width), height_(height)
   const std::size_t pixels = std::size_t(width) * std::size_t(height);
   color_.resize(pixels * 4);  // not written here: see the pending clear below
   depth_.resize(pixels);
-  pending_.tiles.assign(std::size_t(tileColumns()) * tileRows(), 1);
-  pending_.any.store(true, std::memory_order_release);  // to clear_rgba_ (zero) and kDepthMax
+  pending_.tiles.assign(std::size_t(tileColumns()) * tileRows(), kColorPending | kDepthPending);
+  pending_.parts.store(kColorPending | kDepthPending, std::memory_order_release);  // to zero and kDepthMax
 }
 
 PixelRect Framebuffer::tileRect(int tile_x, int tile_y) const {
@@ -43,17 +43,20 @@ void Framebuffer::clear(const glm::vec4& clear_color) {
   const std::uint8_t rgba[4] = {colorToUnorm8(clear_color.r), colorToUnorm8(clear_color.g),
                                 colorToUnorm8(clear_color.b), colorToUnorm8(clear_color.a)};
   std::copy(rgba, rgba + 4, clear_rgba_);
-  std::fill(pending_.tiles.begin(), pending_.tiles.end(), std::uint8_t(1));
-  pending_.any.store(true, std::memory_order_release);
+  std::fill(pending_.tiles.begin(), pending_.tiles.end(), std::uint8_t(kColorPending | kDepthPending));
+  pending_.parts.store(kColorPending | kDepthPending, std::memory_order_release);
 }
 
-// The tiles meeting `rect` (one tile for the pipeline's calls), each cleared once.
+// The tiles meeting `rect` (one tile for the pipeline's calls), each cleared once, with
+// cached stores: the raster stage draws into the tile's planes right after (with AOVs, or
+// through the per-triangle entry points; other draws go through loadTile).
 void Framebuffer::clearPendingTiles(const PixelRect& rect) {
   for (int ty = rect.y0 >> kTileBits; ty <= (rect.y1 - 1) >> kTileBits; ++ty) {
     for (int tx = rect.x0 >> kTileBits; tx <= (rect.x1 - 1) >> kTileBits; ++tx) {
       std::uint8_t& pending = pendingFlag(tx, ty);
       if (!pending) continue;
-      clearTile(tx, ty);
+      const PixelRect r = tileRect(tx, ty);
+      clearSpan(r.x0, r.x1, r.y0, r.y1, pending, false);
       pending = 0;
     }
   }
@@ -110,21 +113,25 @@ void fenceStreamingStores() {
 
 }  // namespace
 
-// `count` pixels of colour and depth (RGBA8 and uint32) take the clear values.
-void Framebuffer::clearPixels(std::uint8_t* color, std::uint32_t* depth, std::size_t count, bool streaming) const {
+// `count` pixels of colour (RGBA8) or depth (uint32) take the clear value.
+void Framebuffer::clearColorPixels(std::uint8_t* color, std::size_t count, bool streaming) const {
+  fill4(color, count, clear_rgba_, streaming);
+}
+void Framebuffer::clearDepthPixels(std::uint32_t* depth, std::size_t count, bool streaming) const {
   std::uint8_t depth_bytes[4];
   std::memcpy(depth_bytes, &kDepthMax, 4);
-  fill4(color, count, clear_rgba_, streaming);
   fill4(reinterpret_cast<std::uint8_t*>(depth), count, depth_bytes, streaming);
 }
 
-// Pixels [x0, x1) of rows [y0, y1) take the clear values.
-void Framebuffer::clearSpan(int x0, int x1, int y0, int y1, bool streaming) const {
+void Framebuffer::clearSpan(int x0, int x1, int y0, int y1, std::uint8_t parts, bool streaming) const {
   const std::size_t n = std::size_t(x1 - x0);
   for (int y = y0; y < y1; ++y) {
     const std::size_t first = std::size_t(y) * width_ + x0;
-    clearPixels(color_.data() + 4 * first, depth_.data() + first, n, streaming);
-    if (has_aovs_) clearAovSpan(first, n);
+    if (parts & kColorPending) {
+      clearColorPixels(color_.data() + 4 * first, n, streaming);
+      if (has_aovs_) clearAovSpan(first, n);
+    }
+    if (parts & kDepthPending) clearDepthPixels(depth_.data() + first, n, streaming);
   }
 }
 
@@ -137,23 +144,28 @@ void Framebuffer::clearAovSpan(std::size_t first, std::size_t count) const {
 }
 
 // The tile's pending flag stays set until storeTile: until then the planes do not hold
-// the tile's clear, and an accessor resolving meanwhile must still clear them.
+// the tile's clear, and an accessor resolving meanwhile must still clear them. Colour and
+// depth are pending apart (a draw's end resolves only the colour).
 RasterTarget Framebuffer::loadTile(const PixelRect& rect, TileBuffer& buffer) {
   assert(rect.x0 % kTileSize == 0 && rect.y0 % kTileSize == 0 && rect.x1 - rect.x0 <= kTileSize &&
          rect.y1 - rect.y0 <= kTileSize);
-  const bool clearing =
-      pending_.any.load(std::memory_order_relaxed) && pendingFlag(rect.x0 >> kTileBits, rect.y0 >> kTileBits);
+  const std::uint8_t pending =
+      pending_.parts.load(std::memory_order_relaxed) ? pendingFlag(rect.x0 >> kTileBits, rect.y0 >> kTileBits) : 0;
   const RasterTarget target{reinterpret_cast<std::uint8_t*>(buffer.color.data()), buffer.depth.data(), nullptr,
                             kTileSize, rect.x0, rect.y0};
   const std::size_t n = std::size_t(rect.x1 - rect.x0);
   for (int y = rect.y0; y < rect.y1; ++y) {
-    if (clearing) {
-      clearPixels(target.colorRow(y), target.depthRow(y), n, false);
-      continue;
-    }
     const std::size_t first = std::size_t(y) * width_ + rect.x0;
-    std::memcpy(target.colorRow(y), color_.data() + 4 * first, 4 * n);
-    std::memcpy(target.depthRow(y), depth_.data() + first, 4 * n);
+    if (pending & kColorPending) {
+      clearColorPixels(target.colorRow(y), n, false);
+    } else {
+      std::memcpy(target.colorRow(y), color_.data() + 4 * first, 4 * n);
+    }
+    if (pending & kDepthPending) {
+      clearDepthPixels(target.depthRow(y), n, false);
+    } else {
+      std::memcpy(target.depthRow(y), depth_.data() + first, 4 * n);
+    }
   }
   return target;
 }
@@ -171,43 +183,39 @@ void Framebuffer::storeTile(const PixelRect& rect, const TileBuffer& buffer) {
   if (pending) pending = 0;  // written only when set: the flags of neighbouring tiles share a line
 }
 
-// Cached stores: the raster stage draws into the tile's planes right after (with AOVs, or
-// through the per-triangle entry points; other draws go through loadTile).
-void Framebuffer::clearTile(int tile_x, int tile_y) const {
-  const PixelRect r = tileRect(tile_x, tile_y);
-  clearSpan(r.x0, r.x1, r.y0, r.y1, false);
-}
-
-void Framebuffer::resolveClears() const {
-  if (!pending_.any.load(std::memory_order_acquire)) return;
+// `parts` of every tile that has them pending, with streaming stores (no draw is about to
+// read them).
+void Framebuffer::resolve(std::uint8_t parts) const {
+  if (!(pending_.parts.load(std::memory_order_acquire) & parts)) return;
   std::lock_guard<std::mutex> lock(pending_.resolving);
-  if (!pending_.any.load(std::memory_order_relaxed)) return;
+  if (!(pending_.parts.load(std::memory_order_relaxed) & parts)) return;
   const int columns = tileColumns();
   // Isolated: a thread waiting here must not pick up an outer task that reads this
   // framebuffer and would block on the lock it holds.
   tbb::this_task_arena::isolate([&] {
     tbb::parallel_for(0, tileRows(), [&](int ty) {
-      // Runs of pending tiles in the row, cleared row by row as one long span.
+      // Runs of tiles with the same parts to clear, cleared row by row as one long span.
       std::uint8_t* pending = &pending_.tiles[std::size_t(ty) * columns];
       for (int tx = 0; tx < columns;) {
-        if (!pending[tx]) {
+        const std::uint8_t run_parts = pending[tx] & parts;
+        if (!run_parts) {
           ++tx;
           continue;
         }
         int end = tx;
-        while (end < columns && pending[end]) pending[end++] = 0;
+        for (; end < columns && (pending[end] & parts) == run_parts; ++end) pending[end] &= std::uint8_t(~parts);
         const PixelRect first = tileRect(tx, ty), last = tileRect(end - 1, ty);
-        clearSpan(first.x0, last.x1, first.y0, first.y1, true);
+        clearSpan(first.x0, last.x1, first.y0, first.y1, run_parts, true);
         tx = end;
       }
       fenceStreamingStores();  // before the draw returns
     });
   });
-  pending_.any.store(false, std::memory_order_release);
+  pending_.parts.fetch_and(std::uint8_t(~parts), std::memory_order_release);
 }
 
-// Pending tiles get their zero AOVs with their clear; the tiles already drawn or cleared
-// get them here.
+// Tiles with their colour pending get their zero AOVs with its clear; the others get them
+// here.
 void Framebuffer::enableAovs() {
   if (has_aovs_) return;
   const std::size_t pixels = std::size_t(width_) * std::size_t(height_);
@@ -219,7 +227,7 @@ void Framebuffer::enableAovs() {
   has_aovs_ = true;
   for (int ty = 0; ty < tileRows(); ++ty) {
     for (int tx = 0; tx < tileColumns(); ++tx) {
-      if (pendingFlag(tx, ty)) continue;
+      if (pendingFlag(tx, ty) & kColorPending) continue;
       const PixelRect r = tileRect(tx, ty);
       for (int y = r.y0; y < r.y1; ++y) clearAovSpan(std::size_t(y) * width_ + r.x0, std::size_t(r.x1 - r.x0));
     }

@@ -9,14 +9,17 @@
 // triangle's index in its draw's index list (clipped pieces keep their triangle's);
 // cleared to 0.
 //
-// clear() is deferred: it records the clear values and marks every kTileSize tile
-// pending. The raster stage clears a tile just before it first draws into it (in its
-// TileBuffer with loadTile, or in cache in the planes with prepareRect); resolveClears()
-// clears whatever is still pending (the draw calls it at its end, in parallel). Every
-// accessor that exposes pixels resolves first, so no caller ever sees a pixel from before
-// the clear. A new framebuffer starts with a pending clear to colour (0, 0, 0, 0) and
-// depth 1.0, so its planes are first written where they are drawn, not when they are
-// allocated.
+// clear() is deferred: it records the clear values and marks the colour and the depth of
+// every kTileSize tile pending. The raster stage clears a tile just before it first draws
+// into it (in its TileBuffer with loadTile, or in cache in the planes with prepareRect);
+// resolveColorClears() clears the colour (and AOVs) still pending, resolveClears() the
+// depth too. A draw resolves the colour at its end, in parallel: the image is complete
+// when it returns. The depth of a tile no triangle reached stays pending (a GPU's fast
+// clear: the tile is marked, not written) until a draw reaches the tile or a reader asks
+// for depth. Every accessor resolves what it exposes first, so no caller ever sees a
+// pixel from before the clear. A new framebuffer starts with a pending clear to colour
+// (0, 0, 0, 0) and depth 1.0, so its planes are first written where they are drawn, not
+// when they are allocated.
 #ifndef FFRASTER_RASTER_FRAMEBUFFER_H
 #define FFRASTER_RASTER_FRAMEBUFFER_H
 
@@ -93,12 +96,12 @@ class Framebuffer {
   void enableAovs();
   bool hasAovs() const { return has_aovs_; }
 
-  std::uint8_t* colorRow(int y) { resolveClears(); return color_.data() + std::size_t(y) * width_ * 4; }
+  std::uint8_t* colorRow(int y) { resolveColorClears(); return color_.data() + std::size_t(y) * width_ * 4; }
   std::uint32_t* depthRow(int y) { resolveClears(); return depth_.data() + std::size_t(y) * width_; }
-  const Plane<std::uint8_t>& color() const { resolveClears(); return color_; }
+  const Plane<std::uint8_t>& color() const { resolveColorClears(); return color_; }
   const Plane<std::uint32_t>& depth() const { resolveClears(); return depth_; }
-  AovBuffers& aovs() { resolveClears(); return aovs_; }
-  const AovBuffers& aovs() const { resolveClears(); return aovs_; }
+  AovBuffers& aovs() { resolveColorClears(); return aovs_; }
+  const AovBuffers& aovs() const { resolveColorClears(); return aovs_; }
 
   int tileColumns() const { return (width_ + kTileSize - 1) / kTileSize; }
   int tileRows() const { return (height_ + kTileSize - 1) / kTileSize; }
@@ -108,7 +111,7 @@ class Framebuffer {
   // non-empty rectangle and returns raw access to it. Callers drawing concurrently must
   // work on disjoint tiles.
   RasterTarget prepareRect(const PixelRect& rect) {
-    if (pending_.any.load(std::memory_order_relaxed)) clearPendingTiles(rect);
+    if (pending_.parts.load(std::memory_order_relaxed)) clearPendingTiles(rect);
     return {color_.data(), depth_.data(), has_aovs_ ? &aovs_ : nullptr, width_};
   }
   // For the raster stage, without AOVs: tile `rect` (tileRect of one tile) in `buffer`,
@@ -118,32 +121,38 @@ class Framebuffer {
   // clear them). Callers drawing concurrently must work on different tiles.
   RasterTarget loadTile(const PixelRect& rect, TileBuffer& buffer);
   void storeTile(const PixelRect& rect, const TileBuffer& buffer);
-  // Clears every tile still pending, in parallel on the calling task arena's threads.
-  // Safe to call from several readers at once.
-  void resolveClears() const;
+  // Clear every tile's pending colour (and AOVs), or everything still pending, in parallel
+  // on the calling task arena's threads. Safe to call from several readers at once.
+  void resolveColorClears() const { resolve(kColorPending); }
+  void resolveClears() const { resolve(kColorPending | kDepthPending); }
 
   // Bytes the buffers of a width x height framebuffer take, with or without AOVs.
   static std::uint64_t bytesNeeded(int width, int height, bool with_aovs);
 
  private:
-  // Which tiles still wait for the recorded clear. Copyable and movable (a copy gets its own
-  // mutex); the moves do not throw, so a framebuffer moves (never copies) when a container
-  // of them grows.
+  // The parts of a tile that may wait for the recorded clear (bits of a pending flag).
+  static constexpr std::uint8_t kColorPending = 1;  // colour, and the AOVs with it
+  static constexpr std::uint8_t kDepthPending = 2;
+
+  // Which tiles still wait for the recorded clear, and in which parts. Copyable and movable
+  // (a copy gets its own mutex); the moves do not throw, so a framebuffer moves (never
+  // copies) when a container of them grows.
   struct PendingClears {
-    std::vector<std::uint8_t> tiles;  // per tile, row-major: 1 while pending
-    std::atomic<bool> any{false};
-    std::mutex resolving;  // serialises concurrent resolveClears() of const readers
+    std::vector<std::uint8_t> tiles;  // per tile, row-major: its pending parts
+    // The parts some tile may still have pending (tiles drawn since do not unset them).
+    std::atomic<std::uint8_t> parts{0};
+    std::mutex resolving;  // serialises concurrent resolves of const readers
     PendingClears() = default;
-    PendingClears(const PendingClears& other) : tiles(other.tiles), any(other.any.load()) {}
-    PendingClears(PendingClears&& other) noexcept : tiles(std::move(other.tiles)), any(other.any.exchange(false)) {}
+    PendingClears(const PendingClears& other) : tiles(other.tiles), parts(other.parts.load()) {}
+    PendingClears(PendingClears&& other) noexcept : tiles(std::move(other.tiles)), parts(other.parts.exchange(0)) {}
     PendingClears& operator=(const PendingClears& other) {
       tiles = other.tiles;
-      any = other.any.load();
+      parts = other.parts.load();
       return *this;
     }
     PendingClears& operator=(PendingClears&& other) noexcept {
       tiles = std::move(other.tiles);
-      any = other.any.exchange(false);
+      parts = other.parts.exchange(0);
       return *this;
     }
   };
@@ -151,10 +160,12 @@ class Framebuffer {
   std::uint8_t& pendingFlag(int tile_x, int tile_y) const {
     return pending_.tiles[std::size_t(tile_y) * tileColumns() + tile_x];
   }
+  void resolve(std::uint8_t parts) const;
   void clearPendingTiles(const PixelRect& rect);
-  void clearTile(int tile_x, int tile_y) const;
-  void clearPixels(std::uint8_t* color, std::uint32_t* depth, std::size_t count, bool streaming) const;
-  void clearSpan(int x0, int x1, int y0, int y1, bool streaming) const;
+  void clearColorPixels(std::uint8_t* color, std::size_t count, bool streaming) const;
+  void clearDepthPixels(std::uint32_t* depth, std::size_t count, bool streaming) const;
+  // The given parts of pixels [x0, x1) of rows [y0, y1) take the clear values.
+  void clearSpan(int x0, int x1, int y0, int y1, std::uint8_t parts, bool streaming) const;
   void clearAovSpan(std::size_t first, std::size_t count) const;
 
   int width_;

@@ -141,6 +141,40 @@ TEST(FramebufferTileBuffer, LoadsTheClearOrThePixelsAndStoresOnlyItsTile) {
   }
 }
 
+// A draw's end resolves only the colour: the depth of the tiles no triangle reached stays
+// pending. The next draw to reach such a tile gets its depth cleared and its colour (the
+// clear, already in the planes) copied in; a reader of depth gets the clear everywhere else.
+TEST(FramebufferTileBuffer, DepthLeftPendingByAColourResolveIsClearedWhereverItIsRead) {
+  Framebuffer framebuffer(2 * kTileSize + 5, kTileSize + 3);
+  scribble(framebuffer);
+  framebuffer.clear(glm::vec4(0.0f, 0.0f, 1.0f, 1.0f));
+  framebuffer.resolveColorClears();
+  const PixelRect drawn = framebuffer.tileRect(1, 0);
+  const int x = drawn.x0 + 3, y = 5;
+  framebuffer.colorRow(y)[4 * x] = 9;  // colour now in the planes: it must come in
+  TileBuffer buffer;
+  RasterTarget target = framebuffer.loadTile(drawn, buffer);
+  for (int ty = drawn.y0; ty < drawn.y1; ++ty) {
+    for (int tx = drawn.x0; tx < drawn.x1; ++tx) {
+      ASSERT_EQ(target.depthRow(ty)[tx - drawn.x0], kDepthMax) << tx << ", " << ty;
+      ASSERT_EQ(target.colorRow(ty)[4 * (tx - drawn.x0)], tx == x && ty == y ? 9 : 0) << tx << ", " << ty;
+    }
+  }
+  target.depthRow(y)[x - drawn.x0] = 7;  // a "fragment"
+  framebuffer.storeTile(drawn, buffer);
+  const std::uint8_t* color = framebuffer.color().data();
+  const std::uint32_t* depth = framebuffer.depth().data();
+  for (int py = 0; py < framebuffer.height(); ++py) {
+    for (int px = 0; px < framebuffer.width(); ++px) {
+      const std::size_t i = std::size_t(py) * framebuffer.width() + px;
+      const bool marked = px == x && py == y;
+      ASSERT_EQ(depth[i], marked ? 7u : kDepthMax) << px << ", " << py;
+      ASSERT_EQ(color[4 * i], marked ? 9 : 0) << px << ", " << py;
+      ASSERT_EQ(color[4 * i + 2], 255) << px << ", " << py;
+    }
+  }
+}
+
 TEST(FramebufferClear, RectangleAcrossTilesClearsEachOfThem) {
   Framebuffer framebuffer(2 * kTileSize + 5, 2 * kTileSize + 5);
   scribble(framebuffer);

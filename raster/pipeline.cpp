@@ -167,7 +167,9 @@ DrawStatistics drawTriangles(const PipelineState& state, const VertexShader& sha
     }
     rasterizing.wait();
     const auto start = Clock::now();
-    framebuffer.resolveClears();  // tiles no triangle reached, on the draw's threads
+    // The colour of the tiles no triangle reached, on the draw's threads (their depth
+    // stays pending: see framebuffer.h).
+    framebuffer.resolveColorClears();
     stats.raster_seconds = raster_seconds + secondsSince(start);
   });
   return stats;
