@@ -5,7 +5,7 @@
 
 namespace ffraster {
 
-void clearBins(ChunkBins& chunk, const TileGrid& grid) {
+void clearBins(ChunkBins& chunk, const TileGrid& grid, bool extras) {
   chunk.setup_count = 0;
   chunk.bounds_pixels = 0;
   for (std::uint32_t tile : chunk.touched_tiles) {  // before resizing: the grid may differ
@@ -15,6 +15,7 @@ void clearBins(ChunkBins& chunk, const TileGrid& grid) {
   chunk.tile_lists.resize(grid.count());
   // Room for every survivor (and a group of eight past it) at once, not grown by doubling.
   chunk.setups.reserve(chunk.survivors.size() + 8);
+  if (extras) chunk.extras.reserve(chunk.survivors.size() + 8);
 }
 
 void indexTileLists(ChunkSet& chunks, const TileGrid& grid) {

@@ -39,6 +39,8 @@ struct ChunkBins {
   // (set-up happens in place: no copy, no zero-initialisation per triangle). Huge-page
   // backed (raster/huge_pages.h): a frame's set-ups take tens of megabytes.
   HugePageVector<TriangleSetup> setups;
+  // extras[i] is setups[i]'s (its extras pointer), for layouts that needsSetupExtras.
+  HugePageVector<TriangleSetupExtras> extras;
   std::size_t setup_count = 0;
   std::vector<std::vector<std::uint32_t>> tile_lists;  // per tile: indices into setups
   std::vector<std::uint32_t> touched_tiles;  // the tiles whose list is not empty
@@ -79,8 +81,8 @@ struct TileGrid {
 };
 
 // Empties a chunk's bins for a new batch on `grid` (keeping their capacity) and makes room
-// for the set-ups of its survivors.
-void clearBins(ChunkBins& chunk, const TileGrid& grid);
+// for the set-ups of its survivors (and their extras, with `extras`).
+void clearBins(ChunkBins& chunk, const TileGrid& grid, bool extras);
 
 // Appends the set-up at chunk.setup_count to the lists of the tiles its bounds touch.
 inline void bin(const TriangleSetup& setup, ChunkBins& chunk, const TileGrid& grid) {

@@ -21,10 +21,10 @@ class ChunkAssembly {
   ChunkAssembly(const SetupContext& setup, const BatchVertices& vertices, const Viewport& viewport,
                 const TileGrid& grid, ChunkBins& chunk, std::uint32_t first_triangle)
       : setup_(setup), vertices_(vertices), viewport_(viewport), grid_(grid), chunk_(chunk),
-        first_triangle_(first_triangle) {}
+        first_triangle_(first_triangle), extras_(needsSetupExtras(setup.layout)) {}
 
   void run(const std::uint32_t* indices) {
-    clearBins(chunk_, grid_);
+    clearBins(chunk_, grid_, extras_);
     // Triangles inside the frustum are set up eight at a time; one to be clipped first
     // lets those before it through, so binning stays in primitive order.
     SetupInput pending[8];
@@ -51,9 +51,20 @@ class ChunkAssembly {
       clipAndSetUp(tri, t);
     }
     setUpAndBinPending(pending, pending_triangles, pending_count);
+    // Growing `extras` may have moved it: point each set-up at its extras once all are in.
+    if (extras_) {
+      for (std::size_t i = 0; i < chunk_.setup_count; ++i) chunk_.setups[i].extras = &chunk_.extras[i];
+    }
   }
 
  private:
+  // The next record's extras (setupTriangle writes them), with a layout that has them.
+  void provideExtras(std::size_t record) {
+    if (!extras_) return;
+    if (chunk_.extras.size() <= record) chunk_.extras.resize(record + 1);
+    chunk_.setups[record].extras = &chunk_.extras[record];
+  }
+
   // Sets up the pending triangles into the chunk's next records and bins those accepted.
   void setUpAndBinPending(const SetupInput* pending, const std::uint32_t* triangles, int& count) {
     if (count == 0) return;
@@ -61,7 +72,10 @@ class ChunkAssembly {
     const std::size_t base = chunk.setup_count;
     if (chunk.setups.size() < base + count) chunk.setups.resize(base + count);
     TriangleSetup* out[8];
-    for (int k = 0; k < count; ++k) out[k] = &chunk.setups[base + k];
+    for (int k = 0; k < count; ++k) {
+      out[k] = &chunk.setups[base + k];
+      provideExtras(base + k);
+    }
     // The next group's records, last read by a raster task (often on the other core):
     // asked for now so that its stores do not wait on them.
     const std::size_t ahead_end = std::min(chunk.setups.size(), base + count + 8);
@@ -74,7 +88,10 @@ class ChunkAssembly {
     for (int k = 0; k < count; ++k) {
       if (!(accepted >> k & 1)) continue;
       // Culling kept only triangles setup accepts; should one be refused, close the gap.
-      if (chunk.setup_count != base + k) chunk.setups[chunk.setup_count] = chunk.setups[base + k];
+      if (chunk.setup_count != base + k) {
+        chunk.setups[chunk.setup_count] = chunk.setups[base + k];
+        if (extras_) chunk.extras[chunk.setup_count] = chunk.extras[base + k];
+      }
       if (setup_.layout.aovs) chunk.setups[chunk.setup_count].primitive = first_triangle_ + triangles[k];
       bin(chunk.setups[chunk.setup_count], chunk, grid_);
     }
@@ -101,6 +118,7 @@ class ChunkAssembly {
     // here and fail) leaves it to be overwritten. Fields a rejected or earlier triangle
     // left behind are never read (the layout is fixed per draw).
     if (chunk_.setup_count == chunk_.setups.size()) chunk_.setups.emplace_back();
+    provideExtras(chunk_.setup_count);
     TriangleSetup& setup = chunk_.setups[chunk_.setup_count];
     if (!setupTriangle(setup_, a, b, c, provoking, setup)) return;
     if (setup_.layout.aovs) setup.primitive = first_triangle_ + triangle;  // every piece: its triangle's
@@ -113,6 +131,7 @@ class ChunkAssembly {
   const TileGrid& grid_;
   ChunkBins& chunk_;
   std::uint32_t first_triangle_;  // the batch's first triangle in the draw
+  bool extras_;                   // the layout's set-ups have extras (chunk_.extras)
 };
 
 }  // namespace

@@ -25,7 +25,8 @@ namespace {
   for (int k = 0; k < 4; ++k) {
     float c = layout.flat ? setup.color[k].a0 : setup.color[k].at(px, py) * w;
     if (layout.separate_specular) {
-      const float s = layout.flat ? setup.color[k + 4].a0 : setup.color[k + 4].at(px, py) * w;
+      const AttributePlane& secondary = setup.extras->secondary[k];
+      const float s = layout.flat ? secondary.a0 : secondary.at(px, py) * w;
       c = c + s;
     }
     rgba[k] = colorToUnorm8(c);
@@ -36,7 +37,7 @@ namespace {
                                              float w, std::size_t index, std::uint32_t object_id,
                                              AovBuffers& aovs) {
   float values[kAovPlanes];
-  for (int k = 0; k < kAovPlanes; ++k) values[k] = setup.aov[k].at(px, py) * w;
+  for (int k = 0; k < kAovPlanes; ++k) values[k] = setup.extras->aov[k].at(px, py) * w;
   glm::vec3 normal(values[0], values[1], values[2]);
   const float length_squared = (normal.x * normal.x + normal.y * normal.y) + normal.z * normal.z;
   if (length_squared > 0.0f) normal = normal * (1.0f / std::sqrt(length_squared));

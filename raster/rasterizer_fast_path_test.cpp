@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <random>
 #include <utility>
 #include <vector>
@@ -50,7 +51,9 @@ RasterVertex randomVertex(Random& random, float x, float y) {
   return v;
 }
 
-std::vector<TriangleSetup> randomSetups(const Options& options, std::uint32_t seed) {
+// `extras` holds the set-ups' extra planes (a deque: its elements never move).
+std::vector<TriangleSetup> randomSetups(const Options& options, std::uint32_t seed,
+                                        std::deque<TriangleSetupExtras>& extras) {
   Random random(seed);
   SetupContext context;
   context.width = options.width;
@@ -75,6 +78,7 @@ std::vector<TriangleSetup> randomSetups(const Options& options, std::uint32_t se
       vertex = randomVertex(random, x, y);
     }
     TriangleSetup setup;
+    if (needsSetupExtras(context.layout)) setup.extras = &extras.emplace_back();
     if (setupTriangle(context, v[0], v[1], v[2], v[2], setup)) setups.push_back(setup);
   }
   return setups;
@@ -142,7 +146,8 @@ std::size_t drawnPixels(const Framebuffer& framebuffer) {
 void expectSameBytes(const Framebuffer& fast, const Framebuffer& scalar, const Options& options);
 
 void expectFastPathMatchesScalar(const Options& options, std::uint32_t seed) {
-  const std::vector<TriangleSetup> setups = randomSetups(options, seed);
+  std::deque<TriangleSetupExtras> extras;
+  const std::vector<TriangleSetup> setups = randomSetups(options, seed, extras);
   expectSameBytes(draw(setups, options, Path::kDispatched), draw(setups, options, Path::kPortable), options);
 }
 
@@ -260,13 +265,14 @@ TEST_P(RasterizerKernel, ConversionTiesAndClampsMatchScalar) {
                              4194304.5f, 6000000.5f, 16777214.0f}) {
     depths.push_back(factorGiving(scaled, 16777215.0f));
   }
-  std::vector<TriangleSetup> setups = randomSetups(options, 15);
+  std::deque<TriangleSetupExtras> extras;
+  std::vector<TriangleSetup> setups = randomSetups(options, 15, extras);
   for (std::size_t i = 0; i < setups.size(); ++i) {
     TriangleSetup& setup = setups[i];
-    for (int k = 0; k < 8; ++k) {
+    for (int k = 0; k < kColorPlanes; ++k) {
+      setup.color[k].a0 = colours[(i * 4 + std::size_t(k)) % colours.size()];
       // The specular half adds 0 or a second tie, so sums are exercised too.
-      setup.color[k].a0 = k < 4 ? colours[(i * 4 + std::size_t(k)) % colours.size()]
-                                : (i % 3 == 0 ? 0.0f : colours[(i * 7 + std::size_t(k)) % colours.size()]);
+      setup.extras->secondary[k].a0 = i % 3 == 0 ? 0.0f : colours[(i * 7 + std::size_t(k + 4)) % colours.size()];
     }
     setup.z = AttributePlane{depths[i % depths.size()], 0.0f, 0.0f};
   }
@@ -300,7 +306,8 @@ TEST(RasterizerSetupBound, SetupInt32BoundHoldsAtEveryPixel) {
     options.max_size = 40.0f;
     options.count = 200;
     int flagged = 0;
-    for (const TriangleSetup& setup : randomSetups(options, 11)) {
+    std::deque<TriangleSetupExtras> extras;
+    for (const TriangleSetup& setup : randomSetups(options, 11, extras)) {
       if (!setup.edges_fit_int32) continue;
       ++flagged;
       for (const EdgeFunction& e : setup.edges) {
@@ -323,7 +330,8 @@ TEST(RasterizerSetupBound, SetupInt32BoundHoldsAtEveryPixel) {
 TEST_P(RasterizerKernel, PerRectangleFitCheckGivesTheSameBytes) {
   Options options;
   options.max_size = 30.0f;
-  std::vector<TriangleSetup> setups = randomSetups(options, 12);
+  std::deque<TriangleSetupExtras> extras;
+  std::vector<TriangleSetup> setups = randomSetups(options, 12, extras);
   std::vector<TriangleSetup> unflagged_setups = setups;
   for (TriangleSetup& setup : unflagged_setups) setup.edges_fit_int32 = false;
   const Framebuffer flagged = draw(setups, options, Path::kDispatched);
@@ -336,7 +344,8 @@ TEST_P(RasterizerKernel, PerRectangleFitCheckGivesTheSameBytes) {
 // each tile's list in one call: the same bytes.
 TEST_P(RasterizerKernel, PreparedTilesGiveTheSameBytes) {
   const Options options = tileBorderOptions();
-  const std::vector<TriangleSetup> setups = randomSetups(options, 14);
+  std::deque<TriangleSetupExtras> extras;
+  const std::vector<TriangleSetup> setups = randomSetups(options, 14, extras);
   Framebuffer prepared(options.width, options.height);
   prepared.clear(glm::vec4(0.1f, 0.2f, 0.3f, 0.4f));
   FragmentState state;

@@ -173,8 +173,9 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> shade(DF df, const TriangleSetup& s
   auto channel = [&](int k) {
     auto c = layout.flat() ? hn::Set(df, setup.color[k].a0) : hn::Mul(planeAt(df, setup.color[k], fx, fy), w);
     if (layout.separateSpecular()) {
-      const auto specular = layout.flat() ? hn::Set(df, setup.color[k + 4].a0)
-                                        : hn::Mul(planeAt(df, setup.color[k + 4], fx, fy), w);
+      const AttributePlane& secondary = setup.extras->secondary[k];
+      const auto specular =
+          layout.flat() ? hn::Set(df, secondary.a0) : hn::Mul(planeAt(df, secondary, fx, fy), w);
       c = hn::Add(c, specular);
     }
     return roundedPlus2p23Bits(df, clampedTimes(df, c, 255.0f));

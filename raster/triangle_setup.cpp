@@ -1,6 +1,8 @@
 // Triangle setup (GL 2.1 section 3.5.1): see triangle_setup.h for the contract.
 #include <raster/triangle_setup.h>
 
+#include <cassert>
+
 #include <raster/triangle_setup_simd.h>
 
 #include <algorithm>
@@ -125,14 +127,13 @@ void setupColorPlanes(const SetupContext& context, const PlaneBuilder& builder,
   const bool back = context.layout.two_sided && !out.front_facing;
   const int primary = back ? varying::kBackPrimary : varying::kFrontPrimary;
   const int secondary = back ? varying::kBackSecondary : varying::kFrontSecondary;
-  const int channels = context.layout.separate_specular ? 8 : 4;
-  for (int k = 0; k < channels; ++k) {
-    const int slot = k < 4 ? primary + k : secondary + (k - 4);
-    if (context.layout.flat) {
-      out.color[k] = {provoking.varyings[slot], 0.0f, 0.0f};
-    } else {
-      out.color[k] = builder.perspectivePlane(v, slot);
-    }
+  auto colorPlane = [&](int slot) {
+    return context.layout.flat ? AttributePlane{provoking.varyings[slot], 0.0f, 0.0f}
+                               : builder.perspectivePlane(v, slot);
+  };
+  for (int k = 0; k < kColorPlanes; ++k) out.color[k] = colorPlane(primary + k);
+  if (context.layout.separate_specular) {
+    for (int k = 0; k < kColorPlanes; ++k) out.extras->secondary[k] = colorPlane(secondary + k);
   }
 }
 
@@ -193,12 +194,13 @@ bool setupPositions(const SetupContext& context, FixedPoint (&p)[3], const Raste
 // The float half: the attribute planes of the (reordered) vertices.
 void setupPlanes(const SetupContext& context, const RasterVertex* const (&v)[3],
                  const RasterVertex& provoking, TriangleSetup& out) {
+  assert(out.extras || !needsSetupExtras(context.layout));
   const PlaneBuilder builder(v[0]->window, v[1]->window, v[2]->window);
   out.z = builder.plane(v[0]->window.z, v[1]->window.z, v[2]->window.z);
   out.one_over_w = builder.plane(v[0]->window.w, v[1]->window.w, v[2]->window.w);
   setupColorPlanes(context, builder, v, provoking, out);
   if (context.layout.aovs) {
-    for (int k = 0; k < kAovPlanes; ++k) out.aov[k] = builder.perspectivePlane(v, varying::kEyeNormal + k);
+    for (int k = 0; k < kAovPlanes; ++k) out.extras->aov[k] = builder.perspectivePlane(v, varying::kEyeNormal + k);
   }
 }
 

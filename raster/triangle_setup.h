@@ -55,10 +55,23 @@ struct InterpolationLayout {
   bool aovs = false;               // interpolate eye normal, eye position and uv
 };
 
-inline constexpr int kMaxColorPlanes = 8;
+inline constexpr int kColorPlanes = 4;  // rgba
 inline constexpr int kAovPlanes = 8;
 
-struct TriangleSetup {
+// The planes only some layouts interpolate: the secondary colour (separate specular) and
+// the AOV values. Kept apart from TriangleSetup so that a common draw's set-ups take three
+// cache lines, not five (a frame's set-ups are tens of megabytes: session 10, hd_262k
+// -5 %, 4k_262k -5 % with 192-byte set-ups against 312).
+struct TriangleSetupExtras {
+  AttributePlane secondary[kColorPlanes];  // secondary rgba, added to the primary
+  AttributePlane aov[kAovPlanes];          // eye normal xyz, eye position xyz, uv (a / w planes)
+};
+
+// Whether a draw of this layout fills (and reads) a TriangleSetupExtras per set-up.
+inline bool needsSetupExtras(const InterpolationLayout& layout) { return layout.separate_specular || layout.aovs; }
+
+// 192 bytes on a 64-byte boundary: what a common draw sets up and rasterizes.
+struct alignas(64) TriangleSetup {
   EdgeFunction edges[3];
   int x_min = 0, y_min = 0, x_max = -1, y_max = -1;  // inclusive pixel bounds in the viewport
   // Every edge value over [x_min, x_max + 7] x [y_min, y_max], eight x steps and a y step
@@ -70,11 +83,14 @@ struct TriangleSetup {
   // With AOVs only: the triangle's index in its draw (the id.primitive pass); set by the
   // pipeline, not by setup.
   std::uint32_t primitive = 0;
+  // Where setupTriangle writes, and the rasterizer reads, the planes of the layouts that
+  // need them (needsSetupExtras); the caller provides the storage. Unread otherwise.
+  TriangleSetupExtras* extras = nullptr;
   AttributePlane z;
   AttributePlane one_over_w;
-  AttributePlane color[kMaxColorPlanes];  // primary rgba, then secondary rgba if separate
-  AttributePlane aov[kAovPlanes];         // eye normal xyz, eye position xyz, uv (a / w planes)
+  AttributePlane color[kColorPlanes];  // primary rgba
 };
+static_assert(sizeof(TriangleSetup) == 192, "three cache lines");
 
 struct SetupContext {
   RasterState raster{};
@@ -129,6 +145,8 @@ bool triangleSurvives(const SetupContext& context, const SnappedPosition& p0,
                       const SnappedPosition& p1, const SnappedPosition& p2);
 
 // Returns false if the triangle produces no fragments. `provoking` supplies flat colours.
+// For a layout that needsSetupExtras, out.extras must point to the storage of its extra
+// planes.
 bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,
                    const RasterVertex& v2, const RasterVertex& provoking, TriangleSetup& out);
 // The same with the vertices' window positions already snapped (snapWindow of v0, v1, v2
