@@ -203,10 +203,18 @@ void AtomicFile::commit() {
   const int result = ::close(fd_);
   fd_ = -1;
   if (result != 0) fail("closing", errno);
-  if (::rename(temporary_.c_str(), target_.c_str()) != 0) fail("renaming the finished file into place", errno);
-  committed_ = true;
-  releaseTemporary(slot_);
-  slot_ = -1;
+  {
+    // The signal cleanup takes this lock and never gives it back: it either unlinks the
+    // temporary first (this thread then waits here until the process exits with the
+    // signal's status) or finds the slot released. Without the lock, a SIGTERM could
+    // unlink the temporary just before the rename, which then failed, and the process
+    // exited 3 (an I/O error) instead of 128 + SIGTERM.
+    const std::lock_guard<std::mutex> renaming(g_creation);
+    if (::rename(temporary_.c_str(), target_.c_str()) != 0) fail("renaming the finished file into place", errno);
+    committed_ = true;
+    releaseTemporary(slot_);
+    slot_ = -1;
+  }
   syncDirectory(target_);
 }
 
