@@ -2,12 +2,9 @@
 // for the contract.
 #include <raster/batch_vertices.h>
 
-#include <raster/cpu_dispatch.h>
-
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -18,29 +15,6 @@ namespace {
 // Indices marked per task: fixed ranges, so the work split never depends on the threads
 // (nor does the marked set, a union).
 constexpr std::size_t kMarkingRange = 3 * 1024;
-
-// The raster vertices of shaded vertices (the same window positions cullVertices
-// snapped: positions() and shade() give the same clip coordinates), with the varyings
-// this draw's set-up reads: the front primary colour always, the secondary colours with
-// separate specular, the back colours with two-sided lighting, the AOV values with AOVs.
-// (The others keep what they held; clipping interpolates them too, but nothing reads them.)
-FFRASTER_FMA_CLONES
-void rasterVertices(const ShadedVertex* shaded, std::size_t count, const Viewport& viewport,
-                    const InterpolationLayout& layout, RasterVertex* out) {
-  const auto copy4 = [](const glm::vec4& from, float* to) { std::memcpy(to, &from, sizeof from); };
-  for (std::size_t k = 0; k < count; ++k) {
-    const ShadedVertex& v = shaded[k];
-    RasterVertex& r = out[k];
-    setRasterPosition(v.clip, viewport, r);
-    copy4(v.front.primary, &r.varyings[varying::kFrontPrimary]);
-    if (layout.separate_specular) copy4(v.front.secondary, &r.varyings[varying::kFrontSecondary]);
-    if (layout.two_sided) {
-      copy4(v.back.primary, &r.varyings[varying::kBackPrimary]);
-      copy4(v.back.secondary, &r.varyings[varying::kBackSecondary]);
-    }
-    if (layout.aovs) setRasterVaryings(v, r);
-  }
-}
 
 }  // namespace
 
@@ -119,7 +93,6 @@ void BatchVertices::shadeNeeded() {
     const std::uint8_t* needed = &buffers_.needed[slot * kVertexBlock];
     RasterVertex* out = &buffers_.vertices[slot * kVertexBlock];
     constexpr std::size_t kStep = 64;
-    ShadedVertex shaded[kStep];
     std::size_t k = 0;
     while (k < count) {
       if (!needed[k]) {
@@ -134,8 +107,7 @@ void BatchVertices::shadeNeeded() {
         if (needed[j]) last = j;
       }
       const std::size_t run = last - k + 1;
-      shader_.shade(first + k, run, shaded);
-      rasterVertices(shaded, run, viewport_, layout_, out + k);
+      shader_.shadeRaster(first + k, run, viewport_, layout_, out + k);
       k += run;
     }
   });

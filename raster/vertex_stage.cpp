@@ -1,10 +1,14 @@
 // Vertex stage (GL 2.1 sections 2.11, 2.14 and 2.15): see vertex_stage.h for the contract.
 #include <raster/vertex_stage.h>
 
+#include <raster/cpu_dispatch.h>
+#include <raster/raster_vertex.h>
+#include <raster/triangle_setup.h>
 #include <raster/vertex_stage_simd.h>
 
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
 
 namespace ffraster {
 
@@ -15,6 +19,40 @@ void VertexShader::positions(std::size_t first, std::size_t count, glm::vec4* cl
     const std::size_t n = std::min(kStep, count - done);
     shade(first + done, n, shaded);
     for (std::size_t k = 0; k < n; ++k) clip[done + k] = shaded[k].clip;
+  }
+}
+
+void VertexShader::shadeRaster(std::size_t first, std::size_t count, const Viewport& viewport,
+                               const InterpolationLayout& layout, RasterVertex* out) const {
+  constexpr std::size_t kStep = 64;
+  ShadedVertex shaded[kStep];
+  for (std::size_t done = 0; done < count; done += kStep) {
+    const std::size_t n = std::min(kStep, count - done);
+    shade(first + done, n, shaded);
+    toRasterVertices(shaded, n, viewport, layout, out + done);
+  }
+}
+
+namespace {
+
+void copy4(const glm::vec4& from, float* to) { std::memcpy(to, &from, sizeof from); }
+
+}  // namespace
+
+FFRASTER_FMA_CLONES
+void toRasterVertices(const ShadedVertex* shaded, std::size_t count, const Viewport& viewport,
+                      const InterpolationLayout& layout, RasterVertex* out) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const ShadedVertex& v = shaded[k];
+    RasterVertex& r = out[k];
+    setRasterPosition(v.clip, viewport, r);
+    copy4(v.front.primary, &r.varyings[varying::kFrontPrimary]);
+    if (layout.separate_specular) copy4(v.front.secondary, &r.varyings[varying::kFrontSecondary]);
+    if (layout.two_sided) {
+      copy4(v.back.primary, &r.varyings[varying::kBackPrimary]);
+      copy4(v.back.secondary, &r.varyings[varying::kBackSecondary]);
+    }
+    if (layout.aovs) setRasterVaryings(v, r);
   }
 }
 
@@ -47,39 +85,6 @@ FixedFunctionVertexShader::FixedFunctionVertexShader(const PipelineState& state,
                                                      const VertexArrays& arrays)
     : processing_(state), arrays_(arrays) {}
 
-void FixedFunctionVertexProcessing::processBatch(const glm::vec3* positions, const glm::vec3* normals,
-                                                 const glm::vec2* uvs, std::size_t count,
-                                                 ShadedVertex* out) const {
-  // One or two vertices cost less one at a time than as a padded group of eight, whose
-  // dependency chain then has nothing to overlap with.
-  constexpr std::size_t kShortestLaneRun = 3;
-  if (count >= kShortestLaneRun && vertexLanesAvailable()) {
-    processLanes(positions, normals, uvs, count, out);
-    return;
-  }
-  for (std::size_t k = 0; k < count; ++k) {
-    out[k] = process(positions[k], normals[k], uvs ? uvs[k] : glm::vec2(0.0f));
-  }
-}
-
-void FixedFunctionVertexShader::shade(std::size_t first, std::size_t count,
-                                      ShadedVertex* out) const {
-  processing_.processBatch(arrays_.positions + first, arrays_.normals + first,
-                           arrays_.uvs ? arrays_.uvs + first : nullptr, count, out);
-}
-
-}  // namespace ffraster
-
-namespace ffraster {
-
-void FixedFunctionVertexShader::positions(std::size_t first, std::size_t count,
-                                          glm::vec4* clip) const {
-  processing_.clipPositions(&arrays_.positions[first], count, clip);
-}
-
-}  // namespace ffraster
-
-namespace ffraster {
 namespace {
 
 // The current colour in every lane, no secondary colour (lighting off).
@@ -95,9 +100,9 @@ void splatColor(const glm::vec4& color, FaceColorLanes& out) {
 // Runs of up to 64 vertices as groups of eight, each stage over all groups of the run; a
 // short last group is padded with copies of the run's first vertex, and only its real
 // vertices are stored.
+template <class Store>
 void FixedFunctionVertexProcessing::processLanes(const glm::vec3* positions, const glm::vec3* normals,
-                                                 const glm::vec2* uvs, std::size_t count,
-                                                 ShadedVertex* out) const {
+                                                 std::size_t count, Store&& store) const {
   constexpr std::size_t kRun = kMaxLaneGroups * kVertexLanes;
   VertexLanes lanes[kMaxLaneGroups];
   FaceColorLanes front[kMaxLaneGroups], back[kMaxLaneGroups];
@@ -132,9 +137,94 @@ void FixedFunctionVertexProcessing::processLanes(const glm::vec3* positions, con
     for (int g = 0; g < groups; ++g) {
       const std::size_t k = first + std::size_t(g) * kVertexLanes;
       const int real = static_cast<int>(std::min<std::size_t>(kVertexLanes, n - std::size_t(g) * kVertexLanes));
-      stage_detail::storeShadedLanes(lanes[g], front[g], back_colors[g], uvs ? uvs + k : nullptr, real, out + k);
+      store(k, real, lanes[g], front[g], back_colors[g]);
     }
   }
+}
+
+void FixedFunctionVertexProcessing::processBatch(const glm::vec3* positions, const glm::vec3* normals,
+                                                 const glm::vec2* uvs, std::size_t count,
+                                                 ShadedVertex* out) const {
+  // One or two vertices cost less one at a time than as a padded group of eight, whose
+  // dependency chain then has nothing to overlap with.
+  constexpr std::size_t kShortestLaneRun = 3;
+  if (count >= kShortestLaneRun && vertexLanesAvailable()) {
+    processLanes(positions, normals, count,
+                 [&](std::size_t k, int real, const VertexLanes& lanes, const FaceColorLanes& front,
+                     const FaceColorLanes& back) {
+                   stage_detail::storeShadedLanes(lanes, front, back, uvs ? uvs + k : nullptr, real, out + k);
+                 });
+    return;
+  }
+  for (std::size_t k = 0; k < count; ++k) {
+    out[k] = process(positions[k], normals[k], uvs ? uvs[k] : glm::vec2(0.0f));
+  }
+}
+
+namespace {
+
+// toRasterVertices of the first `real` vertices of a group of lanes, read from the lanes.
+FFRASTER_FMA_CLONES
+void storeRasterLanes(const VertexLanes& lanes, const FaceColorLanes& front, const FaceColorLanes& back, int real,
+                      const Viewport& viewport, const InterpolationLayout& layout, RasterVertex* out) {
+  auto lane4 = [](const LaneBlock<4>& block, int i) {
+    return glm::vec4(block.c[0][i], block.c[1][i], block.c[2][i], block.c[3][i]);
+  };
+  for (int i = 0; i < real; ++i) {
+    RasterVertex& r = out[i];
+    setRasterPosition(lane4(lanes.clip, i), viewport, r);
+    copy4(lane4(front.primary, i), &r.varyings[varying::kFrontPrimary]);
+    if (layout.separate_specular) copy4(lane4(front.secondary, i), &r.varyings[varying::kFrontSecondary]);
+    if (layout.two_sided) {
+      copy4(lane4(back.primary, i), &r.varyings[varying::kBackPrimary]);
+      copy4(lane4(back.secondary, i), &r.varyings[varying::kBackSecondary]);
+    }
+  }
+}
+
+}  // namespace
+
+// Without AOVs, every varying the layout reads is in the lanes: the raster vertices are
+// written from them. With AOVs (eye values and uv too), through ShadedVertex records.
+void FixedFunctionVertexProcessing::processBatchRaster(const glm::vec3* positions, const glm::vec3* normals,
+                                                       const glm::vec2* uvs, std::size_t count,
+                                                       const Viewport& viewport, const InterpolationLayout& layout,
+                                                       RasterVertex* out) const {
+  constexpr std::size_t kShortestLaneRun = 3;  // as processBatch
+  if (!layout.aovs && count >= kShortestLaneRun && vertexLanesAvailable()) {
+    processLanes(positions, normals, count,
+                 [&](std::size_t k, int real, const VertexLanes& lanes, const FaceColorLanes& front,
+                     const FaceColorLanes& back) { storeRasterLanes(lanes, front, back, real, viewport, layout, out + k); });
+    return;
+  }
+  constexpr std::size_t kStep = 64;
+  ShadedVertex shaded[kStep];
+  for (std::size_t done = 0; done < count; done += kStep) {
+    const std::size_t n = std::min(kStep, count - done);
+    processBatch(positions + done, normals + done, uvs ? uvs + done : nullptr, n, shaded);
+    toRasterVertices(shaded, n, viewport, layout, out + done);
+  }
+}
+
+void FixedFunctionVertexShader::shade(std::size_t first, std::size_t count,
+                                      ShadedVertex* out) const {
+  processing_.processBatch(arrays_.positions + first, arrays_.normals + first,
+                           arrays_.uvs ? arrays_.uvs + first : nullptr, count, out);
+}
+
+}  // namespace ffraster
+
+namespace ffraster {
+
+void FixedFunctionVertexShader::positions(std::size_t first, std::size_t count,
+                                          glm::vec4* clip) const {
+  processing_.clipPositions(&arrays_.positions[first], count, clip);
+}
+
+void FixedFunctionVertexShader::shadeRaster(std::size_t first, std::size_t count, const Viewport& viewport,
+                                            const InterpolationLayout& layout, RasterVertex* out) const {
+  processing_.processBatchRaster(arrays_.positions + first, arrays_.normals + first,
+                                 arrays_.uvs ? arrays_.uvs + first : nullptr, count, viewport, layout, out);
 }
 
 }  // namespace ffraster

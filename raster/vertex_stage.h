@@ -10,7 +10,10 @@
 // pipeline calls it first to cull, then shade() only for vertices of surviving triangles.
 // FixedFunctionVertexProcessing::processBatch is process() for a run of vertices: eight
 // at a time with the Highway lane kernels where the CPU's target has them (vertex_lanes.h),
-// else the scalar process() per vertex; both give the same bits.
+// else the scalar process() per vertex; both give the same bits. shadeRaster() is shade()
+// followed by toRasterVertices (the raster vertices the pipeline draws from); a shader
+// may write them directly, with the same bits, as the fixed-function one does from its
+// lanes (no ShadedVertex in between) for layouts without AOVs.
 #ifndef FFRASTER_RASTER_VERTEX_STAGE_H
 #define FFRASTER_RASTER_VERTEX_STAGE_H
 
@@ -23,6 +26,10 @@
 #include <cstddef>
 
 namespace ffraster {
+
+struct InterpolationLayout;  // triangle_setup.h
+struct RasterVertex;         // raster_vertex.h
+struct Viewport;             // viewport.h
 
 // What the rasterizer receives for one vertex.
 struct ShadedVertex {
@@ -41,7 +48,18 @@ class VertexShader {
   virtual void shade(std::size_t first, std::size_t count, ShadedVertex* out) const = 0;
   // Clip coordinates only; the default shades and keeps the clip coordinates.
   virtual void positions(std::size_t first, std::size_t count, glm::vec4* clip) const;
+  // toRasterVertices of shade(first, count): the default shades into a stack buffer.
+  virtual void shadeRaster(std::size_t first, std::size_t count, const Viewport& viewport,
+                           const InterpolationLayout& layout, RasterVertex* out) const;
 };
+
+// The raster vertices of shaded vertices (the window positions the pipeline's position
+// pass computed: positions() and shade() give the same clip coordinates), with the
+// varyings the layout's set-up reads: the front primary colour always, the secondary
+// colours with separate specular, the back colours with two-sided lighting, the AOV values
+// with AOVs. (The others keep what they held: nothing reads them.)
+void toRasterVertices(const ShadedVertex* shaded, std::size_t count, const Viewport& viewport,
+                      const InterpolationLayout& layout, RasterVertex* out);
 
 // The fixed-function vertex built-ins a shader may call, as GLSL's ftransform(),
 // gl_NormalMatrix and the built-in lighting state would let it: transform, then light.
@@ -53,6 +71,10 @@ class FixedFunctionVertexProcessing {
   // out[k] = process(positions[k], normals[k], uvs ? uvs[k] : (0, 0)) for k < count.
   void processBatch(const glm::vec3* positions, const glm::vec3* normals, const glm::vec2* uvs,
                     std::size_t count, ShadedVertex* out) const;
+  // toRasterVertices of processBatch(positions, normals, uvs, count).
+  void processBatchRaster(const glm::vec3* positions, const glm::vec3* normals, const glm::vec2* uvs,
+                          std::size_t count, const Viewport& viewport, const InterpolationLayout& layout,
+                          RasterVertex* out) const;
   // process(p, ...).clip, without lighting.
   glm::vec4 clipPosition(const glm::vec3& object_position) const {
     return transform_.clipPosition(object_position);
@@ -62,8 +84,11 @@ class FixedFunctionVertexProcessing {
   }
 
  private:
-  void processLanes(const glm::vec3* positions, const glm::vec3* normals, const glm::vec2* uvs,
-                    std::size_t count, ShadedVertex* out) const;
+  // The lanes of each group of eight (of `count`, from vertex 0) to store(group's first
+  // vertex, real vertices in it, transform lanes, front colours, back colours).
+  template <class Store>
+  void processLanes(const glm::vec3* positions, const glm::vec3* normals, std::size_t count,
+                    Store&& store) const;
 
   VertexTransform transform_;
   VertexLighting lighting_;
@@ -86,6 +111,8 @@ class FixedFunctionVertexShader final : public VertexShader {
   std::size_t vertexCount() const override { return arrays_.count; }
   void shade(std::size_t first, std::size_t count, ShadedVertex* out) const override;
   void positions(std::size_t first, std::size_t count, glm::vec4* clip) const override;
+  void shadeRaster(std::size_t first, std::size_t count, const Viewport& viewport,
+                   const InterpolationLayout& layout, RasterVertex* out) const override;
 
  private:
   FixedFunctionVertexProcessing processing_;

@@ -12,7 +12,9 @@
 // and every clip position must have exactly the bytes of the scalar path. Batches of
 // many lengths exercise the padded last group. The random stream is a fixed-seed
 // mt19937 turned into floats by bit arithmetic, the same on every platform.
+#include <raster/raster_vertex.h>
 #include <raster/simd_targets_test_util.h>
+#include <raster/triangle_setup.h>
 #include <raster/vertex_stage.h>
 
 #include <gtest/gtest.h>
@@ -194,6 +196,42 @@ void expectBatchMatchesScalar(const PipelineState& state, const Vertices& v, boo
   EXPECT_EQ(mismatches, 0);
 }
 
+// processBatchRaster (raster vertices straight from the lanes, or through ShadedVertex
+// with AOVs) against toRasterVertices of process() per vertex, for every layout, in
+// batches of lengths 1..21. Both start from the same junk bytes, so the fields a layout
+// leaves alone must be left alone by both.
+void expectRasterBatchMatchesScalar(const PipelineState& state, const Vertices& v) {
+  const FixedFunctionVertexProcessing processing(state);
+  const Viewport viewport{1920, 1080};
+  const std::size_t count = v.positions.size();
+  for (int bits = 0; bits < 8; ++bits) {
+    InterpolationLayout layout;
+    layout.separate_specular = bits & 1;
+    layout.two_sided = bits & 2;
+    layout.aovs = bits & 4;
+    SCOPED_TRACE("layout " + std::to_string(bits));
+    std::vector<RasterVertex> batch(count), scalar(count);
+    std::memset(static_cast<void*>(batch.data()), 0x5A, count * sizeof(RasterVertex));
+    std::memset(static_cast<void*>(scalar.data()), 0x5A, count * sizeof(RasterVertex));
+    std::size_t done = 0;
+    for (std::size_t length = 1; done < count; length = length % 21 + 1) {
+      const std::size_t n = std::min(length, count - done);
+      processing.processBatchRaster(&v.positions[done], &v.normals[done], &v.uvs[done], n, viewport, layout,
+                                    &batch[done]);
+      done += n;
+    }
+    int mismatches = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      const ShadedVertex shaded = processing.process(v.positions[k], v.normals[k], v.uvs[k]);
+      toRasterVertices(&shaded, 1, viewport, layout, &scalar[k]);
+      if (std::memcmp(&scalar[k], &batch[k], sizeof(RasterVertex)) != 0 && ++mismatches <= 3) {
+        ADD_FAILURE() << "vertex " << k << " differs";
+      }
+    }
+    EXPECT_EQ(mismatches, 0);
+  }
+}
+
 class VertexLanesKernel : public PerSimdTarget {};
 
 TEST_P(VertexLanesKernel, TakesTheLanePath) { EXPECT_TRUE(vertexLanesAvailable()); }
@@ -228,6 +266,15 @@ TEST_P(VertexLanesKernel, ProcessBatchMatchesScalarForTheBenchmarkLight) {
   state.lighting.front_material.specular = {0.6f, 0.6f, 0.6f, 1.0f};
   state.lighting.front_material.shininess = 40.0f;
   expectBatchMatchesScalar(state, randomVertices(random, state, 200000, false), true);
+}
+
+TEST_P(VertexLanesKernel, ProcessBatchRasterMatchesScalarRasterVertices) {
+  Random random(77u);
+  for (int s = 0; s < 60; ++s) {
+    SCOPED_TRACE("state " + std::to_string(s));
+    const PipelineState state = randomState(random);
+    expectRasterBatchMatchesScalar(state, randomVertices(random, state, 150, s % 3 == 2));
+  }
 }
 
 TEST_P(VertexLanesKernel, ClipPositionsMatchClipPosition) {
