@@ -58,11 +58,13 @@ class ChunkAssembly {
   }
 
  private:
-  // The next record's extras (setupTriangle writes them), with a layout that has them.
-  void provideExtras(std::size_t record) {
+  // The extras of records [first, first + count) (setupTriangle writes them), with a
+  // layout that has them: room for all of them first, so that no pointer handed out here
+  // is moved before set-up writes through it.
+  void provideExtras(std::size_t first, std::size_t count) {
     if (!extras_) return;
-    if (chunk_.extras.size() <= record) chunk_.extras.resize(record + 1);
-    chunk_.setups[record].extras = &chunk_.extras[record];
+    if (chunk_.extras.size() < first + count) chunk_.extras.resize(first + count);
+    for (std::size_t i = first; i < first + count; ++i) chunk_.setups[i].extras = &chunk_.extras[i];
   }
 
   // Sets up the pending triangles into the chunk's next records and bins those accepted.
@@ -71,11 +73,9 @@ class ChunkAssembly {
     ChunkBins& chunk = chunk_;
     const std::size_t base = chunk.setup_count;
     if (chunk.setups.size() < base + count) chunk.setups.resize(base + count);
+    provideExtras(base, std::size_t(count));
     TriangleSetup* out[8];
-    for (int k = 0; k < count; ++k) {
-      out[k] = &chunk.setups[base + k];
-      provideExtras(base + k);
-    }
+    for (int k = 0; k < count; ++k) out[k] = &chunk.setups[base + k];
     // The next group's records, last read by a raster task (often on the other core):
     // asked for now so that its stores do not wait on them.
     const std::size_t ahead_end = std::min(chunk.setups.size(), base + count + 8);
@@ -118,7 +118,7 @@ class ChunkAssembly {
     // here and fail) leaves it to be overwritten. Fields a rejected or earlier triangle
     // left behind are never read (the layout is fixed per draw).
     if (chunk_.setup_count == chunk_.setups.size()) chunk_.setups.emplace_back();
-    provideExtras(chunk_.setup_count);
+    provideExtras(chunk_.setup_count, 1);
     TriangleSetup& setup = chunk_.setups[chunk_.setup_count];
     if (!setupTriangle(setup_, a, b, c, provoking, setup)) return;
     if (setup_.layout.aovs) setup.primitive = first_triangle_ + triangle;  // every piece: its triangle's

@@ -87,6 +87,10 @@ FixedFunctionVertexShader::FixedFunctionVertexShader(const PipelineState& state,
 
 namespace {
 
+// One or two vertices cost less one at a time than as a padded group of eight, whose
+// dependency chain then has nothing to overlap with.
+constexpr std::size_t kShortestLaneRun = 3;
+
 // The current colour in every lane, no secondary colour (lighting off).
 void splatColor(const glm::vec4& color, FaceColorLanes& out) {
   for (int c = 0; c < 4; ++c) {
@@ -145,9 +149,6 @@ void FixedFunctionVertexProcessing::processLanes(const glm::vec3* positions, con
 void FixedFunctionVertexProcessing::processBatch(const glm::vec3* positions, const glm::vec3* normals,
                                                  const glm::vec2* uvs, std::size_t count,
                                                  ShadedVertex* out) const {
-  // One or two vertices cost less one at a time than as a padded group of eight, whose
-  // dependency chain then has nothing to overlap with.
-  constexpr std::size_t kShortestLaneRun = 3;
   if (count >= kShortestLaneRun && vertexLanesAvailable()) {
     processLanes(positions, normals, count,
                  [&](std::size_t k, int real, const VertexLanes& lanes, const FaceColorLanes& front,
@@ -190,7 +191,6 @@ void FixedFunctionVertexProcessing::processBatchRaster(const glm::vec3* position
                                                        const glm::vec2* uvs, std::size_t count,
                                                        const Viewport& viewport, const InterpolationLayout& layout,
                                                        RasterVertex* out) const {
-  constexpr std::size_t kShortestLaneRun = 3;  // as processBatch
   if (!layout.aovs && count >= kShortestLaneRun && vertexLanesAvailable()) {
     processLanes(positions, normals, count,
                  [&](std::size_t k, int real, const VertexLanes& lanes, const FaceColorLanes& front,
