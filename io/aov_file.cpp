@@ -245,7 +245,7 @@ void checkAovOutputPath(const std::string& path) {
 void writeAovFile(const std::string& path, const Scene& scene, const Framebuffer& framebuffer,
                   const AovFileOptions& options, const FileMetadata& metadata) {
   if (!framebuffer.hasAovs()) throw ImageFileError(path + ": the render has no AOV planes");
-  (void)framebuffer.color();  // resolve any pending clear once, before the rows are read in parallel
+  framebuffer.resolveClears();  // every pending clear (depth too) once, before the rows are read in parallel
   const AovChannels channels(scene, framebuffer, options);
   ExrScanlineImage image;
   image.width = framebuffer.width();

@@ -23,8 +23,9 @@ namespace {
 
 // The registry: a fixed array the cleanup can walk without allocation. A slot
 // is claimed (kFree -> kFilling) by compare-and-swap, its path copied, then published
-// (kLive). The cleanup unlinks only live slots. A slot is released after the rename, so a
-// signal between the rename and the release unlinks a name that no longer exists: harmless.
+// (kLive). The cleanup unlinks only live slots. A slot is released after the rename, both
+// under the creation lock, so the cleanup sees a finished file either still as a
+// temporary (and the rename then never happens) or already released.
 enum SlotState : int { kFree = 0, kFilling = 1, kLive = 2 };
 
 struct TemporarySlot {
@@ -55,10 +56,11 @@ void releaseTemporary(int slot) {
   if (slot >= 0) g_temporaries[slot].state.store(kFree);
 }
 
-// Held while a temporary is registered and created. The cleanup thread takes it and never
-// gives it back, so once it has started no other thread can be half-way through creating
-// a temporary it would miss (a signal handler could not wait for that: another core may
-// be inside open(O_CREAT) while the handler unlinks).
+// Held while a temporary is registered and created, and while a finished one is renamed
+// into place and released. The cleanup thread takes it and never gives it back, so once it
+// has started no other thread can be half-way through creating a temporary it would miss
+// (a signal handler could not wait for that: another core may be inside open(O_CREAT)
+// while the handler unlinks), nor rename one it has just unlinked.
 std::mutex g_creation;
 
 [[noreturn]] void removeTemporariesAndExit(int signal_number) {

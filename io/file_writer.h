@@ -15,8 +15,8 @@
 // Temporaries in flight are kept in a fixed registry: installTemporaryCleanupOnSignals()
 // makes SIGINT and SIGTERM (taken by a thread of their own, with sigwait) unlink them and
 // _exit(128 + signal), so an interrupted run leaves no temporary behind (the finished files
-// stay as they are); a temporary is created under a lock the cleanup takes first, so none
-// is created behind its back. It must be called before any other thread is started (the
+// stay as they are); a temporary is created, and renamed into place, under a lock the
+// cleanup takes first, so none is created or renamed behind its back. It must be called before any other thread is started (the
 // signals are blocked in the threads it starts later). The tool installs it first thing
 // in main; a library user may or may not.
 #ifndef FFRASTER_IO_FILE_WRITER_H

@@ -56,7 +56,7 @@ class BatchVertices {
   void transform(const std::uint32_t* indices, std::size_t triangle_count);
 
   // Vertex stage, second half: the full shader for the vertices markNeeded flagged, in runs
-  // of consecutive indices through a small stack buffer.
+  // of consecutive indices, straight into their raster vertices (VertexShader::shadeRaster).
   void shadeNeeded();
 
   void markNeeded(std::uint32_t index) {

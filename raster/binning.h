@@ -39,7 +39,8 @@ struct ChunkBins {
   // (set-up happens in place: no copy, no zero-initialisation per triangle). Huge-page
   // backed (raster/huge_pages.h): a frame's set-ups take tens of megabytes.
   HugePageVector<TriangleSetup> setups;
-  // extras[i] is setups[i]'s (its extras pointer), for layouts that needsSetupExtras.
+  // extras[i] is setups[i]'s (its extras pointer, once the chunk's set-up is done), for
+  // layouts that needsSetupExtras.
   HugePageVector<TriangleSetupExtras> extras;
   std::size_t setup_count = 0;
   std::vector<std::vector<std::uint32_t>> tile_lists;  // per tile: indices into setups

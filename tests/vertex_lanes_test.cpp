@@ -197,38 +197,51 @@ void expectBatchMatchesScalar(const PipelineState& state, const Vertices& v, boo
 }
 
 // processBatchRaster (raster vertices straight from the lanes, or through ShadedVertex
-// with AOVs) against toRasterVertices of process() per vertex, for every layout, in
-// batches of lengths 1..21. Both start from the same junk bytes, so the fields a layout
-// leaves alone must be left alone by both.
+// with AOVs) against toRasterVertices of process() per vertex, for every layout: in
+// batches of lengths 1..21, in one batch of every vertex (runs of 64 and more), and through
+// FixedFunctionVertexShader::shadeRaster from vertex 7 on. Every output starts from the
+// same junk bytes, so the fields a layout leaves alone must be left alone.
 void expectRasterBatchMatchesScalar(const PipelineState& state, const Vertices& v) {
   const FixedFunctionVertexProcessing processing(state);
+  const FixedFunctionVertexShader shader(state, {v.positions.data(), v.normals.data(), v.uvs.data(), v.positions.size()});
   const Viewport viewport{1920, 1080};
   const std::size_t count = v.positions.size();
+  auto junk = [count] {
+    std::vector<RasterVertex> vertices(count);
+    std::memset(static_cast<void*>(vertices.data()), 0x5A, count * sizeof(RasterVertex));
+    return vertices;
+  };
   for (int bits = 0; bits < 8; ++bits) {
     InterpolationLayout layout;
     layout.separate_specular = bits & 1;
     layout.two_sided = bits & 2;
     layout.aovs = bits & 4;
     SCOPED_TRACE("layout " + std::to_string(bits));
-    std::vector<RasterVertex> batch(count), scalar(count);
-    std::memset(static_cast<void*>(batch.data()), 0x5A, count * sizeof(RasterVertex));
-    std::memset(static_cast<void*>(scalar.data()), 0x5A, count * sizeof(RasterVertex));
-    std::size_t done = 0;
-    for (std::size_t length = 1; done < count; length = length % 21 + 1) {
+    std::vector<RasterVertex> scalar = junk(), batches = junk(), whole = junk(), shaded = junk();
+    for (std::size_t k = 0; k < count; ++k) {
+      const ShadedVertex vertex = processing.process(v.positions[k], v.normals[k], v.uvs[k]);
+      toRasterVertices(&vertex, 1, viewport, layout, &scalar[k]);
+    }
+    for (std::size_t done = 0, length = 1; done < count; length = length % 21 + 1) {
       const std::size_t n = std::min(length, count - done);
       processing.processBatchRaster(&v.positions[done], &v.normals[done], &v.uvs[done], n, viewport, layout,
-                                    &batch[done]);
+                                    &batches[done]);
       done += n;
     }
-    int mismatches = 0;
-    for (std::size_t k = 0; k < count; ++k) {
-      const ShadedVertex shaded = processing.process(v.positions[k], v.normals[k], v.uvs[k]);
-      toRasterVertices(&shaded, 1, viewport, layout, &scalar[k]);
-      if (std::memcmp(&scalar[k], &batch[k], sizeof(RasterVertex)) != 0 && ++mismatches <= 3) {
-        ADD_FAILURE() << "vertex " << k << " differs";
+    processing.processBatchRaster(v.positions.data(), v.normals.data(), v.uvs.data(), count, viewport, layout,
+                                  whole.data());
+    constexpr std::size_t kFirst = 7;
+    std::copy_n(scalar.begin(), kFirst, shaded.begin());
+    shader.shadeRaster(kFirst, count - kFirst, viewport, layout, &shaded[kFirst]);
+    for (const auto* batch : {&batches, &whole, &shaded}) {
+      int mismatches = 0;
+      for (std::size_t k = 0; k < count; ++k) {
+        if (std::memcmp(&scalar[k], &(*batch)[k], sizeof(RasterVertex)) != 0 && ++mismatches <= 3) {
+          ADD_FAILURE() << "vertex " << k << " differs";
+        }
       }
+      EXPECT_EQ(mismatches, 0);
     }
-    EXPECT_EQ(mismatches, 0);
   }
 }
 
