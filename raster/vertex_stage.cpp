@@ -22,22 +22,44 @@ void VertexShader::positions(std::size_t first, std::size_t count, glm::vec4* cl
   }
 }
 
-void VertexShader::shadeRaster(std::size_t first, std::size_t count, const Viewport& viewport,
-                               const InterpolationLayout& layout, RasterVertex* out) const {
-  constexpr std::size_t kStep = 64;
-  ShadedVertex shaded[kStep];
-  for (std::size_t done = 0; done < count; done += kStep) {
-    const std::size_t n = std::min(kStep, count - done);
-    shade(first + done, n, shaded);
-    toRasterVertices(shaded, n, viewport, layout, out + done);
-  }
-}
-
 namespace {
 
 void copy4(const glm::vec4& from, float* to) { std::memcpy(to, &from, sizeof from); }
 
+// The colours toRasterVertices copies for the layout; color(face, secondary) gives one (face
+// 0 front, 1 back), asked for only when the layout reads it.
+template <class Color>
+[[gnu::always_inline]] inline void setRasterColors(const InterpolationLayout& layout, const Color& color,
+                                                   RasterVertex& r) {
+  copy4(color(0, false), &r.varyings[varying::kFrontPrimary]);
+  if (layout.separate_specular) copy4(color(0, true), &r.varyings[varying::kFrontSecondary]);
+  if (layout.two_sided) {
+    copy4(color(1, false), &r.varyings[varying::kBackPrimary]);
+    copy4(color(1, true), &r.varyings[varying::kBackSecondary]);
+  }
+}
+
+// toRasterVertices of shade(first, count) for shade(first, n, ShadedVertex*), through a
+// stack buffer of 64.
+template <class Shade>
+void shadeThroughBuffer(std::size_t count, const Viewport& viewport, const InterpolationLayout& layout,
+                        RasterVertex* out, const Shade& shade) {
+  constexpr std::size_t kStep = 64;
+  ShadedVertex shaded[kStep];
+  for (std::size_t done = 0; done < count; done += kStep) {
+    const std::size_t n = std::min(kStep, count - done);
+    shade(done, n, shaded);
+    toRasterVertices(shaded, n, viewport, layout, out + done);
+  }
+}
+
 }  // namespace
+
+void VertexShader::shadeRaster(std::size_t first, std::size_t count, const Viewport& viewport,
+                               const InterpolationLayout& layout, RasterVertex* out) const {
+  shadeThroughBuffer(count, viewport, layout, out,
+                     [&](std::size_t done, std::size_t n, ShadedVertex* shaded) { shade(first + done, n, shaded); });
+}
 
 FFRASTER_FMA_CLONES
 void toRasterVertices(const ShadedVertex* shaded, std::size_t count, const Viewport& viewport,
@@ -46,12 +68,10 @@ void toRasterVertices(const ShadedVertex* shaded, std::size_t count, const Viewp
     const ShadedVertex& v = shaded[k];
     RasterVertex& r = out[k];
     setRasterPosition(v.clip, viewport, r);
-    copy4(v.front.primary, &r.varyings[varying::kFrontPrimary]);
-    if (layout.separate_specular) copy4(v.front.secondary, &r.varyings[varying::kFrontSecondary]);
-    if (layout.two_sided) {
-      copy4(v.back.primary, &r.varyings[varying::kBackPrimary]);
-      copy4(v.back.secondary, &r.varyings[varying::kBackSecondary]);
-    }
+    setRasterColors(layout, [&](int face, bool secondary) {
+      const FaceColors& colors = face == 0 ? v.front : v.back;
+      return secondary ? colors.secondary : colors.primary;
+    }, r);
     if (layout.aovs) setRasterVaryings(v, r);
   }
 }
@@ -174,12 +194,10 @@ void storeRasterLanes(const VertexLanes& lanes, const FaceColorLanes& front, con
   for (int i = 0; i < real; ++i) {
     RasterVertex& r = out[i];
     setRasterPosition(lane4(lanes.clip, i), viewport, r);
-    copy4(lane4(front.primary, i), &r.varyings[varying::kFrontPrimary]);
-    if (layout.separate_specular) copy4(lane4(front.secondary, i), &r.varyings[varying::kFrontSecondary]);
-    if (layout.two_sided) {
-      copy4(lane4(back.primary, i), &r.varyings[varying::kBackPrimary]);
-      copy4(lane4(back.secondary, i), &r.varyings[varying::kBackSecondary]);
-    }
+    setRasterColors(layout, [&](int face, bool secondary) {
+      const FaceColorLanes& colors = face == 0 ? front : back;
+      return lane4(secondary ? colors.secondary : colors.primary, i);
+    }, r);
   }
 }
 
@@ -197,13 +215,9 @@ void FixedFunctionVertexProcessing::processBatchRaster(const glm::vec3* position
                      const FaceColorLanes& back) { storeRasterLanes(lanes, front, back, real, viewport, layout, out + k); });
     return;
   }
-  constexpr std::size_t kStep = 64;
-  ShadedVertex shaded[kStep];
-  for (std::size_t done = 0; done < count; done += kStep) {
-    const std::size_t n = std::min(kStep, count - done);
+  shadeThroughBuffer(count, viewport, layout, out, [&](std::size_t done, std::size_t n, ShadedVertex* shaded) {
     processBatch(positions + done, normals + done, uvs ? uvs + done : nullptr, n, shaded);
-    toRasterVertices(shaded, n, viewport, layout, out + done);
-  }
+  });
 }
 
 void FixedFunctionVertexShader::shade(std::size_t first, std::size_t count,
