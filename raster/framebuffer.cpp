@@ -103,6 +103,29 @@ void copyStreaming(std::uint8_t* out, const std::uint8_t* in, std::size_t count)
   std::memcpy(out + 4 * i, in + 4 * i, 4 * (count - i));
 }
 
+// The `count` depth values of a plane at `in` to a tile buffer at `out`, encoded
+// (tileDepthFromUnorm24; a loop the compiler vectorises).
+void loadTileDepth(std::uint32_t* out, const std::uint32_t* in, std::size_t count) {
+  for (std::size_t i = 0; i < count; ++i) out[i] = tileDepthFromUnorm24(in[i]);
+}
+
+// The `count` encoded depth values of a tile buffer at `in` to a plane at `out`, decoded
+// (unorm24FromTileDepth: a truncating conversion of an integral float), with streaming
+// stores (see fill4).
+void storeTileDepth(std::uint32_t* out, const std::uint32_t* in, std::size_t count) {
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  for (const std::size_t head = pixelsBeforeAligned(reinterpret_cast<std::uint8_t*>(out), count); i < head; ++i) {
+    out[i] = unorm24FromTileDepth(in[i]);
+  }
+  for (; i + 4 <= count; i += 4) {
+    const __m128i depth = _mm_cvttps_epi32(_mm_loadu_ps(reinterpret_cast<const float*>(in + i)));
+    _mm_stream_si128(reinterpret_cast<__m128i*>(out + i), depth);
+  }
+#endif
+  for (; i < count; ++i) out[i] = unorm24FromTileDepth(in[i]);
+}
+
 }  // namespace
 
 // `count` pixels of colour (RGBA8) or depth (uint32) take the clear value.
@@ -145,6 +168,7 @@ RasterTarget Framebuffer::loadTile(const PixelRect& rect, TileBuffer& buffer) {
       pending_.parts.load(std::memory_order_relaxed) ? pendingFlag(rect.x0 >> kTileBits, rect.y0 >> kTileBits) : 0;
   const RasterTarget target{reinterpret_cast<std::uint8_t*>(buffer.color.data()), buffer.depth.data(), nullptr,
                             kTileSize, rect.x0, rect.y0, true};
+  const std::uint32_t clear_depth = tileDepthFromUnorm24(kDepthMax);
   const std::size_t n = std::size_t(rect.x1 - rect.x0);
   for (int y = rect.y0; y < rect.y1; ++y) {
     const std::size_t first = std::size_t(y) * width_ + rect.x0;
@@ -154,9 +178,9 @@ RasterTarget Framebuffer::loadTile(const PixelRect& rect, TileBuffer& buffer) {
       std::memcpy(target.colorRow(y), color_.data() + 4 * first, 4 * n);
     }
     if (pending & kDepthPending) {
-      clearDepthPixels(target.depthRow(y), n, false);
+      std::fill_n(target.depthRow(y), n, clear_depth);
     } else {
-      std::memcpy(target.depthRow(y), depth_.data() + first, 4 * n);
+      loadTileDepth(target.depthRow(y), depth_.data() + first, n);
     }
   }
   return target;
@@ -167,8 +191,7 @@ void Framebuffer::storeTile(const PixelRect& rect, const TileBuffer& buffer) {
   for (int y = rect.y0; y < rect.y1; ++y) {
     const std::size_t first = std::size_t(y) * width_ + rect.x0, at = std::size_t(y - rect.y0) * kTileSize;
     copyStreaming(color_.data() + 4 * first, reinterpret_cast<const std::uint8_t*>(buffer.color.data() + at), n);
-    copyStreaming(reinterpret_cast<std::uint8_t*>(depth_.data() + first),
-                  reinterpret_cast<const std::uint8_t*>(buffer.depth.data() + at), n);
+    storeTileDepth(depth_.data() + first, buffer.depth.data() + at, n);
   }
   fenceStreamingStores();  // before the tile's task ends
   std::uint8_t& pending = pendingFlag(rect.x0 >> kTileBits, rect.y0 >> kTileBits);

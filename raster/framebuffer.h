@@ -29,6 +29,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <cstring>
 #include <mutex>
 #include <utility>
 #include <vector>
@@ -36,6 +37,23 @@
 namespace ffraster {
 
 inline constexpr std::uint32_t kDepthMax = 0xFFFFFFu;  // 2^24 - 1, a 24-bit depth buffer
+
+// A tile buffer's depth (TileBuffer) holds each 24-bit value d as the bits of float(d):
+// exact (d < 2^24), and ordered as d is (non-negative floats order as their bits read as
+// integers), so the depth test compares the bits as it would compare d. The SIMD kernel
+// then makes a fragment's depth with one rounding instruction and no conversion to an
+// integer. loadTile encodes, storeTile decodes; the planes hold d itself.
+inline std::uint32_t tileDepthFromUnorm24(std::uint32_t depth) {
+  const float value = float(std::int32_t(depth));
+  std::uint32_t bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  return bits;
+}
+inline std::uint32_t unorm24FromTileDepth(std::uint32_t bits) {
+  float value;
+  std::memcpy(&value, &bits, sizeof value);
+  return std::uint32_t(std::int32_t(value));
+}
 
 // The unit of the raster stage's parallel work and of deferred clears: a tile is only
 // ever drawn by one thread at a time, so its pending flag needs no synchronisation.
@@ -74,8 +92,9 @@ struct RasterTarget {
   // rows below any row of the tile and of the kTileMarginPixels pixels after any pixel may
   // be read and written back, so the SIMD kernel reads and writes whole blocks of depth
   // (which later loads of the same pixels take straight from the store) instead of
-  // masked lanes (which they must wait for until the store has reached the cache).
-  bool depth_margins = false;
+  // masked lanes (which they must wait for until the store has reached the cache); and its
+  // depth is encoded (tileDepthFromUnorm24).
+  bool tile_buffer = false;
   std::uint8_t* colorRow(int y) const { return color + std::size_t(y - y_origin) * stride * 4; }
   std::uint32_t* depthRow(int y) const { return depth + std::size_t(y - y_origin) * stride; }
 };
@@ -85,8 +104,9 @@ struct RasterTarget {
 // clear is written there, not to the framebuffer (which would read every line for
 // ownership first), and the framebuffer is written once per visit of the tile (per batch
 // that reaches it), with streaming stores.
-// Its depth has margins (RasterTarget::depth_margins): the pixels past its last row that a
-// block of a rectangle in the tile may reach, rows of kTileSize pixels.
+// Its depth is encoded (tileDepthFromUnorm24) and has margins (RasterTarget::tile_buffer):
+// the pixels past its last row that a block of a rectangle in the tile may reach, rows of
+// kTileSize pixels.
 inline constexpr int kTileMarginRows = 3;     // a block of 4 rows starting at the tile's last row
 inline constexpr int kTileMarginPixels = 7;  // a block row of 8 pixels starting at a row's last pixel
 struct TileBuffer {

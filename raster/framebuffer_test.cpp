@@ -104,6 +104,20 @@ TEST(FramebufferClear, PrepareRectClearsOnlyTheTilesItMeets) {
 // A tile buffer takes its tile's pending clear (the planes are not written until
 // storeTile), or the tile's pixels when none is pending; storeTile writes back exactly
 // the tile's rectangle, a partial edge tile included, and nothing around it.
+// A tile buffer's depth encoding gives back every 24-bit value and keeps their order
+// (the depth test compares encoded values), for all 2^24 of them.
+TEST(FramebufferTileBuffer, DepthEncodingRoundTripsAndKeepsTheOrderOfEvery24BitValue) {
+  std::uint32_t previous = 0;
+  for (std::uint32_t depth = 0; depth <= kDepthMax; ++depth) {
+    const std::uint32_t encoded = tileDepthFromUnorm24(depth);
+    ASSERT_EQ(unorm24FromTileDepth(encoded), depth);
+    if (depth > 0) {
+      ASSERT_GT(std::int32_t(encoded), std::int32_t(previous)) << depth;
+    }
+    previous = encoded;
+  }
+}
+
 TEST(FramebufferTileBuffer, LoadsTheClearOrThePixelsAndStoresOnlyItsTile) {
   Framebuffer framebuffer(2 * kTileSize + 5, kTileSize + 3);  // the tiles at x 256 and y 128 are partial
   scribble(framebuffer);
@@ -111,9 +125,9 @@ TEST(FramebufferTileBuffer, LoadsTheClearOrThePixelsAndStoresOnlyItsTile) {
   TileBuffer buffer;
   // No clear pending: the tile's scribbled pixels come in; drawing and storing changes them.
   RasterTarget target = framebuffer.loadTile(drawn, buffer);
-  EXPECT_EQ(target.depthRow(5)[9 - drawn.x0], 5u * 9u);
+  EXPECT_EQ(target.depthRow(5)[9 - drawn.x0], tileDepthFromUnorm24(5u * 9u));
   EXPECT_EQ(target.colorRow(3)[4 * 7 + 1], std::uint8_t(4 * 7 + 1 + 3));
-  target.depthRow(5)[9] = 77;
+  target.depthRow(5)[9] = tileDepthFromUnorm24(77);
   framebuffer.storeTile(drawn, buffer);
   EXPECT_EQ(framebuffer.depthRow(5)[9], 77u);
   EXPECT_EQ(framebuffer.depthRow(6)[9], 6u * 9u);  // a pixel the "draw" left
@@ -122,11 +136,11 @@ TEST(FramebufferTileBuffer, LoadsTheClearOrThePixelsAndStoresOnlyItsTile) {
   target = framebuffer.loadTile(edge, buffer);
   for (int y = edge.y0; y < edge.y1; ++y) {
     for (int x = edge.x0; x < edge.x1; ++x) {
-      ASSERT_EQ(target.depthRow(y)[x - edge.x0], kDepthMax);
+      ASSERT_EQ(target.depthRow(y)[x - edge.x0], tileDepthFromUnorm24(kDepthMax));
       ASSERT_EQ(target.colorRow(y)[4 * (x - edge.x0) + 2], 255);
     }
   }
-  target.depthRow(edge.y1 - 1)[edge.x1 - 1 - edge.x0] = 5;
+  target.depthRow(edge.y1 - 1)[edge.x1 - 1 - edge.x0] = tileDepthFromUnorm24(5);
   framebuffer.storeTile(edge, buffer);
   // Only now are the other tiles cleared (by the accessor): the edge tile keeps its pixel.
   const std::uint8_t* color = framebuffer.color().data();
@@ -156,11 +170,11 @@ TEST(FramebufferTileBuffer, DepthLeftPendingByAColourResolveIsClearedWhereverItI
   RasterTarget target = framebuffer.loadTile(drawn, buffer);
   for (int ty = drawn.y0; ty < drawn.y1; ++ty) {
     for (int tx = drawn.x0; tx < drawn.x1; ++tx) {
-      ASSERT_EQ(target.depthRow(ty)[tx - drawn.x0], kDepthMax) << tx << ", " << ty;
+      ASSERT_EQ(target.depthRow(ty)[tx - drawn.x0], tileDepthFromUnorm24(kDepthMax)) << tx << ", " << ty;
       ASSERT_EQ(target.colorRow(ty)[4 * (tx - drawn.x0)], tx == x && ty == y ? 9 : 0) << tx << ", " << ty;
     }
   }
-  target.depthRow(y)[x - drawn.x0] = 7;  // a "fragment"
+  target.depthRow(y)[x - drawn.x0] = tileDepthFromUnorm24(7);  // a "fragment"
   framebuffer.storeTile(drawn, buffer);
   const std::uint8_t* color = framebuffer.color().data();
   const std::uint32_t* depth = framebuffer.depth().data();

@@ -69,8 +69,10 @@ void rasterizeRectScalar(const TriangleSetup& setup, const FragmentState& state,
       const std::uint32_t depth = depthToUnorm24(setup.z.at(fx, fy));
       const std::size_t at = std::size_t(px - target.x_origin);
       if (state.depth_test) {
-        if (!(depth < depth_row[at])) continue;
-        depth_row[at] = depth;
+        // A tile buffer's encoding keeps the order: the test compares what is stored.
+        const std::uint32_t stored = target.tile_buffer ? tileDepthFromUnorm24(depth) : depth;
+        if (!(stored < depth_row[at])) continue;
+        depth_row[at] = stored;
       }
       const float w = 1.0f / setup.one_over_w.at(fx, fy);
       shadeColor(setup, state.layout, fx, fy, w, color_row + at * 4);

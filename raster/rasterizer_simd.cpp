@@ -5,14 +5,15 @@
 // (i % W, i / W) of the block. Per lane it performs the portable loop's operations:
 // coverage from the three edge functions (> 0), window z from its plane (two fused
 // multiply-adds), the 24-bit conversion (clamp as an ordered compare and a min that maps
-// NaN to 0, multiply, round to nearest even), the GL_LESS test, 1 / w by exact division,
+// NaN to 0, multiply, round to nearest even; kept as a float's bits in a tile buffer,
+// whose depth is encoded so: tileDepthFromUnorm24), the GL_LESS test, 1 / w by exact division,
 // each colour plane times w, the colour sum, and the 8-bit conversion. Edge values step in
 // wrapping 32-bit arithmetic: a lane's value is exact wherever the pixel lies in the
 // rectangle, which the caller checked fits int32; other lanes are masked out, and masked
 // lanes neither read nor write memory (so neighbouring tiles, drawn by other threads, are
 // never touched), except the depth of a tile buffer's blocks, which is read and written
 // back whole, masked lanes with the values read (its margins take what lies past the
-// tile: RasterTarget::depth_margins). In a tile buffer every block of the rectangle is
+// tile: RasterTarget::tile_buffer). In a tile buffer every block of the rectangle is
 // drawn, with no branch on its coverage or its depth test.
 #include <raster/rasterizer_simd.h>
 
@@ -111,7 +112,7 @@ HWY_INLINE hn::Mask<hn::Half<D>> upperHalfOfMask(D d, hn::Mask<D> mask) {
 
 // The 32-bit values of a block's rows: row r holds lanes [r * W, (r + 1) * W). Masked
 // lanes are not read or written, or, kWhole, every lane is (for a target with depth
-// margins, RasterTarget::depth_margins: a load of a block a whole store wrote takes the
+// margins, RasterTarget::tile_buffer: a load of a block a whole store wrote takes the
 // stored value directly, where after a masked store it waits for the store to reach the
 // cache, and adjacent triangles of a mesh share blocks).
 template <int kRows, bool kWhole, class D>
@@ -164,21 +165,20 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> roundedPlus2p23Bits(DF df, hn::Vec<
   return hn::BitCast(hn::RebindToUnsigned<DF>(), hn::Add(x, hn::Set(df, 8388608.0f)));
 }
 
-// depthToUnorm24: nearbyint(clampUnit(z) * 16777215), a conversion that rounds to
-// nearest even (the default rounding mode, as nearbyint's); the product is below 2^24,
-// so the conversion's overflow fix-up (Highway's NearestInt) is never needed and x86
-// takes the bare instruction.
-template <class DF>
-HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> depthToUnorm24Lanes(DF df, hn::Vec<DF> z) {
+// depthToUnorm24: nearbyint(clampUnit(z) * 16777215) (Highway's NearestInt rounds to
+// nearest even, the default rounding mode, as nearbyint); in a tile buffer, its encoding
+// (tileDepthFromUnorm24): the bits of the rounded float itself, one instruction where the
+// conversion to an integer takes four with its overflow fix-up (never needed here: the
+// product is below 2^24), on the critical path of every block.
+template <bool kTileBuffer, class DF>
+HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> fragmentDepthLanes(DF df, hn::Vec<DF> z) {
   const hn::RebindToUnsigned<DF> du;
   const auto x = clampedTimes(df, z, 16777215.0f);
-#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-  if constexpr (hn::MaxLanes(df) == 16) return hn::BitCast(du, hn::Vec<hn::RebindToSigned<DF>>{_mm512_cvtps_epi32(x.raw)});
-#endif
-#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2
-  if constexpr (hn::MaxLanes(df) == 8) return hn::BitCast(du, hn::Vec<hn::RebindToSigned<DF>>{_mm256_cvtps_epi32(x.raw)});
-#endif
-  return hn::BitCast(du, hn::NearestInt(x));
+  if constexpr (kTileBuffer) {
+    return hn::BitCast(du, hn::Round(x));
+  } else {
+    return hn::BitCast(du, hn::NearestInt(x));
+  }
 }
 
 // shadeColor's operations: the packed 8-bit RGBA of the block's fragments. Channel k's
@@ -248,9 +248,10 @@ struct CommonShading {
   static constexpr bool depthTest() { return true; }
 };
 
-// The rectangle in blocks of kRows rows of Lanes(d) / kRows pixels; kWholeDepthRows:
-// the target has depth margins, and the depth test reads and writes whole block rows.
-template <int kRows, bool kWholeDepthRows, class D, class Shading>
+// The rectangle in blocks of kRows rows of Lanes(d) / kRows pixels; kTileBuffer: the
+// target is a tile buffer, with depth margins (the depth test reads and writes whole block
+// rows) and encoded depth.
+template <int kRows, bool kTileBuffer, class D, class Shading>
 HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading& shading, const PixelRect& r,
                                   const std::int32_t start[3], const RasterTarget& target) {
   const hn::Rebind<float, D> df;
@@ -258,8 +259,8 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading
   const int width = int(hn::Lanes(d)) / kRows;
   // Whole rows stay in the tile buffer's margins: a block starting at its last row or
   // pixel reaches kRows - 1 rows and width - 1 pixels past it.
-  static_assert(!kWholeDepthRows || kRows - 1 <= kTileMarginRows, "a block's rows past the tile fit its margin");
-  assert(!kWholeDepthRows || width - 1 <= kTileMarginPixels);
+  static_assert(!kTileBuffer || kRows - 1 <= kTileMarginRows, "a block's rows past the tile fit its margin");
+  assert(!kTileBuffer || width - 1 <= kTileMarginPixels);
   alignas(64) std::uint32_t lane_x_of[HWY_MAX_BYTES / 4], lane_y_of[HWY_MAX_BYTES / 4];
   for (int i = 0; i < int(hn::Lanes(d)); ++i) {
     lane_x_of[i] = std::uint32_t(i % width);
@@ -290,7 +291,7 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading
     std::uint32_t* color_rows[kRows];
     for (int row = 0; row < kRows; ++row) {
       const int y = std::min(py + row, r.y1 - 1);
-      depth_rows[row] = target.depthRow(kWholeDepthRows ? py + row : y);
+      depth_rows[row] = target.depthRow(kTileBuffer ? py + row : y);
       color_rows[row] = reinterpret_cast<std::uint32_t*>(target.colorRow(y));
     }
     auto e0 = row_e0, e1 = row_e1, e2 = row_e2;
@@ -313,21 +314,21 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading
       // nothing, its depth rows go back unchanged): small triangles' blocks are covered or
       // not at random, and the branch's mispredictions cost more than the blocks' work
       // (session 11: 4k_262k raster 6.17 -> 5.70 ms, hd_262k 2.39 -> 2.29).
-      if (!kWholeDepthRows && hn::AllFalse(di, covered)) continue;
+      if (!kTileBuffer && hn::AllFalse(di, covered)) continue;
       std::uint32_t* depth_at[kRows];
       std::uint32_t* color_at[kRows];
       for (int row = 0; row < kRows; ++row) {
         depth_at[row] = depth_rows[row] + (px - target.x_origin);
         color_at[row] = color_rows[row] + (px - target.x_origin);
       }
-      const auto depth = depthToUnorm24Lanes(df, planeAt(df, setup.z, fx, fy));
+      const auto depth = fragmentDepthLanes<kTileBuffer>(df, planeAt(df, setup.z, fx, fy));
       auto pass = hn::RebindMask(d, covered);
       if (shading.depthTest()) {
-        const auto old = loadRows<kRows, kWholeDepthRows>(d, pass, depth_at);
-        // depth < old, compared as int32 (both are 24-bit).
+        const auto old = loadRows<kRows, kTileBuffer>(d, pass, depth_at);
+        // depth < old, compared as int32 (both are 24-bit, or both encoded).
         pass = both(pass, hn::RebindMask(d, hn::Lt(hn::BitCast(di, depth), hn::BitCast(di, old))));
-        if (!kWholeDepthRows && hn::AllFalse(d, pass)) continue;  // (likewise)
-        storeRows<kRows, kWholeDepthRows>(d, pass, hn::IfThenElse(pass, depth, old), depth_at);
+        if (!kTileBuffer && hn::AllFalse(d, pass)) continue;  // (likewise)
+        storeRows<kRows, kTileBuffer>(d, pass, hn::IfThenElse(pass, depth, old), depth_at);
       }
       storeRows<kRows, false>(d, pass, shade(df, setup, shading, unit_alpha, fx, fy), color_at);
     }
@@ -340,7 +341,7 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading
 
 #if FFRASTER_SIMD_KERNEL_TARGET
 // rasterizeBlocks in the shape rasterizeRect chose: half or whole vectors, of block_rows.
-template <bool kWholeDepthRows, class Shading>
+template <bool kTileBuffer, class Shading>
 HWY_INLINE void rasterizeInBlockShape(const TriangleSetup& setup, const Shading& shading, const PixelRect& r,
                                       const std::int32_t start[3], const RasterTarget& target, bool half,
                                       int block_rows) {
@@ -348,16 +349,16 @@ HWY_INLINE void rasterizeInBlockShape(const TriangleSetup& setup, const Shading&
   if (half) {
     const hn::Half<BlockTag> dh;
     if (block_rows == 2) {
-      rasterizeBlocks<2, kWholeDepthRows>(dh, setup, shading, r, start, target);
+      rasterizeBlocks<2, kTileBuffer>(dh, setup, shading, r, start, target);
     } else {
-      rasterizeBlocks<1, kWholeDepthRows>(dh, setup, shading, r, start, target);
+      rasterizeBlocks<1, kTileBuffer>(dh, setup, shading, r, start, target);
     }
   } else if (block_rows == 4) {
-    rasterizeBlocks<4, kWholeDepthRows>(d, setup, shading, r, start, target);
+    rasterizeBlocks<4, kTileBuffer>(d, setup, shading, r, start, target);
   } else if (block_rows == 2) {
-    rasterizeBlocks<2, kWholeDepthRows>(d, setup, shading, r, start, target);
+    rasterizeBlocks<2, kTileBuffer>(d, setup, shading, r, start, target);
   } else {
-    rasterizeBlocks<1, kWholeDepthRows>(d, setup, shading, r, start, target);
+    rasterizeBlocks<1, kTileBuffer>(d, setup, shading, r, start, target);
   }
 }
 
@@ -387,7 +388,7 @@ HWY_INLINE bool rasterizeRect(const TriangleSetup& setup, const Shading& shading
     const EdgeFunction& e = setup.edges[i];
     start[i] = std::int32_t(e.c + e.step_x * r.x0 + e.step_y * r.y0);
   }
-  if (target.depth_margins) {
+  if (target.tile_buffer) {
     rasterizeInBlockShape<true>(setup, shading, r, start, target, half, block_rows);
   } else {
     rasterizeInBlockShape<false>(setup, shading, r, start, target, half, block_rows);

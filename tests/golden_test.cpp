@@ -29,6 +29,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 namespace ffraster {
 namespace {
 
@@ -56,8 +58,11 @@ constexpr int kDiffGain = 128;
 
 fs::path goldenOutputDir() { return fs::path(FFRASTER_TEST_OUTPUT_DIR) / "golden"; }
 
+// Through a temporary file of this process's own: CTest runs the golden tests as parallel
+// processes, and with one shared temporary name one process's rename could take the
+// other's file away (fs::rename threw, and a golden test failed with identical pixels).
 void writeTextFile(const fs::path& path, const std::string& text) {
-  const fs::path temporary = fs::path(path).concat(".tmp");
+  const fs::path temporary = fs::path(path).concat(".tmp." + std::to_string(getpid()));
   { std::ofstream(temporary) << text; }
   fs::rename(temporary, path);
 }
