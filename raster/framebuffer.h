@@ -88,12 +88,12 @@ struct RasterTarget {
   AovBuffers* aovs;      // nullptr without AOVs (only the framebuffer's own planes have them)
   int stride;            // pixels from one row to the next
   int x_origin = 0, y_origin = 0;
-  // True for a tile buffer (private to its thread, with margins): the depth of the kTileMarginRows
-  // rows below any row of the tile and of the kTileMarginPixels pixels after any pixel may
-  // be read and written back, so the SIMD kernel reads and writes whole blocks of depth
-  // (which later loads of the same pixels take straight from the store) instead of
-  // masked lanes (which they must wait for until the store has reached the cache); and its
-  // depth is encoded (tileDepthFromUnorm24).
+  // True for a tile buffer (private to its thread, with margins): the colour and depth of the
+  // kTileMarginRows rows below any row of the tile and of the kTileMarginPixels pixels
+  // after any pixel may be read and written back, so the SIMD kernel reads and writes whole
+  // blocks (which later loads of the same pixels take straight from the store) instead of
+  // masked lanes (which they must wait for until the store has reached the cache, and
+  // whose masked stores cost more); and its depth is encoded (tileDepthFromUnorm24).
   bool tile_buffer = false;
   std::uint8_t* colorRow(int y) const { return color + std::size_t(y - y_origin) * stride * 4; }
   std::uint32_t* depthRow(int y) const { return depth + std::size_t(y - y_origin) * stride; }
@@ -104,15 +104,15 @@ struct RasterTarget {
 // clear is written there, not to the framebuffer (which would read every line for
 // ownership first), and the framebuffer is written once per visit of the tile (per batch
 // that reaches it), with streaming stores.
-// Its depth is encoded (tileDepthFromUnorm24) and has margins (RasterTarget::tile_buffer):
-// the pixels past its last row that a block of a rectangle in the tile may reach, rows of
-// kTileSize pixels.
+// Its depth is encoded (tileDepthFromUnorm24), and its colour and depth have margins
+// (RasterTarget::tile_buffer): the pixels past its last row that a block of a rectangle in
+// the tile may reach, rows of kTileSize pixels.
 inline constexpr int kTileMarginRows = 3;     // a block of 4 rows starting at the tile's last row
 inline constexpr int kTileMarginPixels = 7;  // a block row of 8 pixels starting at a row's last pixel
 struct TileBuffer {
-  std::vector<std::uint32_t> color = std::vector<std::uint32_t>(std::size_t(kTileSize) * kTileSize);  // RGBA8
-  std::vector<std::uint32_t> depth =
-      std::vector<std::uint32_t>(std::size_t(kTileSize) * (kTileSize + kTileMarginRows) + kTileMarginPixels);
+  static constexpr std::size_t kPixels = std::size_t(kTileSize) * (kTileSize + kTileMarginRows) + kTileMarginPixels;
+  std::vector<std::uint32_t> color = std::vector<std::uint32_t>(kPixels);  // RGBA8
+  std::vector<std::uint32_t> depth = std::vector<std::uint32_t>(kPixels);
 };
 
 class Framebuffer {

@@ -11,9 +11,9 @@
 // wrapping 32-bit arithmetic: a lane's value is exact wherever the pixel lies in the
 // rectangle, which the caller checked fits int32; other lanes are masked out, and masked
 // lanes neither read nor write memory (so neighbouring tiles, drawn by other threads, are
-// never touched), except the depth of a tile buffer's blocks, which is read and written
-// back whole, masked lanes with the values read (its margins take what lies past the
-// tile: RasterTarget::tile_buffer). In a tile buffer every block of the rectangle is
+// never touched), except in a tile buffer, whose blocks' depth and colour are read and
+// written back whole, masked lanes with the values read (its margins take what lies past
+// the tile: RasterTarget::tile_buffer). In a tile buffer every block of the rectangle is
 // drawn, with no branch on its coverage or its depth test.
 #include <raster/rasterizer_simd.h>
 
@@ -249,8 +249,8 @@ struct CommonShading {
 };
 
 // The rectangle in blocks of kRows rows of Lanes(d) / kRows pixels; kTileBuffer: the
-// target is a tile buffer, with depth margins (the depth test reads and writes whole block
-// rows) and encoded depth.
+// target is a tile buffer, with margins (depth and colour are read and written in whole
+// block rows) and encoded depth.
 template <int kRows, bool kTileBuffer, class D, class Shading>
 HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading& shading, const PixelRect& r,
                                   const std::int32_t start[3], const RasterTarget& target) {
@@ -292,7 +292,7 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading
     for (int row = 0; row < kRows; ++row) {
       const int y = std::min(py + row, r.y1 - 1);
       depth_rows[row] = target.depthRow(kTileBuffer ? py + row : y);
-      color_rows[row] = reinterpret_cast<std::uint32_t*>(target.colorRow(y));
+      color_rows[row] = reinterpret_cast<std::uint32_t*>(target.colorRow(kTileBuffer ? py + row : y));
     }
     auto e0 = row_e0, e1 = row_e1, e2 = row_e2;
     // The lanes' x and its float (integers below 2^24: the float steps are exact).
@@ -330,7 +330,16 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading
         if (!kTileBuffer && hn::AllFalse(d, pass)) continue;  // (likewise)
         storeRows<kRows, kTileBuffer>(d, pass, hn::IfThenElse(pass, depth, old), depth_at);
       }
-      storeRows<kRows, false>(d, pass, shade(df, setup, shading, unit_alpha, fx, fy), color_at);
+      const auto color = shade(df, setup, shading, unit_alpha, fx, fy);
+      // A tile buffer's colour rows too are read, blended and written whole: on the CPUs
+      // measured a masked store costs more than the load and blend (session 12, AMD Zen 4:
+      // hd_262k 5.26 -> 5.09 ms, 4k_262k 9.06 -> 8.88).
+      if constexpr (kTileBuffer) {
+        const auto old_color = loadRows<kRows, true>(d, pass, color_at);
+        storeRows<kRows, true>(d, pass, hn::IfThenElse(pass, color, old_color), color_at);
+      } else {
+        storeRows<kRows, false>(d, pass, color, color_at);
+      }
     }
     row_e0 = hn::Add(row_e0, step_rows0);
     row_e1 = hn::Add(row_e1, step_rows1);
