@@ -86,17 +86,23 @@ class ChunkAssembly {
       out[k] = &group_[k];
     }
     const unsigned accepted = setupTriangles(setup_, pending, count, out);
+    int kept = 0;
     for (int k = 0; k < count; ++k) {
       if (!(accepted >> k & 1)) continue;
       // Culling kept only triangles setup accepts; should one be refused, close the gap.
-      if (extras_ && chunk.setup_count != base + k) {
-        chunk.extras[chunk.setup_count] = chunk.extras[base + k];
-        group_[k].extras = extrasOf(chunk.setup_count);
+      if (kept != k) {
+        group_[kept] = group_[k];
+        if (extras_) {
+          chunk.extras[base + kept] = chunk.extras[base + k];
+          group_[kept].extras = extrasOf(base + kept);
+        }
       }
-      if (setup_.layout.aovs) group_[k].primitive = first_triangle_ + triangles[k];
-      copyStreaming16(&chunk.setups[chunk.setup_count], &group_[k], sizeof(TriangleSetup));
-      bin(group_[k], chunk, grid_);
+      if (setup_.layout.aovs) group_[kept].primitive = first_triangle_ + triangles[k];
+      ++kept;
     }
+    // The group's records out in one streaming copy, a line a store where the CPU can.
+    copyStreamingLines(&chunk.setups[base], group_, std::size_t(kept) * sizeof(TriangleSetup));
+    for (int k = 0; k < kept; ++k) bin(group_[k], chunk, grid_);
     count = 0;
   }
 

@@ -112,5 +112,67 @@ TEST(PrimitiveAssembly, EverySetUpHasItsOwnExtrasAsSetUpAlone) {
   EXPECT_EQ(record, chunk.setup_count);
 }
 
+// A survivor that set-up refuses (culling never hands one over, but primitive assembly
+// must not depend on it): a back-facing copy of a survivor, slipped into the survivors in
+// the middle of a group of eight. The records are then the other survivors', in order,
+// with no gap, each as set up alone and binned under its own index; in the common layout
+// (the SIMD group kernel) and with extras.
+void expectRefusedSurvivorLeavesNoGap(bool separate_specular) {
+  const PipelineState state = separateSpecularState();
+  std::vector<glm::vec3> positions;
+  for (int t = 0; t < 16; ++t) addTriangle(kClipped + t, positions);
+  const std::vector<glm::vec3> normals(positions.size(), glm::vec3(0.0f, 0.0f, 1.0f));
+  std::vector<std::uint32_t> indices(positions.size());
+  for (std::size_t i = 0; i < indices.size(); ++i) indices[i] = std::uint32_t(i);
+  indices.insert(indices.end(), {indices[10], indices[9], indices[11]});  // triangle 3 reversed: back-facing
+  const FixedFunctionVertexShader shader(state, {positions.data(), normals.data(), nullptr, positions.size()});
+  Framebuffer framebuffer(256, 256);
+  const Viewport viewport{framebuffer.width(), framebuffer.height()};
+  SetupContext setup;
+  setup.raster = state.raster;
+  setup.raster.cull_mode = CullMode::kBack;
+  setup.width = framebuffer.width();
+  setup.height = framebuffer.height();
+  setup.layout.separate_specular = separate_specular;
+  BatchVertexBuffers buffers;
+  BatchVertices vertices(shader, viewport, setup.layout, buffers);
+  const std::size_t triangles = indices.size() / 3;
+  vertices.transform(indices.data(), triangles);
+  ChunkSet chunks;
+  cullChunks(setup, vertices, indices.data(), triangles, chunks);
+  std::vector<std::uint32_t>& survivors = chunks[0].survivors;
+  ASSERT_EQ(survivors.size(), 16u) << "the reversed copy is culled";
+  survivors.insert(survivors.begin() + 4, 16);  // fifth of the first group of eight
+  vertices.shadeNeeded();
+  const TileGrid grid(framebuffer);
+  setUpAndBinChunks(setup, vertices, viewport, indices.data(), grid, chunks);
+  const ChunkBins& chunk = chunks[0];
+  ASSERT_EQ(chunk.setup_count, 16u);
+  std::vector<int> binned(16, 0);
+  for (const std::vector<std::uint32_t>& list : chunk.tile_lists) {
+    for (std::uint32_t index : list) ++binned.at(index);
+  }
+  for (std::size_t t = 0; t < 16; ++t) {
+    const RasterVertex& a = vertices.vertex(indices[3 * t]);
+    const RasterVertex& b = vertices.vertex(indices[3 * t + 1]);
+    const RasterVertex& c = vertices.vertex(indices[3 * t + 2]);
+    TriangleSetupExtras extras;
+    TriangleSetup alone;
+    alone.extras = &extras;
+    ASSERT_TRUE(setupTriangle(setup, a, b, c, c, alone));
+    const TriangleSetup& drawn = chunk.setups[t];
+    EXPECT_EQ(std::memcmp(&drawn.z, &alone.z, sizeof(AttributePlane) * (2 + kColorPlanes)), 0) << "record " << t;
+    EXPECT_EQ(std::memcmp(drawn.edges, alone.edges, sizeof alone.edges), 0) << "record " << t;
+    if (separate_specular) {
+      EXPECT_EQ(drawn.extras, &chunk.extras[t]) << "record " << t;
+      EXPECT_EQ(std::memcmp(drawn.extras->secondary, extras.secondary, sizeof extras.secondary), 0) << "record " << t;
+    }
+    EXPECT_GT(binned[t], 0) << "record " << t;
+  }
+}
+
+TEST(PrimitiveAssembly, RefusedSurvivorLeavesNoGapInTheCommonLayout) { expectRefusedSurvivorLeavesNoGap(false); }
+TEST(PrimitiveAssembly, RefusedSurvivorLeavesNoGapWithExtras) { expectRefusedSurvivorLeavesNoGap(true); }
+
 }  // namespace
 }  // namespace ffraster

@@ -3,7 +3,10 @@
 //
 // Contract: copyStreaming16 copies `bytes` (a multiple of 16) from `in` to `out`, `out`
 // 16-byte aligned, without reading the destination lines for ownership first and without
-// keeping them in this core's caches. The stores are weakly ordered: the writing thread
+// keeping them in this core's caches. copyStreamingLines does the same for whole cache
+// lines (`bytes` a multiple of 64, `out` 64-byte aligned) with the CPU's widest stores, up
+// to one a line, so that a line's write-combining buffer fills with one instruction
+// (raster/streaming_stores.cpp, Highway; one dispatch a call, so for a run of lines). The stores are weakly ordered: the writing thread
 // calls fenceStreamingStores before another thread may read them (a task's end, a
 // lock's release), and reads back its own stores in program order as usual.
 #ifndef FFRASTER_RASTER_STREAMING_STORES_H
@@ -27,6 +30,8 @@ inline void copyStreaming16(void* out, const void* in, std::size_t bytes) {
   std::memcpy(out, in, bytes);
 #endif
 }
+
+void copyStreamingLines(void* out, const void* in, std::size_t bytes);
 
 inline void fenceStreamingStores() {
 #if defined(__SSE2__)
