@@ -7,8 +7,9 @@
 // them. transform() marks the referenced blocks, numbers them, and writes every vertex of
 // them a CullVertex (clip mask and snapped window position, from shader.positions()); an
 // index past the shader's vertices throws std::out_of_range before anything of the batch
-// is shaded, leaving the buffers ready for the next batch. markNeeded() flags a vertex of a
-// surviving triangle (from any thread; the union does not depend on the order), and
+// is shaded, leaving the buffers ready for the next batch. Culling through cullInput()
+// flags the vertices of surviving triangles (from any thread; the union does not depend
+// on the order: face_culling.h, CullInput::needed), and
 // shadeNeeded() writes the RasterVertex of every flagged vertex (and of at most seven
 // unflagged ones between two flagged, which nothing reads) with the varyings the
 // layout interpolates. Shading a block-granular set rather than the [min, max] index range
@@ -55,13 +56,9 @@ class BatchVertices {
   // bytes) of the vertices triangles [0, triangle_count) of `indices` reference.
   void transform(const std::uint32_t* indices, std::size_t triangle_count);
 
-  // Vertex stage, second half: the full shader for the vertices markNeeded flagged, in runs
+  // Vertex stage, second half: the full shader for the vertices culling flagged, in runs
   // of consecutive indices, straight into their raster vertices (VertexShader::shadeRaster).
   void shadeNeeded();
-
-  void markNeeded(std::uint32_t index) {
-    __atomic_store_n(&buffers_.needed[slotOf(index)], std::uint8_t(1), __ATOMIC_RELAXED);
-  }
 
   std::size_t slotOf(std::uint32_t index) const {
     return vertexSlot(buffers_.block_slot.data(), kVertexBlockBits, contiguous_base_, index);
@@ -70,9 +67,11 @@ class BatchVertices {
   const CullVertex& cullVertexAt(std::size_t slot) const { return buffers_.cull_vertices[slot]; }
   const RasterVertex& vertex(std::uint32_t index) const { return vertexAt(slotOf(index)); }
 
-  // What culling reads of the batch's vertices for `indices`.
+  // What culling reads of the batch's vertices for `indices`, and where it flags the
+  // vertices survivors need.
   CullInput cullInput(const std::uint32_t* indices) const {
-    return {indices, buffers_.block_slot.data(), kVertexBlockBits, buffers_.cull_vertices.data(), contiguous_base_};
+    return {indices, buffers_.block_slot.data(), kVertexBlockBits, buffers_.cull_vertices.data(), contiguous_base_,
+            buffers_.needed.data()};
   }
 
  private:

@@ -57,7 +57,13 @@ namespace culling_detail {
 void cullTrianglesPortable(const SetupContext& context, const CullInput& input, std::size_t first,
                            std::size_t end, std::vector<std::uint32_t>& survivors) {
   for (std::size_t t = first; t < end; ++t) {
-    if (survivesAt(context, input, t)) survivors.push_back(std::uint32_t(t));
+    if (!survivesAt(context, input, t)) continue;
+    survivors.push_back(std::uint32_t(t));
+    if (!input.needed) continue;
+    for (int k = 0; k < 3; ++k) {
+      markVertexNeeded(input.needed, vertexSlot(input.block_slot, input.block_bits, input.contiguous_base,
+                                                input.indices[3 * t + std::size_t(k)]));
+    }
   }
 }
 }  // namespace culling_detail

@@ -67,7 +67,15 @@ struct CullInput {
   // first for every b referenced), first * 2^block_bits; -1 otherwise. Then vertex i
   // lives at slot i - contiguous_base, and the lookups skip the table.
   std::int64_t contiguous_base = -1;
+  // When set, by slot: every survivor's three vertices get 1 here (markVertexNeeded).
+  std::uint8_t* needed = nullptr;
 };
+
+// needed[slot] = 1, as a relaxed atomic store: chunks culled in parallel share vertices, and
+// the union of the marks does not depend on the order.
+inline void markVertexNeeded(std::uint8_t* needed, std::size_t slot) {
+  __atomic_store_n(&needed[slot], std::uint8_t(1), __ATOMIC_RELAXED);
+}
 
 // Where vertex `index` lives in arrays stored by slot, blocks of 2^block_bits vertices.
 inline std::size_t vertexSlot(const std::uint32_t* block_slot, int block_bits, std::uint32_t index) {
@@ -80,6 +88,7 @@ inline std::size_t vertexSlot(const std::uint32_t* block_slot, int block_bits, s
                               : vertexSlot(block_slot, block_bits, index);
 }
 
+// (With input.needed, also marks the survivors' vertices there.)
 void cullTriangles(const SetupContext& context, const CullInput& input, std::size_t first,
                    std::size_t end, std::vector<std::uint32_t>& survivors);
 

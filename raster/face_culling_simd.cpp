@@ -46,6 +46,7 @@ constexpr std::size_t kRunGroups = 16;
 // (Plain integers, not CullVertex, which would zero the buffer on every call.)
 struct GroupPositions {
   alignas(64) std::int32_t corners[3][2 * kMaxGroupLanes];
+  alignas(64) std::int32_t slots[3 * kMaxGroupLanes];  // the corners' slots, three a triangle
 };
 
 // Corner k's x and y of the group's triangles.
@@ -77,7 +78,7 @@ template <class D>
 HWY_INLINE void gatherGroup(D d, const CullInput& input, std::size_t t, GroupPositions& out) {
   const std::size_t n = hn::Lanes(d);
   const auto* indices = reinterpret_cast<const std::int32_t*>(input.indices + 3 * t);
-  alignas(64) std::int32_t slots[3 * kMaxGroupLanes];
+  std::int32_t* slots = out.slots;
   for (std::size_t i = 0; i < 3; ++i) {
     hn::Store(slotsOf(d, input, hn::LoadU(d, indices + i * n)), d, slots + i * n);
   }
@@ -309,8 +310,11 @@ std::size_t CullTrianglesSimd(const SetupContext& context, const CullInput& inpu
     for (std::size_t g = 0; g < groups; ++g, t += lanes) {
       std::uint64_t bits = survivors(d, rules, context, input, t, run[g]);
       while (bits) {
-        survivors_out.push_back(std::uint32_t(t + std::size_t(__builtin_ctzll(bits))));
+        const int lane = __builtin_ctzll(bits);
         bits &= bits - 1;
+        survivors_out.push_back(std::uint32_t(t + std::size_t(lane)));
+        if (!input.needed) continue;
+        for (int k = 0; k < 3; ++k) markVertexNeeded(input.needed, std::size_t(run[g].slots[3 * lane + k]));
       }
     }
   }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <iterator>
@@ -140,6 +141,34 @@ TEST_P(CullingKernel, KeepsWhatTheScalarTestKeeps) {
         EXPECT_EQ(pieces, expected);
       }
     }
+  }
+}
+
+// With CullInput::needed, the kernel on this target (and the scalar test for the tails)
+// flags exactly the slots of the survivors' vertices.
+TEST_P(CullingKernel, MarksTheVerticesOfEverySurvivorAndNoOther) {
+  std::mt19937 random(20261221);
+  const SetupContext context = cullingContext(CullMode::kBack, FrontFace::kCcw);
+  for (std::uint32_t first_block : {0u, 37u}) {
+    const Scene scene = randomScene(random, context.width, context.height, 20011, first_block);
+    const std::vector<std::uint32_t> expected = scalarSurvivors(context, scene);
+    std::vector<std::uint8_t> expected_marks(scene.vertices.size(), 0);
+    for (std::uint32_t t : expected) {
+      for (int k = 0; k < 3; ++k) {
+        expected_marks[vertexSlot(scene.block_slot.data(), kBlockBits, scene.contiguous_base,
+                                  scene.indices[3 * std::size_t(t) + std::size_t(k)])] = 1;
+      }
+    }
+    std::vector<std::uint8_t> marks(scene.vertices.size(), 0);
+    CullInput input = scene.input();
+    input.needed = marks.data();
+    std::vector<std::uint32_t> kept;
+    for (std::size_t begin = 0; begin < 20011; begin += 4093) {  // tails too
+      cullTriangles(context, input, begin, std::min<std::size_t>(begin + 4093, 20011), kept);
+    }
+    EXPECT_EQ(kept, expected);
+    EXPECT_EQ(marks, expected_marks);
+    EXPECT_GT(std::count(marks.begin(), marks.end(), std::uint8_t(1)), 1000);
   }
 }
 

@@ -162,11 +162,7 @@ void cullChunks(const SetupContext& setup, BatchVertices& vertices, const std::u
     ChunkBins& chunk = chunks[c];
     chunk.survivors.clear();
     const std::size_t end = std::min(triangle_count, (c + 1) * kChunkTriangles);
-    cullTriangles(setup, input, c * kChunkTriangles, end, chunk.survivors);
-    for (std::uint32_t t : chunk.survivors) {
-      const std::uint32_t* tri = indices + 3 * std::size_t(t);
-      for (int k = 0; k < 3; ++k) vertices.markNeeded(tri[k]);
-    }
+    cullTriangles(setup, input, c * kChunkTriangles, end, chunk.survivors);  // marks the survivors' vertices
   });
 }
 

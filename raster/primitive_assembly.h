@@ -5,8 +5,8 @@
 //
 // Contract: cullChunks(setup, vertices, indices, triangle_count, chunks) cuts triangles
 // [0, triangle_count) of `indices` into chunks of kChunkTriangles (binning.h), keeps per
-// chunk, in primitive order, the survivors of cullTriangles (face_culling.h) and flags
-// their vertices with vertices.markNeeded. setUpAndBinChunks(...), after the needed
+// chunk, in primitive order, the survivors of cullTriangles (face_culling.h), which flags
+// their vertices through vertices.cullInput. setUpAndBinChunks(...), after the needed
 // vertices are shaded, sets up every survivor and bins it into its chunk: one wholly
 // inside the frustum as it is (eight at a time through setupTriangles), one partly outside
 // trivially rejected or clipped (clipping.h) into a fan of triangles, each set up with the
