@@ -182,27 +182,6 @@ void FixedFunctionVertexProcessing::processBatch(const glm::vec3* positions, con
   }
 }
 
-namespace {
-
-// toRasterVertices of the first `real` vertices of a group of lanes, read from the lanes.
-FFRASTER_FMA_CLONES
-void storeRasterLanes(const VertexLanes& lanes, const FaceColorLanes& front, const FaceColorLanes& back, int real,
-                      const Viewport& viewport, const InterpolationLayout& layout, RasterVertex* out) {
-  auto lane4 = [](const LaneBlock<4>& block, int i) {
-    return glm::vec4(block.c[0][i], block.c[1][i], block.c[2][i], block.c[3][i]);
-  };
-  for (int i = 0; i < real; ++i) {
-    RasterVertex& r = out[i];
-    setRasterPosition(lane4(lanes.clip, i), viewport, r);
-    setRasterColors(layout, [&](int face, bool secondary) {
-      const FaceColorLanes& colors = face == 0 ? front : back;
-      return lane4(secondary ? colors.secondary : colors.primary, i);
-    }, r);
-  }
-}
-
-}  // namespace
-
 // Without AOVs, every varying the layout reads is in the lanes: the raster vertices are
 // written from them. With AOVs (eye values and uv too), through ShadedVertex records.
 void FixedFunctionVertexProcessing::processBatchRaster(const glm::vec3* positions, const glm::vec3* normals,
@@ -212,7 +191,9 @@ void FixedFunctionVertexProcessing::processBatchRaster(const glm::vec3* position
   if (!layout.aovs && count >= kShortestLaneRun && vertexLanesAvailable()) {
     processLanes(positions, normals, count,
                  [&](std::size_t k, int real, const VertexLanes& lanes, const FaceColorLanes& front,
-                     const FaceColorLanes& back) { storeRasterLanes(lanes, front, back, real, viewport, layout, out + k); });
+                     const FaceColorLanes& back) {
+                   stage_detail::storeRasterLanes(lanes, front, back, real, viewport, layout, out + k);
+                 });
     return;
   }
   shadeThroughBuffer(count, viewport, layout, out, [&](std::size_t done, std::size_t n, ShadedVertex* shaded) {

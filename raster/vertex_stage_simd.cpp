@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "raster/vertex_stage_simd.cpp"
@@ -31,33 +32,36 @@ using VF = hn::Vec<DF>;
 
 constexpr int kShadedFloats = 28;
 
+// The records of the first `count` lanes, a bit each.
+HWY_INLINE unsigned firstRecords(int count) { return count >= 32 ? ~0u : (1u << count) - 1; }
+
 // Quad j of a transposed vector: its first block to record j, its second (eight lanes) to
-// record j + 4, of the first `count`.
-HWY_INLINE void storeQuad(VF quad, int j, float* out, int count) {
+// record j + 4, of the records in `records` (a bit each), `stride` floats apart.
+HWY_INLINE void storeQuad(VF quad, int j, float* out, int stride, unsigned records) {
   const DF df;
   if (hn::Lanes(df) == 4) {
-    if (j < count) hn::StoreU(quad, df, out + j * kShadedFloats);
+    if (records >> j & 1) hn::StoreU(quad, df, out + j * stride);
     return;
   }
   const hn::Half<DF> dh;
-  if (j < count) hn::StoreU(hn::LowerHalf(dh, quad), dh, out + j * kShadedFloats);
-  if (j + 4 < count) hn::StoreU(hn::UpperHalf(dh, quad), dh, out + (j + 4) * kShadedFloats);
+  if (records >> j & 1) hn::StoreU(hn::LowerHalf(dh, quad), dh, out + j * stride);
+  if (records >> (j + 4) & 1) hn::StoreU(hn::UpperHalf(dh, quad), dh, out + (j + 4) * stride);
 }
 
-// Four components of a vector of lanes as rgba quads of the first `count` records from
-// `out` on (kShadedFloats apart): a 4 x 4 transpose inside each 128-bit block (block b of
+// Four components of a vector of lanes as rgba quads of the records in `records` from
+// `out` on (`stride` floats apart): a 4 x 4 transpose inside each 128-bit block (block b of
 // quad j is then lane 4b + j), each block stored on its own.
-HWY_INLINE void storeQuads(VF a, VF b, VF c, VF d, float* out, int count) {
+HWY_INLINE void storeQuads(VF a, VF b, VF c, VF d, float* out, int stride, unsigned records) {
   const DF df;
   const hn::Repartition<double, DF> d64;
   const auto ab_low = hn::BitCast(d64, hn::InterleaveLower(df, a, b));  // a0 b0 a1 b1
   const auto ab_high = hn::BitCast(d64, hn::InterleaveUpper(df, a, b));
   const auto cd_low = hn::BitCast(d64, hn::InterleaveLower(df, c, d));
   const auto cd_high = hn::BitCast(d64, hn::InterleaveUpper(df, c, d));
-  storeQuad(hn::BitCast(df, hn::InterleaveLower(d64, ab_low, cd_low)), 0, out, count);
-  storeQuad(hn::BitCast(df, hn::InterleaveUpper(d64, ab_low, cd_low)), 1, out, count);
-  storeQuad(hn::BitCast(df, hn::InterleaveLower(d64, ab_high, cd_high)), 2, out, count);
-  storeQuad(hn::BitCast(df, hn::InterleaveUpper(d64, ab_high, cd_high)), 3, out, count);
+  storeQuad(hn::BitCast(df, hn::InterleaveLower(d64, ab_low, cd_low)), 0, out, stride, records);
+  storeQuad(hn::BitCast(df, hn::InterleaveUpper(d64, ab_low, cd_low)), 1, out, stride, records);
+  storeQuad(hn::BitCast(df, hn::InterleaveLower(d64, ab_high, cd_high)), 2, out, stride, records);
+  storeQuad(hn::BitCast(df, hn::InterleaveUpper(d64, ab_high, cd_high)), 3, out, stride, records);
 }
 
 // Eight vectors of eight lanes, r_c = component c of lanes 0..7, to eight floats of each of
@@ -138,15 +142,63 @@ void StoreShadedLanesSimd(const VertexLanes& v, const FaceColorLanes& front, con
     } else {
       for (int first = 0; first < 24; first += 4) {
         storeQuads(component(first), component(first + 1), component(first + 2), component(first + 3),
-                   records + first, left);
+                   records + first, kShadedFloats, firstRecords(left));
       }
     }
     auto u = hn::Zero(df), w = hn::Zero(df);
     if (uv) hn::LoadInterleaved2(df, &uv[o].x, u, w);
-    storeQuads(hn::Load(df, v.eye_normal.c[1] + o), hn::Load(df, v.eye_normal.c[2] + o), u, w, records + 24, left);
+    storeQuads(hn::Load(df, v.eye_normal.c[1] + o), hn::Load(df, v.eye_normal.c[2] + o), u, w, records + 24,
+               kShadedFloats, firstRecords(left));
   }
 #else
   (void)v, (void)front, (void)back, (void)uv, (void)count, (void)vertices;
+#endif
+}
+
+void StoreRasterLanesSimd(const VertexLanes& v, const FaceColorLanes& front, const FaceColorLanes& back, int count,
+                          const Viewport::Transform& t, const InterpolationLayout& layout, RasterVertex* vertices) {
+#if FFRASTER_VERTEX_LANES_VIA_AVX2
+  N_AVX2::StoreRasterLanesSimd(v, front, back, count, t, layout, vertices);
+#elif FFRASTER_SIMD_KERNEL_TARGET
+  constexpr int kRasterFloats = int(sizeof(RasterVertex) / sizeof(float));
+  static_assert(offsetof(RasterVertex, window) == 4 * sizeof(float), "layout");
+  static_assert(offsetof(RasterVertex, varyings) == 8 * sizeof(float), "layout");
+  const DF df;
+  const std::size_t lanes = hn::Lanes(df);
+  float* out = reinterpret_cast<float*>(vertices);
+  const auto zero = hn::Zero(df);
+  for (std::size_t o = 0; o < kVertexLanes && int(o) < count; o += lanes) {
+    float* records = out + o * kRasterFloats;
+    const unsigned all = firstRecords(count - int(o));
+    const auto x = hn::Load(df, v.clip.c[0] + o), y = hn::Load(df, v.clip.c[1] + o);
+    const auto z = hn::Load(df, v.clip.c[2] + o), w = hn::Load(df, v.clip.c[3] + o);
+    storeQuads(x, y, z, w, records, kRasterFloats, all);
+    // setRasterPosition: the window position only inside the frustum (computeClipMask's
+    // ordered compares: NaN is outside), as Viewport::toWindow computes it.
+    const auto inside = hn::And(hn::And(hn::And(hn::Le(x, w), hn::Ge(hn::Add(x, w), zero)),
+                                        hn::And(hn::Le(y, w), hn::Ge(hn::Add(y, w), zero))),
+                                hn::And(hn::Ge(hn::Add(z, w), zero), hn::Le(z, w)));
+    std::uint8_t inside_bits[8] = {};
+    hn::StoreMaskBits(df, inside, inside_bits);
+    const auto one_over_w = hn::Div(hn::Set(df, 1.0f), w);
+    const auto wx = hn::MulAdd(hn::Mul(x, one_over_w), hn::Set(df, t.scale_x), hn::Set(df, t.translate_x));
+    const auto wy = hn::MulAdd(hn::Mul(y, one_over_w), hn::Set(df, t.scale_y), hn::Set(df, t.translate_y));
+    const auto wz = hn::MulAdd(hn::Mul(z, one_over_w), hn::Set(df, 0.5f), hn::Set(df, 0.5f));
+    storeQuads(wx, wy, wz, one_over_w, records + 4, kRasterFloats, all & inside_bits[0]);
+    // setRasterColors: the colours the layout interpolates.
+    auto storeColor = [&](const LaneBlock<4>& color, int slot) {
+      storeQuads(hn::Load(df, color.c[0] + o), hn::Load(df, color.c[1] + o), hn::Load(df, color.c[2] + o),
+                 hn::Load(df, color.c[3] + o), records + 8 + slot, kRasterFloats, all);
+    };
+    storeColor(front.primary, varying::kFrontPrimary);
+    if (layout.separate_specular) storeColor(front.secondary, varying::kFrontSecondary);
+    if (layout.two_sided) {
+      storeColor(back.primary, varying::kBackPrimary);
+      storeColor(back.secondary, varying::kBackSecondary);
+    }
+  }
+#else
+  (void)v, (void)front, (void)back, (void)count, (void)t, (void)layout, (void)vertices;
 #endif
 }
 
@@ -158,6 +210,7 @@ HWY_AFTER_NAMESPACE();
 namespace ffraster {
 HWY_EXPORT(HasVertexLanes);
 HWY_EXPORT(StoreShadedLanesSimd);
+HWY_EXPORT(StoreRasterLanesSimd);
 
 bool vertexLanesAvailable() { return HWY_DYNAMIC_DISPATCH(HasVertexLanes)(); }
 
@@ -165,6 +218,11 @@ namespace stage_detail {
 void storeShadedLanes(const VertexLanes& v, const FaceColorLanes& front, const FaceColorLanes& back,
                       const glm::vec2* uv, int count, ShadedVertex* out) {
   HWY_DYNAMIC_DISPATCH(StoreShadedLanesSimd)(v, front, back, uv, count, out);
+}
+
+void storeRasterLanes(const VertexLanes& v, const FaceColorLanes& front, const FaceColorLanes& back, int count,
+                      const Viewport& viewport, const InterpolationLayout& layout, RasterVertex* out) {
+  HWY_DYNAMIC_DISPATCH(StoreRasterLanesSimd)(v, front, back, count, viewport.transform(), layout, out);
 }
 }  // namespace stage_detail
 }  // namespace ffraster
