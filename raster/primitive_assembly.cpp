@@ -52,6 +52,7 @@ class ChunkAssembly {
       clipAndSetUp(tri, t);
     }
     setUpAndBinPending(pending, pending_triangles, pending_count);
+    flushGroup();
     fenceStreamingStores();  // before the raster tasks (other threads) read the records
     // Growing `extras` past its reserve (clipped pieces) moved it: point each set-up at its
     // extras again once all are in. (Only then: the records were just streamed out, and a
@@ -80,10 +81,11 @@ class ChunkAssembly {
     const std::size_t base = chunk.setup_count;
     if (chunk.setups.size() < base + count) chunk.setups.resize(base + count);
     provideExtras(base, std::size_t(count));
+    TriangleSetup* group = groups_[current_];
     TriangleSetup* out[8];
     for (int k = 0; k < count; ++k) {
-      group_[k].extras = extrasOf(base + std::size_t(k));
-      out[k] = &group_[k];
+      group[k].extras = extrasOf(base + std::size_t(k));
+      out[k] = &group[k];
     }
     const unsigned accepted = setupTriangles(setup_, pending, count, out);
     int kept = 0;
@@ -91,19 +93,31 @@ class ChunkAssembly {
       if (!(accepted >> k & 1)) continue;
       // Culling kept only triangles setup accepts; should one be refused, close the gap.
       if (kept != k) {
-        group_[kept] = group_[k];
+        group[kept] = group[k];
         if (extras_) {
           chunk.extras[base + kept] = chunk.extras[base + k];
-          group_[kept].extras = extrasOf(base + kept);
+          group[kept].extras = extrasOf(base + kept);
         }
       }
-      if (setup_.layout.aovs) group_[kept].primitive = first_triangle_ + triangles[k];
+      if (setup_.layout.aovs) group[kept].primitive = first_triangle_ + triangles[k];
       ++kept;
     }
-    // The group's records out in one streaming copy, a line a store where the CPU can.
-    copyStreamingLines(&chunk.setups[base], group_, std::size_t(kept) * sizeof(TriangleSetup));
-    for (int k = 0; k < kept; ++k) bin(group_[k], chunk, grid_);
+    for (int k = 0; k < kept; ++k) bin(group[k], chunk, grid_);
+    // The group's records go out with the next group's set-up, by when their stores have
+    // reached the cache: a copy right away waits for them (store forwarding fails for loads
+    // wider than the stores).
+    flushGroup();
+    deferred_ = {base, kept, current_};
+    current_ ^= 1;
     count = 0;
+  }
+
+  // The deferred group's records out in one streaming copy, a line a store where the CPU can.
+  void flushGroup() {
+    if (deferred_.count == 0) return;
+    copyStreamingLines(&chunk_.setups[deferred_.first], groups_[deferred_.buffer],
+                       std::size_t(deferred_.count) * sizeof(TriangleSetup));
+    deferred_.count = 0;
   }
 
   // A triangle partly outside the frustum (those inside go to setUpAndBinPending):
@@ -137,7 +151,13 @@ class ChunkAssembly {
   // A group's set-ups, written here in cache, then to the chunk's records with streaming
   // stores: a frame's records (tens of megabytes) are no longer read for ownership first
   // (session 11: hd_262k 5.97 -> 5.67 ms, 4k_262k 9.94 -> 9.69, hd_4m 41.3 -> 40.5).
-  TriangleSetup group_[8];
+  TriangleSetup groups_[2][8];
+  int current_ = 0;  // the group being set up
+  struct {
+    std::size_t first = 0;  // its first record
+    int count = 0;          // none when 0
+    int buffer = 0;
+  } deferred_;              // the group set up before it, not yet copied out
   const SetupContext& setup_;
   const BatchVertices& vertices_;
   const Viewport& viewport_;
