@@ -69,7 +69,7 @@ class BatchVertices {
 
   // What culling reads of the batch's vertices for `indices`, and where it flags the
   // vertices survivors need.
-  CullInput cullInput(const std::uint32_t* indices) const {
+  CullInput cullInput(const std::uint32_t* indices) {
     return {indices, buffers_.block_slot.data(), kVertexBlockBits, buffers_.cull_vertices.data(), contiguous_base_,
             buffers_.needed.data()};
   }

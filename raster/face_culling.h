@@ -9,7 +9,8 @@
 // i - contiguous_base when the blocks are one run) in CullVertex records, and appends to `survivors`, in primitive order, every triangle that is
 //   - inside the frustum and accepted by triangleSurvives (triangle_setup.h: non-zero
 //     area, not culled, covers a sample or has bounds of more than 16 samples), or
-//   - partly outside the frustum but not wholly outside one clip plane (to be clipped).
+//   - partly outside the frustum but not wholly outside one clip plane (to be clipped);
+// with CullInput::needed, it also marks there the slots of every survivor's vertices.
 // The result does not depend on the code path: the SIMD kernel (one Highway kernel, four
 // to sixteen triangles at a time by target) tests in exact 32-bit integer arithmetic where
 // the triangle is small enough for it (both extents below 2^14 in 1/256 pixel), and hands

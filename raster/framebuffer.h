@@ -1,7 +1,8 @@
 // Framebuffer: the colour, depth and AOV buffers a draw writes (GL 2.1 chapter 4).
 //
 // Contract: colour is RGBA with 8 bits a channel; depth holds 24-bit unsigned normalised
-// values in uint32 (cleared to 0xFFFFFF, i.e. 1.0). Row 0 is the TOP row of the image, as
+// values in uint32 (cleared to 0xFFFFFF, i.e. 1.0; a value above 0xFFFFFF written through
+// depthRow is not kept by a draw that reaches its tile: tile buffers hold 24 bits). Row 0 is the TOP row of the image, as
 // in a window-system buffer, so pixel (x, y) lives at index y * width + x. The optional
 // AOV planes (enabled with enableAovs) receive, per covered pixel, the interpolated
 // eye-space normal (renormalised), eye-space position and surface parameters (u, v), and

@@ -101,9 +101,6 @@ TEST(FramebufferClear, PrepareRectClearsOnlyTheTilesItMeets) {
   EXPECT_EQ(framebuffer.depth()[1 * framebuffer.width() + 1], kDepthMax);  // resolved by depth()
 }
 
-// A tile buffer takes its tile's pending clear (the planes are not written until
-// storeTile), or the tile's pixels when none is pending; storeTile writes back exactly
-// the tile's rectangle, a partial edge tile included, and nothing around it.
 // A tile buffer's depth encoding gives back every 24-bit value and keeps their order
 // (the depth test compares encoded values), for all 2^24 of them.
 TEST(FramebufferTileBuffer, DepthEncodingRoundTripsAndKeepsTheOrderOfEvery24BitValue) {
@@ -118,6 +115,9 @@ TEST(FramebufferTileBuffer, DepthEncodingRoundTripsAndKeepsTheOrderOfEvery24BitV
   }
 }
 
+// A tile buffer takes its tile's pending clear (the planes are not written until
+// storeTile), or the tile's pixels when none is pending; storeTile writes back exactly
+// the tile's rectangle, a partial edge tile included, and nothing around it.
 TEST(FramebufferTileBuffer, LoadsTheClearOrThePixelsAndStoresOnlyItsTile) {
   Framebuffer framebuffer(2 * kTileSize + 5, kTileSize + 3);  // the tiles at x 256 and y 128 are partial
   scribble(framebuffer);

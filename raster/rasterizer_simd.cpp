@@ -111,7 +111,7 @@ HWY_INLINE hn::Mask<hn::Half<D>> upperHalfOfMask(D d, hn::Mask<D> mask) {
 #endif
 
 // The 32-bit values of a block's rows: row r holds lanes [r * W, (r + 1) * W). Masked
-// lanes are not read or written, or, kWhole, every lane is (for a target with depth
+// lanes are not read or written, or, kWhole, every lane is (for a tile buffer, which has
 // margins, RasterTarget::tile_buffer: a load of a block a whole store wrote takes the
 // stored value directly, where after a masked store it waits for the store to reach the
 // cache, and adjacent triangles of a mesh share blocks).
@@ -285,8 +285,8 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading
     const auto ys = hn::Add(hn::Set(di, py), lane_yi);
     const auto in_rows = hn::Lt(ys, hn::Set(di, r.y1));
     const auto fy = hn::ConvertTo(df, ys);
-    // Rows past the last are masked out: address the last row for them (or, with depth
-    // margins, their own rows in the margin for the whole-row depth).
+    // Rows past the last are masked out: address the last row for them (or, in a tile
+    // buffer, their own rows in the margin for the whole-row depth and colour).
     std::uint32_t* depth_rows[kRows];
     std::uint32_t* color_rows[kRows];
     for (int row = 0; row < kRows; ++row) {
@@ -310,8 +310,8 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading
       e0 = hn::Add(e0, step_x0);
       e1 = hn::Add(e1, step_x1);
       e2 = hn::Add(e2, step_x2);
-      // In a tile buffer every block is drawn, covered or not (its masked stores write
-      // nothing, its depth rows go back unchanged): small triangles' blocks are covered or
+      // In a tile buffer every block is drawn, covered or not (an empty block's depth and
+      // colour rows go back unchanged): small triangles' blocks are covered or
       // not at random, and the branch's mispredictions cost more than the blocks' work
       // (session 11: 4k_262k raster 6.17 -> 5.70 ms, hd_262k 2.39 -> 2.29).
       if (!kTileBuffer && hn::AllFalse(di, covered)) continue;

@@ -1,14 +1,15 @@
 // Streaming stores: copies to memory that no one reads soon, with non-temporal stores
-// where the CPU has them (x86: SSE2), plain copies elsewhere.
+// where the CPU has them (x86: SSE2 and up), plain copies elsewhere.
 //
 // Contract: copyStreaming16 copies `bytes` (a multiple of 16) from `in` to `out`, `out`
 // 16-byte aligned, without reading the destination lines for ownership first and without
 // keeping them in this core's caches. copyStreamingLines does the same for whole cache
-// lines (`bytes` a multiple of 64, `out` 64-byte aligned) with the CPU's widest stores, up
-// to one a line, so that a line's write-combining buffer fills with one instruction
-// (raster/streaming_stores.cpp, Highway; one dispatch a call, so for a run of lines). The stores are weakly ordered: the writing thread
-// calls fenceStreamingStores before another thread may read them (a task's end, a
-// lock's release), and reads back its own stores in program order as usual.
+// lines (`bytes` a multiple of 64, `out` 64-byte aligned) with the CPU's widest
+// non-temporal stores, up to one a line, so that a line's write-combining buffer fills
+// with one instruction (raster/streaming_stores.cpp, Highway; one dispatch a call, so for
+// a run of lines). The stores are weakly ordered: the writing thread calls
+// fenceStreamingStores before another thread may read them (a task's end, a lock's
+// release), and reads back its own stores in program order as usual.
 #ifndef FFRASTER_RASTER_STREAMING_STORES_H
 #define FFRASTER_RASTER_STREAMING_STORES_H
 

@@ -3,8 +3,10 @@
 // primary and secondary, back primary and secondary, (eye position, normal x), (normal y,
 // normal z, uv). The component blocks are transposed into records, with eight lanes
 // eight components at a time (an 8 x 8 transpose, 32-byte stores), else four (4 x 4 inside
-// each 128-bit block), and the last group four at a time. vertexLanesAvailable asks the chosen
-// target whether it has the lane kernels (raster/simd_kernels.h).
+// each 128-bit block), and the last group four at a time. A RasterVertex (32 floats: clip,
+// window, the varyings) takes clip, the window position it computes and the layout's
+// colours, four components at a time. vertexLanesAvailable asks the chosen target whether
+// it has the lane kernels (raster/simd_kernels.h).
 #include <raster/vertex_stage_simd.h>
 
 #include <raster/simd_kernels.h>
