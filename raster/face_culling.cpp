@@ -29,24 +29,28 @@ void cullVerticesScalar(const glm::vec4* clip, std::size_t count, const Viewport
   }
 }
 
-const CullVertex& lookUp(const CullInput& input, std::uint32_t index) {
-  return input.vertices[vertexSlot(input.block_slot, input.block_bits, input.contiguous_base, index)];
+// The slots of triangle t's three vertices.
+void slotsAt(const CullInput& input, std::size_t t, std::size_t (&slots)[3]) {
+  for (int k = 0; k < 3; ++k) {
+    const std::uint32_t index = input.indices[3 * t + std::size_t(k)];
+    slots[k] = vertexSlot(input.block_slot, input.block_bits, input.contiguous_base, index);
+  }
+}
+
+bool survivesWithSlots(const SetupContext& context, const CullInput& input, const std::size_t (&slots)[3]) {
+  return triangleMayProduceFragments(context, input.vertices[slots[0]], input.vertices[slots[1]],
+                                     input.vertices[slots[2]]);
 }
 
 }  // namespace
 
 namespace culling_detail {
 bool survivesAt(const SetupContext& context, const CullInput& input, std::size_t t) {
-  const std::uint32_t* tri = input.indices + 3 * t;
-  return triangleMayProduceFragments(context, lookUp(input, tri[0]), lookUp(input, tri[1]),
-                                     lookUp(input, tri[2]));
+  std::size_t slots[3];
+  slotsAt(input, t, slots);
+  return survivesWithSlots(context, input, slots);
 }
 }  // namespace culling_detail
-
-namespace {
-
-
-}  // namespace
 
 void cullVertices(const glm::vec4* clip, std::size_t count, const Viewport& viewport, CullVertex* out) {
   const std::size_t k = culling_detail::cullVerticesSimd(clip, count, viewport, out);
@@ -57,13 +61,12 @@ namespace culling_detail {
 void cullTrianglesPortable(const SetupContext& context, const CullInput& input, std::size_t first,
                            std::size_t end, std::vector<std::uint32_t>& survivors) {
   for (std::size_t t = first; t < end; ++t) {
-    if (!survivesAt(context, input, t)) continue;
+    std::size_t slots[3];  // looked up once: for the decision and the marks
+    slotsAt(input, t, slots);
+    if (!survivesWithSlots(context, input, slots)) continue;
     survivors.push_back(std::uint32_t(t));
     if (!input.needed) continue;
-    for (int k = 0; k < 3; ++k) {
-      markVertexNeeded(input.needed, vertexSlot(input.block_slot, input.block_bits, input.contiguous_base,
-                                                input.indices[3 * t + std::size_t(k)]));
-    }
+    for (std::size_t slot : slots) markVertexNeeded(input.needed, slot);
   }
 }
 }  // namespace culling_detail

@@ -25,6 +25,7 @@
 
 #include <hwy/highway.h>
 #include <raster/simd_mask_ops.h>
+#include <raster/viewport_lanes.h>
 
 HWY_BEFORE_NAMESPACE();
 namespace ffraster {
@@ -257,10 +258,6 @@ std::size_t CullVerticesSimd(const glm::vec4* clip, std::size_t count, const Vie
   const hn::RebindToSigned<decltype(df)> di;
   const std::size_t lanes = hn::Lanes(df);
   const Viewport::Transform t = viewport.transform();
-  const auto zero = hn::Zero(df);
-  auto outsideBit = [&](hn::Mask<decltype(df)> inside, std::uint32_t bit) {
-    return hn::IfThenZeroElse(hn::RebindMask(di, inside), hn::Set(di, std::int32_t(bit)));
-  };
   auto snap = [&](hn::Vec<decltype(df)> c, hn::Mask<decltype(di)>& valid) {
     const auto v = hn::Mul(hn::Sub(c, hn::Set(df, 0.5f)), hn::Set(df, float(kSubpixelOne)));
     valid = hn::RebindMask(di, hn::Le(hn::Abs(v), hn::Set(df, triangle_detail::kMaxSnapped)));
@@ -270,15 +267,9 @@ std::size_t CullVerticesSimd(const glm::vec4* clip, std::size_t count, const Vie
   for (; k + lanes <= count; k += lanes) {
     hn::Vec<decltype(df)> x, y, z, w;
     hn::LoadInterleaved4(df, &clip[k].x, x, y, z, w);
-    auto mask = outsideBit(hn::Le(x, w), clip_plane::kRight);
-    mask = hn::Or(mask, outsideBit(hn::Ge(hn::Add(x, w), zero), clip_plane::kLeft));
-    mask = hn::Or(mask, outsideBit(hn::Le(y, w), clip_plane::kTop));
-    mask = hn::Or(mask, outsideBit(hn::Ge(hn::Add(y, w), zero), clip_plane::kBottom));
-    mask = hn::Or(mask, outsideBit(hn::Ge(hn::Add(z, w), zero), clip_plane::kNear));
-    mask = hn::Or(mask, outsideBit(hn::Le(z, w), clip_plane::kFar));
-    const auto one_over_w = hn::Div(hn::Set(df, 1.0f), w);
-    const auto wx = hn::MulAdd(hn::Mul(x, one_over_w), hn::Set(df, t.scale_x), hn::Set(df, t.translate_x));
-    const auto wy = hn::MulAdd(hn::Mul(y, one_over_w), hn::Set(df, t.scale_y), hn::Set(df, t.translate_y));
+    const auto mask = viewport_lanes::clipMaskLanes(df, x, y, z, w);
+    hn::Vec<decltype(df)> wx, wy, wz, one_over_w;  // (wz and 1 / w unused)
+    viewport_lanes::windowLanes(df, t, x, y, z, w, wx, wy, wz, one_over_w);
     hn::Mask<decltype(di)> valid_x, valid_y;
     const auto sx = snap(wx, valid_x), sy = snap(wy, valid_y);
     const auto inside = hn::Eq(mask, hn::Zero(di));

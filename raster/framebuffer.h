@@ -2,13 +2,13 @@
 //
 // Contract: colour is RGBA with 8 bits a channel; depth holds 24-bit unsigned normalised
 // values in uint32 (cleared to 0xFFFFFF, i.e. 1.0; a value above 0xFFFFFF written through
-// depthRow is not kept by a draw that reaches its tile: tile buffers hold 24 bits). Row 0 is the TOP row of the image, as
-// in a window-system buffer, so pixel (x, y) lives at index y * width + x. The optional
-// AOV planes (enabled with enableAovs) receive, per covered pixel, the interpolated
-// eye-space normal (renormalised), eye-space position and surface parameters (u, v), and
-// the ids of what covers it: the draw's object id (DrawOptions::object_id) and the
-// triangle's index in its draw's index list (clipped pieces keep their triangle's);
-// cleared to 0.
+// depthRow is not kept by a draw that reaches its tile: tile buffers hold 24 bits). Row 0
+// is the TOP row of the image, as in a window-system buffer, so pixel (x, y) lives at
+// index y * width + x. The optional AOV planes (enabled with enableAovs) receive, per
+// covered pixel, the interpolated eye-space normal (renormalised), eye-space position and
+// surface parameters (u, v), and the ids of what covers it: the draw's object id
+// (DrawOptions::object_id) and the triangle's index in its draw's index list (clipped
+// pieces keep their triangle's); cleared to 0.
 //
 // clear() is deferred: it records the clear values and marks the colour and the depth of
 // every kTileSize tile pending. The raster stage clears a tile just before it first draws

@@ -20,6 +20,7 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 
 #include <hwy/highway.h>
+#include <raster/viewport_lanes.h>
 
 HWY_BEFORE_NAMESPACE();
 namespace ffraster {
@@ -34,8 +35,8 @@ using VF = hn::Vec<DF>;
 
 constexpr int kShadedFloats = 28;
 
-// The records of the first `count` lanes, a bit each.
-HWY_INLINE unsigned firstRecords(int count) { return count >= 32 ? ~0u : (1u << count) - 1; }
+// The records of the first `count` (at most kVertexLanes) lanes, a bit each.
+HWY_INLINE unsigned firstRecords(int count) { return (1u << count) - 1; }
 
 // Quad j of a transposed vector: its first block to record j, its second (eight lanes) to
 // record j + 4, of the records in `records` (a bit each), `stride` floats apart.
@@ -168,24 +169,19 @@ void StoreRasterLanesSimd(const VertexLanes& v, const FaceColorLanes& front, con
   const DF df;
   const std::size_t lanes = hn::Lanes(df);
   float* out = reinterpret_cast<float*>(vertices);
-  const auto zero = hn::Zero(df);
   for (std::size_t o = 0; o < kVertexLanes && int(o) < count; o += lanes) {
     float* records = out + o * kRasterFloats;
     const unsigned all = firstRecords(count - int(o));
     const auto x = hn::Load(df, v.clip.c[0] + o), y = hn::Load(df, v.clip.c[1] + o);
     const auto z = hn::Load(df, v.clip.c[2] + o), w = hn::Load(df, v.clip.c[3] + o);
     storeQuads(x, y, z, w, records, kRasterFloats, all);
-    // setRasterPosition: the window position only inside the frustum (computeClipMask's
-    // ordered compares: NaN is outside), as Viewport::toWindow computes it.
-    const auto inside = hn::And(hn::And(hn::And(hn::Le(x, w), hn::Ge(hn::Add(x, w), zero)),
-                                        hn::And(hn::Le(y, w), hn::Ge(hn::Add(y, w), zero))),
-                                hn::And(hn::Ge(hn::Add(z, w), zero), hn::Le(z, w)));
+    // setRasterPosition: the window position only inside the frustum.
+    const hn::RebindToSigned<decltype(df)> di;
+    const auto inside = hn::RebindMask(df, hn::Eq(viewport_lanes::clipMaskLanes(df, x, y, z, w), hn::Zero(di)));
     std::uint8_t inside_bits[8] = {};
     hn::StoreMaskBits(df, inside, inside_bits);
-    const auto one_over_w = hn::Div(hn::Set(df, 1.0f), w);
-    const auto wx = hn::MulAdd(hn::Mul(x, one_over_w), hn::Set(df, t.scale_x), hn::Set(df, t.translate_x));
-    const auto wy = hn::MulAdd(hn::Mul(y, one_over_w), hn::Set(df, t.scale_y), hn::Set(df, t.translate_y));
-    const auto wz = hn::MulAdd(hn::Mul(z, one_over_w), hn::Set(df, 0.5f), hn::Set(df, 0.5f));
+    VF wx, wy, wz, one_over_w;
+    viewport_lanes::windowLanes(df, t, x, y, z, w, wx, wy, wz, one_over_w);
     storeQuads(wx, wy, wz, one_over_w, records + 4, kRasterFloats, all & inside_bits[0]);
     // setRasterColors: the colours the layout interpolates.
     auto storeColor = [&](const LaneBlock<4>& color, int slot) {
