@@ -26,7 +26,7 @@ struct RenderBudgetError : std::runtime_error {
 // The draw's working set (raster/pipeline.cpp's workspace: two chunk sets of set-ups, one
 // batch's vertex blocks, tile lists and tile buffers), kept between draws. Its size is
 // bounded by the batch, not the mesh: measured peak 157 MiB on hd_4m (1024 x 2048 torus,
-// batches of 2^18 triangles) and 75 MiB on the 262k scenes (docs/benchmarks.md,
+// batches of 2^18 triangles) and 75 MiB on the 262k scenes (docs/performance.md,
 // "Memory"); a mesh whose triangles reference vertices far apart in the index space
 // makes a batch touch more vertex blocks and can need more.
 inline constexpr std::uint64_t kPipelineWorkingSetBytes = 192ull << 20;

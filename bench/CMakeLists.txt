@@ -1,6 +1,6 @@
 # Benchmark: ffraster against Mesa llvmpipe on bench/*.json (test-only: links the oracle's
 # OSMesa context). Regenerate the documented table with
-#   build/bench/ffraster_bench --write docs/benchmarks.md
+#   build/bench/ffraster_bench --write docs/performance.md
 #
 # The culling kernel alone, on request only (not part of `all`, so CI does not build it):
 #   cmake --build build --target ffraster_cull_bench && build/bench/ffraster_cull_bench 25

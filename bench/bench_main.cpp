@@ -7,7 +7,7 @@
 // (clear + drawTriangles into a kept Framebuffer: the 8-bit image is then in memory).
 // After `--warmup` frames of each it prints the median frame time of each, the ratio
 // llvmpipe / ffraster and the 1 -> N thread speed-up. `--write FILE` replaces the table
-// between the bench-table markers of FILE (docs/benchmarks.md) with this run's, machine
+// between the bench-table markers of FILE (docs/performance.md) with this run's, machine
 // and date included, so the documented figures always come from one command.
 #include <bench/gl_bench.h>
 

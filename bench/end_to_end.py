@@ -19,7 +19,7 @@ With --write FILE the table replaces the text between `<!-- e2e-table:begin -->`
 `<!-- e2e-table:end -->` in FILE.
 
     bench/end_to_end.py --tool build/ffraster [--baseline OLD/ffraster] [--runs 5]
-                        [--write docs/benchmarks.md]
+                        [--write docs/performance.md]
 
 --baseline-commit SHA builds that commit of this repository once into
 build-baseline-SHA/ (a git worktree) and uses its tool as the baseline.
@@ -155,7 +155,7 @@ def format_table(rows, tools, runs, loads):
              f"median of {runs} runs in a row per tool, process start to file on disk; peak RSS is the largest "
              "of the runs; CPU is the median user + system time. Load average (1 min) "
              f"{loads[0]:.2f} before, {loads[1]:.2f} after. Regenerate: `bench/end_to_end.py "
-             "--tool build/ffraster --baseline-commit <before> --write docs/benchmarks.md`.", ""]
+             "--tool build/ffraster --baseline-commit <before> --write docs/performance.md`.", ""]
     if len(tools) == 2:
         lines += ["| what the user runs | target | before | now | × faster | CPU before → now | RSS before → now | same pixels |",
                   "|---|---|---:|---:|---:|---:|---:|:-:|"]

@@ -70,7 +70,7 @@ struct ExrScanlineImage {
 };
 
 // libdeflate's level for ZIP and ZIPS. Not an attribute: it changes how small the chunks
-// get, never a value. Measured in docs/benchmarks.md ("EXR encoding").
+// get, never a value. Measured in docs/performance.md ("EXR encoding").
 inline constexpr int kDeflateLevel = 1;
 
 void writeExrFile(const std::string& path, const ExrScanlineImage& image);

@@ -29,8 +29,8 @@
 namespace ffraster {
 
 // The set-up and binning unit, fixed for determinism. A tile reads one list per chunk that
-// binned to it: 4096 rather than 1024 makes a quarter as many, each a likely miss (session
-// 9: hd_262k -4 %, 4k_262k -2..5 %; 8192 within the spread of 4096).
+// binned to it: 4096 rather than 1024 makes a quarter as many, each a likely miss
+// (docs/performance.md, "Batches and chunks").
 inline constexpr std::size_t kChunkTriangles = 1 << 12;
 
 // What setup produced for one chunk of triangles, binned to tiles in primitive order.

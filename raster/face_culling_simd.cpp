@@ -74,7 +74,7 @@ HWY_INLINE hn::Vec<D> slotsOf(D d, const CullInput& input, hn::Vec<D> index) {
 // The three corners of the group's triangles from t on: the slots of its indices as they
 // lie (three corners a triangle), a vector at a time, then one 8-byte copy per corner.
 // Copies, not gathers: on the AVX-512 CPUs measured, 48 loads and stores take less time
-// than six 8-lane 64-bit gathers (docs/benchmarks.md, session 6).
+// than six 8-lane 64-bit gathers (docs/performance.md, "Culling before lighting").
 template <class D>
 HWY_INLINE void gatherGroup(D d, const CullInput& input, std::size_t t, GroupPositions& out) {
   const std::size_t n = hn::Lanes(d);

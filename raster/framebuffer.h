@@ -59,7 +59,7 @@ inline std::uint32_t unorm24FromTileDepth(std::uint32_t bits) {
 // The unit of the raster stage's parallel work and of deferred clears: a tile is only
 // ever drawn by one thread at a time, so its pending flag needs no synchronisation.
 inline constexpr int kTileBits = 7;
-inline constexpr int kTileSize = 1 << kTileBits;  // 128: 4k_262k 15.2 -> 14.9 ms, hd_4m 65.6 -> 64.9 (64 and 256 were slower)
+inline constexpr int kTileSize = 1 << kTileBits;  // 128: docs/performance.md, "Tiles and tile buffers"
 
 struct PixelRect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // half-open

@@ -21,9 +21,8 @@ namespace {
 // Triangles per batch. A batch rasterizes each of its tiles once, through a tile buffer
 // (a tile's pixels read in, unless its clear is pending, and written back); fewer, larger
 // batches read and write the framebuffer less, and 2^18 makes the 262k bench meshes one
-// batch (docs/benchmarks.md, session 9: 2^17 -> 2^18 took 4k_262k -4 %, hd_262k -4 %;
-// earlier, without tile buffers, 2^16 was 2-8 % slower and 2^18 within the spread). The
-// batch size changes no byte of the output.
+// batch (docs/performance.md, "Batches and chunks"). The batch size changes no byte of
+// the output.
 constexpr std::size_t kBatchTriangles = 1 << 18;
 // Overlap a batch's raster stage with the next batch's front end when its set-ups' bounds
 // hold fewer pixels than this per triangle of the batch (the front end dominates).
@@ -143,7 +142,7 @@ DrawStatistics drawTriangles(const PipelineState& state, const VertexShader& sha
     // When the front end dominates (dense meshes: small triangles, most culled), batch n + 1
     // is prepared while batch n rasterizes, so the raster tasks fill the threads the front
     // end's phases leave idle; when the raster stage dominates, running both at once
-    // costs more in cache than it saves (4K: 18.9 -> 21.2 ms a frame), so the batch
+    // costs more in cache than it saves (docs/performance.md, "Batches and chunks"), so the batch
     // rasterizes on its own. Either way batches rasterize one after another, in order,
     // and the bytes are the same.
     tbb::task_group rasterizing;

@@ -149,8 +149,8 @@ class ChunkAssembly {
   }
 
   // A group's set-ups, written here in cache, then to the chunk's records with streaming
-  // stores: a frame's records (tens of megabytes) are no longer read for ownership first
-  // (session 11: hd_262k 5.97 -> 5.67 ms, 4k_262k 9.94 -> 9.69, hd_4m 41.3 -> 40.5). Two
+  // stores, so a frame's records (tens of megabytes) are not read for ownership first
+  // (docs/performance.md, "Set-up records: 192 bytes, streamed"). Two
   // buffers: one group is copied out while the next is set up (flushGroup).
   TriangleSetup groups_[2][8];
   int current_ = 0;  // the group being set up

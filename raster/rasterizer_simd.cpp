@@ -313,7 +313,7 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading
       // In a tile buffer every block is drawn, covered or not (an empty block's depth and
       // colour rows go back unchanged): small triangles' blocks are covered or
       // not at random, and the branch's mispredictions cost more than the blocks' work
-      // (session 11: 4k_262k raster 6.17 -> 5.70 ms, hd_262k 2.39 -> 2.29).
+      // (docs/performance.md, "Branch-free blocks").
       if (!kTileBuffer && hn::AllFalse(di, covered)) continue;
       std::uint32_t* depth_at[kRows];
       std::uint32_t* color_at[kRows];
@@ -332,8 +332,8 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading
       }
       const auto color = shade(df, setup, shading, unit_alpha, fx, fy);
       // A tile buffer's colour rows too are read, blended and written whole: on the CPUs
-      // measured a masked store costs more than the load and blend (session 12, AMD Zen 4:
-      // hd_262k 5.26 -> 5.09 ms, 4k_262k 9.06 -> 8.88).
+      // measured a masked store costs more than the load and blend (docs/performance.md,
+      // "Whole rows in a tile buffer").
       if constexpr (kTileBuffer) {
         const auto old_color = loadRows<kRows, true>(d, pass, color_at);
         storeRows<kRows, true>(d, pass, hn::IfThenElse(pass, color, old_color), color_at);

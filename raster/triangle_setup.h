@@ -60,8 +60,8 @@ inline constexpr int kAovPlanes = 8;
 
 // The planes only some layouts interpolate: the secondary colour (separate specular) and
 // the AOV values. Kept apart from TriangleSetup so that a common draw's set-ups take three
-// cache lines, not five (a frame's set-ups are tens of megabytes: session 10, hd_262k
-// -5 %, 4k_262k -5 % with 192-byte set-ups against 312).
+// cache lines, not five (a frame's set-ups are tens of megabytes: docs/performance.md,
+// "Set-up records: 192 bytes, streamed").
 struct TriangleSetupExtras {
   AttributePlane secondary[kColorPlanes];  // secondary rgba, added to the primary
   AttributePlane aov[kAovPlanes];          // eye normal xyz, eye position xyz, uv (a / w planes)
