@@ -1,11 +1,15 @@
-// `ffraster bench [SCENE] [--frames N] [--threads N]`: how fast ffraster draws a scene.
+// `ffraster bench [SCENE] [--frames N] [--threads N] [--layout L]`: how fast ffraster draws
+// a scene.
 //
 // Contract: prepares the scene once (PreparedScene: every object's mesh built or read from
 // its file; timed), then renders `frames` frames after one warm-up frame, each being what
 // a frame costs: clear the framebuffer and draw every object (the 8-bit image is then in
 // memory). Prints one JSON line: the median frame in ms, triangles, pixels, the
 // preparation in ms (mesh_build_ms) and, for the median frame, the seconds per pipeline
-// stage from DrawStatistics, summed over the objects. No comparison with OpenGL here (the
+// stage from DrawStatistics, summed over the objects. `--layout` draws the scene with one
+// more piece of state that changes what set-up and the rasterizer interpolate (flat
+// shading, two-sided lighting, the separate specular colour, or every AOV plane), so each
+// layout's cost can be read against the plain draw of the same scene. No comparison with OpenGL here (the
 // product never links Mesa); bench/ffraster_bench does that.
 #include "command_line.h"
 
@@ -19,6 +23,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <cstdio>
 #include <memory>
 #include <vector>
@@ -27,11 +32,32 @@ namespace ffraster {
 
 namespace {
 
+enum class BenchLayout { kScene, kFlat, kTwoSided, kSeparateSpecular, kAovs };
+
 struct BenchArguments {
   std::string scene_path;  // empty: the embedded default scene
   int frames = 10;
   int threads = 0;
+  BenchLayout layout = BenchLayout::kScene;
 };
+
+const char* layoutName(BenchLayout layout) {
+  switch (layout) {
+    case BenchLayout::kScene: return "scene";
+    case BenchLayout::kFlat: return "flat";
+    case BenchLayout::kTwoSided: return "two_sided";
+    case BenchLayout::kSeparateSpecular: return "separate_specular";
+    case BenchLayout::kAovs: return "aovs";
+  }
+  return "scene";
+}
+
+// The scene's own state plus the layout's (AOVs are the framebuffer's, see runBench).
+void applyLayout(BenchLayout layout, Scene& scene) {
+  if (layout == BenchLayout::kFlat) scene.state.shade_model = ShadeModel::kFlat;
+  if (layout == BenchLayout::kTwoSided) scene.light_model.two_side = true;
+  if (layout == BenchLayout::kSeparateSpecular) scene.light_model.color_control = ColorControl::kSeparateSpecularColor;
+}
 
 struct TimedFrame {
   double ms;
@@ -49,6 +75,7 @@ int runBench(const BenchArguments& args) {
   } catch (const SceneError& e) {
     return fail(kExitBadInput, e.what());
   }
+  applyLayout(args.layout, scene);
   const int threads = args.threads > 0 ? args.threads : tbb::this_task_arena::max_concurrency();
   std::unique_ptr<PreparedScene> prepared;
   auto start = std::chrono::steady_clock::now();
@@ -64,6 +91,7 @@ int runBench(const BenchArguments& args) {
   const double mesh_ms = msSince(start);
 
   Framebuffer framebuffer(scene.image.width, scene.image.height);
+  if (args.layout == BenchLayout::kAovs) framebuffer.enableAovs();
   std::vector<TimedFrame> frames;
   for (int f = 0; f <= args.frames; ++f) {  // frame 0 is the warm-up
     start = std::chrono::steady_clock::now();
@@ -74,10 +102,10 @@ int runBench(const BenchArguments& args) {
   std::sort(frames.begin(), frames.end(), [](const TimedFrame& a, const TimedFrame& b) { return a.ms < b.ms; });
   const TimedFrame& m = frames[frames.size() / 2];
   std::printf(
-      "{\"scene\": \"%s\", \"threads\": %d, \"frames\": %d, \"median_frame_ms\": %.3f, "
+      "{\"scene\": \"%s\", \"layout\": \"%s\", \"threads\": %d, \"frames\": %d, \"median_frame_ms\": %.3f, "
       "\"triangles\": %llu, \"triangles_rasterized\": %llu, \"pixels\": %llu, "
       "\"vertex_ms\": %.3f, \"setup_ms\": %.3f, \"raster_ms\": %.3f, \"mesh_build_ms\": %.3f}\n",
-      args.scene_path.empty() ? "default" : args.scene_path.c_str(), threads, args.frames, m.ms,
+      args.scene_path.empty() ? "default" : args.scene_path.c_str(), layoutName(args.layout), threads, args.frames, m.ms,
       (unsigned long long)m.stats.triangles_in, (unsigned long long)m.stats.triangles_rasterized,
       (unsigned long long)(std::uint64_t(scene.image.width) * scene.image.height),
       m.stats.vertex_seconds * 1e3, m.stats.setup_seconds * 1e3, m.stats.raster_seconds * 1e3, mesh_ms);
@@ -92,6 +120,13 @@ void addBenchCommand(CLI::App& app, CommandResult& result) {
   command->add_option("scene", args->scene_path, "scene file (JSON); default: the built-in bumpy torus");
   command->add_option("--frames", args->frames, "timed frames after one warm-up")->check(CLI::Range(1, 100000));
   command->add_option("--threads", args->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  const std::map<std::string, BenchLayout> layouts = {{"scene", BenchLayout::kScene},
+                                                      {"flat", BenchLayout::kFlat},
+                                                      {"two_sided", BenchLayout::kTwoSided},
+                                                      {"separate_specular", BenchLayout::kSeparateSpecular},
+                                                      {"aovs", BenchLayout::kAovs}};
+  command->add_option("--layout", args->layout, "draw with this state added: scene (as the file says), flat, two_sided, separate_specular or aovs")
+      ->transform(CLI::CheckedTransformer(layouts, CLI::ignore_case));
   command->callback([args, &result] { result.exit_status = runBench(*args); });
 }
 

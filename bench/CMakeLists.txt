@@ -5,6 +5,7 @@
 # The culling kernel alone, on request only (not part of `all`, so CI does not build it):
 #   cmake --build build --target ffraster_cull_bench && build/bench/ffraster_cull_bench 25
 add_executable(ffraster_cull_bench EXCLUDE_FROM_ALL cull_bench.cpp)
+ffraster_use_raster_targets(ffraster_cull_bench)
 target_link_libraries(ffraster_cull_bench PRIVATE ffraster_raster)
 
 # Only with the oracle (FFRASTER_BUILD_TESTS and FFRASTER_BUILD_ORACLE): it links Mesa.

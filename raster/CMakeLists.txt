@@ -8,8 +8,14 @@ target_include_directories(ffraster_raster PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ffraster>)
 target_link_libraries(ffraster_raster PUBLIC glm::glm ffraster_fp_flags hwy::hwy PRIVATE TBB::tbb)
 # Highway targets never used (no fused multiply-add: raster/simd_kernels.h), so never built.
-# PUBLIC: every unit that includes Highway must see the same set (its dispatch tables).
-target_compile_definitions(ffraster_raster PUBLIC "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SSE4)")
+# PRIVATE: it sets which targets this library's dispatch tables hold, not a consumer's. The
+# project's own units that name those targets (the per-target tests and benches, which pin
+# Highway's dispatch to each of them) use the same set through ffraster_use_raster_targets().
+set(FFRASTER_HWY_DISABLED_TARGETS "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SSE4)" CACHE INTERNAL "")
+target_compile_definitions(ffraster_raster PRIVATE "${FFRASTER_HWY_DISABLED_TARGETS}")
+function(ffraster_use_raster_targets target)
+  target_compile_definitions(${target} PRIVATE "${FFRASTER_HWY_DISABLED_TARGETS}")
+endfunction()
 target_compile_definitions(ffraster_raster PUBLIC GLM_ENABLE_EXPERIMENTAL)
 
 # Only the portable code paths (no FMA clones, no SIMD kernel: Highway's static target

@@ -14,10 +14,6 @@
 #include <stdexcept>
 #include <type_traits>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 namespace ffraster {
 
 static_assert(std::is_nothrow_move_constructible_v<Framebuffer>,
@@ -65,42 +61,17 @@ void Framebuffer::clearPendingTiles(const PixelRect& rect) {
 
 namespace {
 
-// How many of `count` 4-byte pixels from `out` come before a 16-byte boundary.
-std::size_t pixelsBeforeAligned(const std::uint8_t* out, std::size_t count) {
-  const std::size_t misaligned = reinterpret_cast<std::uintptr_t>(out) & 15;
-  return std::min(count, misaligned == 0 ? 0 : (16 - misaligned) / 4);
-}
-
 // `count` copies of the 4 bytes `value` from `out`. Streaming: with non-temporal stores
 // for spans no draw is about to read (no read-for-ownership, no cache pollution); the
 // caller fences before anyone else reads them.
 void fill4(std::uint8_t* out, std::size_t count, const std::uint8_t (&value)[4], bool streaming) {
-  std::size_t i = 0;
-#if defined(__SSE2__)
+  std::uint32_t word;
+  std::memcpy(&word, value, 4);
   if (streaming) {
-    for (const std::size_t head = pixelsBeforeAligned(out, count); i < head; ++i) std::memcpy(out + 4 * i, value, 4);
-    std::int32_t word;
-    std::memcpy(&word, value, 4);
-    const __m128i v = _mm_set1_epi32(word);
-    for (; i + 4 <= count; i += 4) _mm_stream_si128(reinterpret_cast<__m128i*>(out + 4 * i), v);
+    fillStreaming4(out, count, word);
+    return;
   }
-#else
-  (void)streaming;
-#endif
-  for (; i < count; ++i) std::memcpy(out + 4 * i, value, 4);
-}
-
-// The `count` 4-byte pixels at `in` to `out`, with streaming stores (see fill4).
-void copyStreaming(std::uint8_t* out, const std::uint8_t* in, std::size_t count) {
-  std::size_t i = 0;
-#if defined(__SSE2__)
-  i = pixelsBeforeAligned(out, count);
-  std::memcpy(out, in, 4 * i);
-  const std::size_t aligned_bytes = (4 * (count - i)) & ~std::size_t(15);
-  copyStreaming16(out + 4 * i, in + 4 * i, aligned_bytes);
-  i += aligned_bytes / 4;
-#endif
-  std::memcpy(out + 4 * i, in + 4 * i, 4 * (count - i));
+  for (std::size_t i = 0; i < count; ++i) std::memcpy(out + 4 * i, &word, 4);
 }
 
 // The `count` depth values of a plane at `in` to a tile buffer at `out`, encoded
@@ -113,17 +84,7 @@ void loadTileDepth(std::uint32_t* out, const std::uint32_t* in, std::size_t coun
 // (unorm24FromTileDepth: a truncating conversion of an integral float), with streaming
 // stores (see fill4).
 void storeTileDepth(std::uint32_t* out, const std::uint32_t* in, std::size_t count) {
-  std::size_t i = 0;
-#if defined(__SSE2__)
-  for (const std::size_t head = pixelsBeforeAligned(reinterpret_cast<std::uint8_t*>(out), count); i < head; ++i) {
-    out[i] = unorm24FromTileDepth(in[i]);
-  }
-  for (; i + 4 <= count; i += 4) {
-    const __m128i depth = _mm_cvttps_epi32(_mm_loadu_ps(reinterpret_cast<const float*>(in + i)));
-    _mm_stream_si128(reinterpret_cast<__m128i*>(out + i), depth);
-  }
-#endif
-  for (; i < count; ++i) out[i] = unorm24FromTileDepth(in[i]);
+  storeTruncatedStreaming(out, in, count);
 }
 
 }  // namespace
@@ -190,7 +151,7 @@ void Framebuffer::storeTile(const PixelRect& rect, const TileBuffer& buffer) {
   const std::size_t n = std::size_t(rect.x1 - rect.x0);
   for (int y = rect.y0; y < rect.y1; ++y) {
     const std::size_t first = std::size_t(y) * width_ + rect.x0, at = std::size_t(y - rect.y0) * kTileSize;
-    copyStreaming(color_.data() + 4 * first, reinterpret_cast<const std::uint8_t*>(buffer.color.data() + at), n);
+    copyStreaming(color_.data() + 4 * first, buffer.color.data() + at, 4 * n);
     storeTileDepth(depth_.data() + first, buffer.depth.data() + at, n);
   }
   fenceStreamingStores();  // before the tile's task ends

@@ -11,9 +11,10 @@
 // FFRASTER_NO_CPU_DISPATCH (CMake FFRASTER_PORTABLE) compiles only Highway's static target
 // and no SIMD path, to prove the portable code alone gives the same bytes.
 //
-// CMake compiles every unit that includes Highway with the same HWY_DISABLED_TARGETS
-// (SSSE3 and SSE4 are never used, so never built), because Highway's dispatch table
-// layout depends on the set of compiled targets.
+// CMake compiles this library, and the units that pin its targets (the per-target tests),
+// with the same HWY_DISABLED_TARGETS (SSSE3 and SSE4 are never used, so never built),
+// because Highway's dispatch table layout depends on the set of compiled targets. It is
+// private to them: a program using the installed library chooses its own.
 #ifndef FFRASTER_RASTER_SIMD_KERNELS_H
 #define FFRASTER_RASTER_SIMD_KERNELS_H
 

@@ -1,44 +1,33 @@
-// Streaming stores: copies to memory that no one reads soon, with non-temporal stores
-// where the CPU has them (x86: SSE2 and up), plain copies elsewhere.
+// Streaming stores: writes to memory that no one reads soon, with the CPU's non-temporal
+// stores, so that the destination lines are not read for ownership first and do not fill
+// this core's caches (docs/performance.md, "Tiles and tile buffers").
 //
-// Contract: copyStreaming16 copies `bytes` (a multiple of 16) from `in` to `out`, `out`
-// 16-byte aligned, without reading the destination lines for ownership first and without
-// keeping them in this core's caches. copyStreamingLines does the same for whole cache
-// lines (`bytes` a multiple of 64, `out` 64-byte aligned) with the CPU's widest
-// non-temporal stores, up to one a line, so that a line's write-combining buffer fills
-// with one instruction (raster/streaming_stores.cpp, Highway; one dispatch a call, so for
-// a run of lines). The stores are weakly ordered: the writing thread calls
-// fenceStreamingStores before another thread may read them (a task's end, a lock's
-// release), and reads back its own stores in program order as usual.
+// Contract (raster/streaming_stores.cpp, written once with Highway, one dispatch a call):
+// - copyStreaming copies `bytes` from `in` to `out`, any alignment: the part of `out` from
+//   its first vector boundary to its last streams, the ends are plain stores.
+// - copyStreamingLines copies whole cache lines (`bytes` a multiple of 64, `out` 64-byte
+//   aligned) with the widest stores the CPU streams, up to one a line, so that a line's
+//   write-combining buffer fills with one instruction.
+// - fillStreaming4 writes `count` copies of the 4-byte `word` from `out` (4-byte aligned).
+// - storeTruncatedStreaming writes out[i] = int32(float with the bits in[i]), truncated,
+//   for `count` values (4-byte aligned): it decodes a tile buffer's depth
+//   (unorm24FromTileDepth, raster/framebuffer.h).
+// The stores are weakly ordered: the writing thread calls fenceStreamingStores before
+// another thread may read them (a task's end, a lock's release), and reads back its own
+// stores in program order as usual. Where the CPU has no streaming store, they are plain.
 #ifndef FFRASTER_RASTER_STREAMING_STORES_H
 #define FFRASTER_RASTER_STREAMING_STORES_H
 
 #include <cstddef>
-#include <cstring>
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include <cstdint>
 
 namespace ffraster {
 
-inline void copyStreaming16(void* out, const void* in, std::size_t bytes) {
-#if defined(__SSE2__)
-  auto* to = static_cast<__m128i*>(out);
-  const auto* from = static_cast<const __m128i*>(in);
-  for (std::size_t i = 0; i < bytes / 16; ++i) _mm_stream_si128(to + i, _mm_loadu_si128(from + i));
-#else
-  std::memcpy(out, in, bytes);
-#endif
-}
-
+void copyStreaming(void* out, const void* in, std::size_t bytes);
 void copyStreamingLines(void* out, const void* in, std::size_t bytes);
-
-inline void fenceStreamingStores() {
-#if defined(__SSE2__)
-  _mm_sfence();
-#endif
-}
+void fillStreaming4(void* out, std::size_t count, std::uint32_t word);
+void storeTruncatedStreaming(std::uint32_t* out, const std::uint32_t* in, std::size_t count);
+void fenceStreamingStores();
 
 }  // namespace ffraster
 

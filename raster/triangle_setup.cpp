@@ -243,10 +243,7 @@ bool setupTriangle(const SetupContext& context, const RasterVertex& v0, const Ra
 unsigned setupTriangles(const SetupContext& context, const SetupInput* in, int count,
                         TriangleSetup* const* out) {
   unsigned accepted = 0;
-  const InterpolationLayout& layout = context.layout;
-  const bool common_layout = !layout.flat && !layout.aovs && !layout.two_sided && !layout.separate_specular;
-  if (count == triangle_detail::kSetupGroup && common_layout &&
-      triangle_detail::setupTrianglesSimd(context, in, out, &accepted)) {
+  if (count == triangle_detail::kSetupGroup && triangle_detail::setupTrianglesSimd(context, in, out, &accepted)) {
     return accepted;
   }
   for (int k = 0; k < count; ++k) {

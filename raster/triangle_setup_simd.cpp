@@ -143,14 +143,26 @@ unsigned setupPositionsLanes(const SetupContext& context, const SetupInput* in, 
   return kept_bits;
 }
 
-// PlaneBuilder and its planes z, 1 / w and colour / w for the lanes of one vector, from
-// the vertices' window positions (window[i][c]: component c of vertex i) and primary
-// colours; plane p's a0, dadx, dady go to planes[p][0..2] at lane `first`.
-constexpr int kPlanes = 6;  // z, 1 / w, colour rgba / w
+// The varyings a layout interpolates with perspective, in groups of four consecutive
+// slots: the primary colour, the secondary colour, and the eight AOV values as two groups.
+// A group's base slot is per triangle (two-sided lighting picks the back colours of back
+// faces); its four planes go to a per-triangle target.
+constexpr int kMaxVaryingGroups = 4;
+constexpr int kMaxPlanes = 2 + 4 * kMaxVaryingGroups;  // z, 1 / w, then four a group
 
-template <class DF, class GetWindow, class GetColor>
-HWY_INLINE void planesOfLanes(DF df, const GetWindow& window, const GetColor& color, std::size_t first,
-                              LanesF (&planes)[kPlanes][3]) {
+struct VaryingGroups {
+  int count = 0;
+  int base[kMaxVaryingGroups][kSetupGroup];                 // first slot, per triangle
+  AttributePlane* target[kMaxVaryingGroups][kSetupGroup];  // its four planes, per triangle
+};
+
+// PlaneBuilder and its planes z, 1 / w and varying / w for the lanes of one vector, from
+// the vertices' window positions (window(i, c): component c of vertex i) and the groups'
+// varyings (varying(g, i, k): component k of group g at vertex i); plane p's a0, dadx, dady
+// go to planes[p][0..2] at lane `first`.
+template <int kGroups, class DF, class GetWindow, class GetVarying>
+HWY_INLINE void planesOfLanes(DF df, const GetWindow& window, const GetVarying& varying, std::size_t first,
+                              LanesF (&planes)[kMaxPlanes][3]) {
   const auto half = hn::Set(df, 0.5f);
   const auto x0c = hn::Sub(window(0, 0), half), y0c = hn::Sub(window(0, 1), half);
   const auto dx01 = hn::Sub(window(0, 0), window(1, 0)), dy01 = hn::Sub(window(0, 1), window(1, 1));
@@ -172,8 +184,11 @@ HWY_INLINE void planesOfLanes(DF df, const GetWindow& window, const GetColor& co
   const auto w0 = window(0, 3), w1 = window(1, 3), w2 = window(2, 3);  // 1 / w_clip
   plane(0, window(0, 2), window(1, 2), window(2, 2));
   plane(1, w0, w1, w2);
-  for (int k = 0; k < 4; ++k) {  // perspective: the planes of colour / w_clip
-    plane(2 + k, hn::Mul(color(0, k), w0), hn::Mul(color(1, k), w1), hn::Mul(color(2, k), w2));
+  for (int g = 0; g < kGroups; ++g) {
+    for (int k = 0; k < 4; ++k) {  // perspective: the planes of varying / w_clip
+      plane(2 + 4 * g + k, hn::Mul(varying(g, 0, k), w0), hn::Mul(varying(g, 1, k), w1),
+            hn::Mul(varying(g, 2, k), w2));
+    }
   }
 }
 
@@ -206,52 +221,113 @@ HWY_INLINE void transposeFour(DF df, const float* const* p, hn::Vec<DF> (&out)[4
 }
 #endif
 
-// The planes of the group's accepted triangles (setupPlanes for the common layout).
-void setupPlanesLanes(const GroupVertices& v, unsigned accepted, TriangleSetup* const* out) {
+// The planes z, 1 / w and those of `groups` for every triangle of the group (rejected ones
+// too: their planes are not written out).
+template <int kGroups>
+void planesOfGroup(const GroupVertices& v, const VaryingGroups& groups, LanesF (&planes)[kMaxPlanes][3]) {
   const hn::CappedTag<float, kSetupGroup> df;
   const std::size_t lanes = hn::Lanes(df);
   const float* position[3][kSetupGroup];
-  const float* primary[3][kSetupGroup];
+  const float* values[kMaxVaryingGroups][3][kSetupGroup];
   for (int i = 0; i < 3; ++i) {
     for (int t = 0; t < kSetupGroup; ++t) {
       position[i][t] = &v[t][i]->window.x;
-      primary[i][t] = &v[t][i]->varyings[varying::kFrontPrimary];
+      for (int g = 0; g < kGroups; ++g) values[g][i][t] = &v[t][i]->varyings[groups.base[g][t]];
     }
   }
-  LanesF planes[kPlanes][3];
 #if HWY_HAVE_SCALABLE
   // Sizeless vectors cannot be held in arrays: gather lane by lane into memory.
-  LanesF window[3][4], color[3][4];
+  LanesF window[3][4], varying[kMaxVaryingGroups][3][4];
   for (int i = 0; i < 3; ++i) {
     for (int t = 0; t < kSetupGroup; ++t) {
       for (int k = 0; k < 4; ++k) {
         window[i][k].lane[t] = position[i][t][k];
-        color[i][k].lane[t] = primary[i][t][k];
+        for (int g = 0; g < kGroups; ++g) varying[g][i][k].lane[t] = values[g][i][t][k];
       }
     }
   }
   for (std::size_t first = 0; first < std::size_t(kSetupGroup); first += lanes) {
     auto window_at = [&](int i, int k) { return hn::Load(df, window[i][k].lane + first); };
-    auto color_at = [&](int i, int k) { return hn::Load(df, color[i][k].lane + first); };
-    planesOfLanes(df, window_at, color_at, first, planes);
+    auto varying_at = [&](int g, int i, int k) { return hn::Load(df, varying[g][i][k].lane + first); };
+    planesOfLanes<kGroups>(df, window_at, varying_at, first, planes);
   }
 #else
   for (std::size_t first = 0; first < std::size_t(kSetupGroup); first += lanes) {
-    hn::Vec<decltype(df)> window[3][4], color[3][4];
+    hn::Vec<decltype(df)> window[3][4], varying[kGroups > 0 ? kGroups : 1][3][4];
     for (int i = 0; i < 3; ++i) {
       transposeFour(df, position[i] + first, window[i]);
-      transposeFour(df, primary[i] + first, color[i]);
+      for (int g = 0; g < kGroups; ++g) transposeFour(df, values[g][i] + first, varying[g][i]);
     }
     auto window_at = [&](int i, int k) { return window[i][k]; };
-    auto color_at = [&](int i, int k) { return color[i][k]; };
-    planesOfLanes(df, window_at, color_at, first, planes);
+    auto varying_at = [&](int g, int i, int k) { return varying[g][i][k]; };
+    planesOfLanes<kGroups>(df, window_at, varying_at, first, planes);
   }
 #endif
+}
+
+// Which groups the layout interpolates, and where each triangle's planes go (setupPlanes:
+// setupColorPlanes and the AOV planes). Flat colours have no group: they are constant.
+VaryingGroups varyingGroupsOf(const InterpolationLayout& layout, unsigned accepted, TriangleSetup* const* out) {
+  VaryingGroups groups;
+  auto add = [&](auto base_of, auto target_of) {
+    for (int t = 0; t < kSetupGroup; ++t) {
+      const bool kept = accepted >> t & 1;
+      groups.base[groups.count][t] = base_of(t, kept);
+      groups.target[groups.count][t] = kept ? target_of(*out[t]) : nullptr;
+    }
+    ++groups.count;
+  };
+  // Rejected triangles read the front slots: any valid slot does, their planes are dropped.
+  auto back = [&](int t, bool kept) { return kept && layout.two_sided && !out[t]->front_facing; };
+  if (!layout.flat) {
+    add([&](int t, bool kept) { return back(t, kept) ? varying::kBackPrimary : varying::kFrontPrimary; },
+        [](TriangleSetup& o) { return o.color; });
+    if (layout.separate_specular) {
+      add([&](int t, bool kept) { return back(t, kept) ? varying::kBackSecondary : varying::kFrontSecondary; },
+          [](TriangleSetup& o) { return o.extras->secondary; });
+    }
+  }
+  if (layout.aovs) {
+    add([](int, bool) { return varying::kEyeNormal; }, [](TriangleSetup& o) { return o.extras->aov; });
+    add([](int, bool) { return varying::kEyeNormal + 4; }, [](TriangleSetup& o) { return o.extras->aov + 4; });
+  }
+  return groups;
+}
+
+// Flat colours: the provoking vertex's (vertex 2, which set-up never swaps), constant.
+void setFlatColors(const InterpolationLayout& layout, const RasterVertex& provoking, TriangleSetup& o) {
+  const bool back = layout.two_sided && !o.front_facing;
+  const int primary = back ? varying::kBackPrimary : varying::kFrontPrimary;
+  const int secondary = back ? varying::kBackSecondary : varying::kFrontSecondary;
+  for (int k = 0; k < kColorPlanes; ++k) o.color[k] = {provoking.varyings[primary + k], 0.0f, 0.0f};
+  if (!layout.separate_specular) return;
+  for (int k = 0; k < kColorPlanes; ++k) o.extras->secondary[k] = {provoking.varyings[secondary + k], 0.0f, 0.0f};
+}
+
+// The planes of the group's accepted triangles (setupPlanes, for every layout).
+void setupPlanesLanes(const InterpolationLayout& layout, const GroupVertices& v, unsigned accepted,
+                      TriangleSetup* const* out) {
+  const VaryingGroups groups = varyingGroupsOf(layout, accepted, out);
+  LanesF planes[kMaxPlanes][3];
+  switch (groups.count) {
+    case 0: planesOfGroup<0>(v, groups, planes); break;
+    case 1: planesOfGroup<1>(v, groups, planes); break;
+    case 2: planesOfGroup<2>(v, groups, planes); break;
+    case 3: planesOfGroup<3>(v, groups, planes); break;
+    default: planesOfGroup<4>(v, groups, planes); break;
+  }
+  auto planeOf = [&](int p, int t) -> AttributePlane {
+    return {planes[p][0].lane[t], planes[p][1].lane[t], planes[p][2].lane[t]};
+  };
   for (int t = 0; t < kSetupGroup; ++t) {
     if (!(accepted >> t & 1)) continue;
     TriangleSetup& o = *out[t];
-    AttributePlane* targets[kPlanes] = {&o.z, &o.one_over_w, &o.color[0], &o.color[1], &o.color[2], &o.color[3]};
-    for (int p = 0; p < kPlanes; ++p) *targets[p] = {planes[p][0].lane[t], planes[p][1].lane[t], planes[p][2].lane[t]};
+    o.z = planeOf(0, t);
+    o.one_over_w = planeOf(1, t);
+    for (int g = 0; g < groups.count; ++g) {
+      for (int k = 0; k < 4; ++k) groups.target[g][t][k] = planeOf(2 + 4 * g + k, t);
+    }
+    if (layout.flat) setFlatColors(layout, *v[t][2], o);
   }
 }
 #endif  // FFRASTER_SIMD_KERNEL_TARGET
@@ -264,7 +340,7 @@ bool SetupTrianglesSimd(const SetupContext& context, const SetupInput* in, Trian
     for (int i = 0; i < 3; ++i) v[t][i] = in[t].v[i];
   }
   *accepted = setupPositionsLanes(context, in, v, out);
-  setupPlanesLanes(v, *accepted, out);
+  setupPlanesLanes(context.layout, v, *accepted, out);
   return true;
 #else
   (void)context, (void)in, (void)out, (void)accepted;

@@ -159,14 +159,36 @@ void expectSameSetup(const TriangleSetup& a, const TriangleSetup& b, int lane) {
   EXPECT_TRUE(samePlane(a.z, b.z)) << lane;
   EXPECT_TRUE(samePlane(a.one_over_w, b.one_over_w)) << lane;
   for (int k = 0; k < 4; ++k) EXPECT_TRUE(samePlane(a.color[k], b.color[k])) << lane << " colour " << k;
+  ASSERT_EQ(a.extras == nullptr, b.extras == nullptr) << lane;
+  if (!a.extras) return;
+  for (int k = 0; k < kColorPlanes; ++k) {
+    EXPECT_TRUE(samePlane(a.extras->secondary[k], b.extras->secondary[k])) << lane << " secondary " << k;
+  }
+  for (int k = 0; k < kAovPlanes; ++k) EXPECT_TRUE(samePlane(a.extras->aov[k], b.extras->aov[k])) << lane << " aov " << k;
+}
+
+// Every interpolation layout: each flag alone, all together, and the pairs set-up treats
+// together (two-sided with separate specular, flat with AOVs).
+std::vector<InterpolationLayout> everyLayout() {
+  std::vector<InterpolationLayout> layouts;
+  for (int bits = 0; bits < 16; ++bits) {
+    InterpolationLayout layout;
+    layout.separate_specular = bits & 1;
+    layout.two_sided = bits & 2;
+    layout.flat = bits & 4;
+    layout.aovs = bits & 8;
+    layouts.push_back(layout);
+  }
+  return layouts;
 }
 
 // Random triangles of every size and winding, some degenerate in float (collinear window
 // positions whose snapped area is not zero) or with NaN / huge attributes, small ones and
 // ones far beyond the viewport (edges past int32) up to the snapping limit, a few with a
-// position that does not snap (NaN, 1e30), under every cull mode and front face: the
-// batch of eight gives exactly what setupTriangle gives one by one. Once per Highway
-// target: the SIMD kernel (which must take the batch there) against the portable code.
+// position that does not snap (NaN, 1e30), under every cull mode, front face and
+// interpolation layout: the batch of eight gives exactly what setupTriangle gives one by
+// one. Once per Highway target: the SIMD kernel (which must take the batch there, for every
+// layout) against the portable code.
 class SetupKernel : public PerSimdTarget {};
 
 TEST_P(SetupKernel, EightAtATimeGivesWhatOneAtATimeGives) {
@@ -182,11 +204,16 @@ TEST_P(SetupKernel, EightAtATimeGivesWhatOneAtATimeGives) {
   for (const Scale scale : {Scale{-2.0f, 70.0f, 30.0f}, Scale{-3000.0f, 3000.0f, 3000.0f},
                             Scale{-2097000.0f, 2097000.0f, 2097000.0f}})
   for (CullMode cull : {CullMode::kNone, CullMode::kBack, CullMode::kFront, CullMode::kFrontAndBack})
-  for (FrontFace front_face : {FrontFace::kCcw, FrontFace::kCw}) {
+  for (FrontFace front_face : {FrontFace::kCcw, FrontFace::kCw})
+  for (const InterpolationLayout& layout : everyLayout()) {
     std::uniform_real_distribution<float> position(scale.low, scale.high), size(0.05f, scale.max_size);
     SetupContext context = contextFor(64, 48, cull);
     context.raster.front_face = front_face;
-    for (int round = 0; round < 150; ++round) {
+    context.layout = layout;
+    const bool extras = needsSetupExtras(layout);
+    SCOPED_TRACE(testing::Message() << "flat " << layout.flat << " two-sided " << layout.two_sided
+                                    << " separate specular " << layout.separate_specular << " aovs " << layout.aovs);
+    for (int round = 0; round < 20; ++round) {
       std::vector<RasterVertex> vertices(24);
       for (int i = 0; i < 24; ++i) {
         const float cx = position(random), cy = position(random), extent = size(random);
@@ -194,7 +221,7 @@ TEST_P(SetupKernel, EightAtATimeGivesWhatOneAtATimeGives) {
         v.window = glm::vec4(cx + extent * value(random), cy + extent * value(random), value(random), one_over_w(random));
         if (random() % 53 == 0) v.window[random() % 2] = unsnappable[random() % std::size(unsnappable)];
         for (float& f : v.varyings) f = value(random);
-        if (random() % 29 == 0) v.varyings[random() % 4] = awkward[random() % std::size(awkward)];
+        if (random() % 29 == 0) v.varyings[random() % varying::kCount] = awkward[random() % std::size(awkward)];
         if (i % 3 == 2 && random() % 7 == 0) {  // on the line through the other two: float area ~ 0
           const glm::vec4 a = vertices[i - 2].window, b = vertices[i - 1].window;
           v.window = glm::vec4(a.x + 2.0f * (b.x - a.x), a.y + 2.0f * (b.y - a.y), v.window.z, v.window.w);
@@ -202,9 +229,12 @@ TEST_P(SetupKernel, EightAtATimeGivesWhatOneAtATimeGives) {
       }
       SetupInput in[8];
       TriangleSetup batch[8], single[8];
+      TriangleSetupExtras batch_extras[8], single_extras[8];
       TriangleSetup* out[8];
       bool expected[8];
       for (int t = 0; t < 8; ++t) {
+        batch[t].extras = extras ? &batch_extras[t] : nullptr;
+        single[t].extras = extras ? &single_extras[t] : nullptr;
         for (int k = 0; k < 3; ++k) {
           in[t].v[k] = &vertices[3 * t + k];
           in[t].s[k] = snapWindow(vertices[3 * t + k].window);

@@ -8,6 +8,7 @@ file(GLOB FFRASTER_TEST_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/apps/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(ffraster_tests ${FFRASTER_TEST_SOURCES} oiio_module_environment.cpp)
+ffraster_use_raster_targets(ffraster_tests)  # the per-target tests pin each of them
 target_link_libraries(ffraster_tests PRIVATE ffraster_cli ffraster_io ffraster_scene OpenImageIO::OpenImageIO
   GTest::gtest GTest::gtest_main TBB::tbb)
 target_compile_definitions(ffraster_tests PRIVATE

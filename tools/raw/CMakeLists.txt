@@ -13,5 +13,6 @@ endif()
 find_package(hwy QUIET)
 if(TARGET hwy::hwy)
   target_link_libraries(ffraster_render_raw PRIVATE hwy::hwy)
+  ffraster_use_raster_targets(ffraster_render_raw)  # it reports the library's pick of target
   target_compile_definitions(ffraster_render_raw PRIVATE FFRASTER_RAW_HAVE_HWY=1)
 endif()
