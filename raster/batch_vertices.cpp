@@ -1,6 +1,7 @@
 // Vertex batches (the vertices of one batch, shaded around culling): see batch_vertices.h
 // for the contract.
 #include <raster/batch_vertices.h>
+#include <raster/tuning.h>
 
 #include <tbb/parallel_for.h>
 
@@ -12,9 +13,6 @@ namespace ffraster {
 
 namespace {
 
-// Indices marked per task: fixed ranges, so the work split never depends on the threads
-// (nor does the marked set, a union).
-constexpr std::size_t kMarkingRange = 3 * 1024;
 
 }  // namespace
 

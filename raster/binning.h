@@ -19,6 +19,7 @@
 #include <raster/huge_pages.h>
 #include <raster/rasterizer.h>
 #include <raster/triangle_setup.h>
+#include <raster/tuning.h>
 
 #include <tbb/enumerable_thread_specific.h>
 
@@ -27,11 +28,6 @@
 #include <vector>
 
 namespace ffraster {
-
-// The set-up and binning unit, fixed for determinism. A tile reads one list per chunk that
-// binned to it: 4096 rather than 1024 makes a quarter as many, each a likely miss
-// (docs/performance.md, "Batches and chunks").
-inline constexpr std::size_t kChunkTriangles = 1 << 12;
 
 // What setup produced for one chunk of triangles, binned to tiles in primitive order.
 struct ChunkBins {

@@ -12,12 +12,13 @@
 #ifndef FFRASTER_RASTER_BLOCK_MARKING_H
 #define FFRASTER_RASTER_BLOCK_MARKING_H
 
+#include <raster/tuning.h>
+
 #include <cstddef>
 #include <cstdint>
 
 namespace ffraster {
 
-inline constexpr int kVertexBlockBits = 8;  // vertices are shaded in blocks of 256 indices
 inline constexpr std::size_t kVertexBlock = std::size_t(1) << kVertexBlockBits;
 inline constexpr std::uint32_t kNoSlot = ~std::uint32_t(0);  // block_slot: not referenced
 inline constexpr std::uint32_t kMarked = kNoSlot - 1;        // referenced, slot not yet assigned

@@ -25,6 +25,7 @@
 #define FFRASTER_RASTER_FRAMEBUFFER_H
 
 #include <raster/huge_pages.h>
+#include <raster/tuning.h>
 
 #include <glm/glm.hpp>
 
@@ -56,10 +57,10 @@ inline std::uint32_t unorm24FromTileDepth(std::uint32_t bits) {
   return std::uint32_t(std::int32_t(value));
 }
 
-// The unit of the raster stage's parallel work and of deferred clears: a tile is only
-// ever drawn by one thread at a time, so its pending flag needs no synchronisation.
-inline constexpr int kTileBits = 7;
-inline constexpr int kTileSize = 1 << kTileBits;  // 128: docs/performance.md, "Tiles and tile buffers"
+// The unit of the raster stage's parallel work and of deferred clears (kTileBits,
+// raster/tuning.h): a tile is only ever drawn by one thread at a time, so its pending flag
+// needs no synchronisation.
+inline constexpr int kTileSize = 1 << kTileBits;
 
 struct PixelRect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // half-open

@@ -6,6 +6,7 @@
 #include <raster/primitive_assembly.h>
 #include <raster/rasterizer.h>
 #include <raster/triangle_setup.h>
+#include <raster/tuning.h>
 
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
@@ -17,16 +18,6 @@
 namespace ffraster {
 
 namespace {
-
-// Triangles per batch. A batch rasterizes each of its tiles once, through a tile buffer
-// (a tile's pixels read in, unless its clear is pending, and written back); fewer, larger
-// batches read and write the framebuffer less, and 2^18 makes the 262k bench meshes one
-// batch (docs/performance.md, "Batches and chunks"). The batch size changes no byte of
-// the output.
-constexpr std::size_t kBatchTriangles = 1 << 18;
-// Overlap a batch's raster stage with the next batch's front end when its set-ups' bounds
-// hold fewer pixels than this per triangle of the batch (the front end dominates).
-constexpr std::size_t kOverlapBelowPixelsPerTriangle = 4;
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point start) {

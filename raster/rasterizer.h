@@ -16,6 +16,7 @@
 
 #include <raster/framebuffer.h>
 #include <raster/triangle_setup.h>
+#include <raster/tuning.h>
 
 #include <algorithm>
 #include <cstddef>
@@ -74,11 +75,6 @@ inline bool boundsInTile(const TriangleSetup& setup, const PixelRect& tile, Pixe
   return rect.x0 < rect.x1 && rect.y0 < rect.y1;
 }
 
-// How far ahead in a tile's lists set-ups are prefetched. They are often written by the
-// other core, or long enough ago to have left its caches; dense meshes' pixel-sized
-// triangles take a fraction of a miss's latency each (hd_4m raster 25.3 ms two ahead,
-// 23.5 six, 21.7 ten; the 262k scenes within the spread).
-inline constexpr int kPrefetchAhead = 8;
 
 // A set-up's lines, asked for kPrefetchAhead triangles before it is drawn.
 inline void prefetchSetup(const TriangleSetup& setup) {
@@ -111,8 +107,6 @@ class TriangleCursor {
   std::size_t k_ = 0;
 };
 
-// How many lists past the ahead cursor's have their index arrays asked for.
-inline constexpr int kListsAhead = 3;
 
 // Calls draw(setup) for every triangle of the lists in order, prefetching ahead: the
 // set-ups kPrefetchAhead triangles ahead, and the index arrays of the lists after the

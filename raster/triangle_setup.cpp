@@ -2,6 +2,7 @@
 #include <raster/triangle_setup.h>
 
 #include <raster/triangle_setup_simd.h>
+#include <raster/tuning.h>
 
 #include <algorithm>
 #include <cassert>
@@ -55,7 +56,6 @@ EdgeFunction makeEdge(const FixedPoint& a, const FixedPoint& b) {
 }
 
 // Pixel bounds of the samples the snapped triangle can cover, clipped to the viewport.
-constexpr int kSmallBoundsSamples = 16;
 
 struct PixelBounds {
   int x_min, y_min, x_max, y_max;

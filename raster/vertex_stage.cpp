@@ -4,6 +4,7 @@
 #include <raster/cpu_dispatch.h>
 #include <raster/raster_vertex.h>
 #include <raster/triangle_setup.h>
+#include <raster/tuning.h>
 #include <raster/vertex_stage_simd.h>
 
 #include <algorithm>
@@ -106,10 +107,6 @@ FixedFunctionVertexShader::FixedFunctionVertexShader(const PipelineState& state,
     : processing_(state), arrays_(arrays) {}
 
 namespace {
-
-// One or two vertices cost less one at a time than as a padded group of eight, whose
-// dependency chain then has nothing to overlap with.
-constexpr std::size_t kShortestLaneRun = 3;
 
 // The current colour in every lane, no secondary colour (lighting off).
 void splatColor(const glm::vec4& color, FaceColorLanes& out) {
