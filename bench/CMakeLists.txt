@@ -20,3 +20,12 @@ target_include_directories(ffraster_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(ffraster_bench PRIVATE ffraster_gl_oracle ffraster_io ffraster_scene TBB::tbb
   PkgConfig::OSMESA PkgConfig::GLU ffraster_fp_flags)
 target_compile_definitions(ffraster_bench PRIVATE FFRASTER_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# Depth and normals against Intel Embree 3 (Debian's libembree-dev), when it is installed:
+#   build/bench/ffraster_embree_bench [SCENE.json ...] [--frames N] [--threads N]
+find_package(embree 3 QUIET)
+if(embree_FOUND)
+  add_executable(ffraster_embree_bench embree_bench.cpp)
+  target_link_libraries(ffraster_embree_bench PRIVATE ffraster_scene embree TBB::tbb ffraster_fp_flags)
+  target_compile_definitions(ffraster_embree_bench PRIVATE FFRASTER_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endif()

@@ -15,6 +15,7 @@ packages=(
   libosmesa6-dev libglu1-mesa-dev   # test-only: the OpenGL oracle (Mesa llvmpipe)
   python3-dev pybind11-dev python3-pybind11 python3-numpy   # the Python module (python/)
   python3-pytest python3-opengl     # test-only: its pytest suite; bench/pyopengl_osmesa.py
+  libembree-dev                     # bench-only: depth + normals against Intel Embree (bench/embree_bench.cpp)
 )
 source tools/lib/apt.sh
 install_missing_packages "${packages[@]}"
