@@ -155,7 +155,7 @@ def format_table(rows, tools, runs, loads):
              f"median of {runs} runs in a row per tool, process start to file on disk; peak RSS is the largest "
              "of the runs; CPU is the median user + system time. Load average (1 min) "
              f"{loads[0]:.2f} before, {loads[1]:.2f} after. Regenerate: `bench/end_to_end.py "
-             "--tool build/ffraster --baseline-commit <before> --write docs/performance.md`.", ""]
+             "--write docs/performance.md` (`--baseline OLD/ffraster` adds a column for another build).", ""]
     if len(tools) == 2:
         lines += ["| what the user runs | target | before | now | × faster | CPU before → now | RSS before → now | same pixels |",
                   "|---|---|---:|---:|---:|---:|---:|:-:|"]
