@@ -5,6 +5,7 @@
 #include <raster/fragment_output.h>
 #include <raster/plane_test_util.h>
 #include <raster/rasterizer.h>
+#include <raster/rasterizer_simd.h>
 #include <raster/simd_targets_test_util.h>
 #include <raster/triangle_setup.h>
 
@@ -86,7 +87,9 @@ std::vector<TriangleSetup> randomSetups(const Options& options, std::uint32_t se
     }
     TriangleSetup setup;
     if (needsSetupExtras(context.layout)) setup.extras = &extras.emplace_back();
-    if (setupTriangle(context, v[0], v[1], v[2], v[2], setup)) setups.push_back(setup);
+    if (!setupTriangle(context, v[0], v[1], v[2], v[2], setup)) continue;
+    setup.primitive = std::uint32_t(setups.size() * 2654435761u);  // any distinct ids
+    setups.push_back(setup);
   }
   return setups;
 }
@@ -118,6 +121,7 @@ Framebuffer draw(const std::vector<TriangleSetup>& setups, const Options& option
   FragmentState state;
   state.depth_test = options.depth_test;
   state.layout = options.layout;
+  state.object_id = 0xC0FFEEu;
   std::vector<std::uint32_t> in_order(setups.size());
   for (std::size_t i = 0; i < in_order.size(); ++i) in_order[i] = std::uint32_t(i);
   const std::vector<TriangleList> lists = cutIntoLists(setups, in_order);
@@ -165,6 +169,8 @@ void expectSameBytes(const Framebuffer& fast, const Framebuffer& scalar, const O
     EXPECT_TRUE(sameBytes(fast.aovs().eye_normal, scalar.aovs().eye_normal));
     EXPECT_TRUE(sameBytes(fast.aovs().eye_position, scalar.aovs().eye_position));
     EXPECT_TRUE(sameBytes(fast.aovs().uv, scalar.aovs().uv));
+    EXPECT_TRUE(sameBytes(fast.aovs().object_id, scalar.aovs().object_id));
+    EXPECT_TRUE(sameBytes(fast.aovs().primitive_id, scalar.aovs().primitive_id));
   }
   // Without a depth test, depth stays at the clear value: count colour changes instead.
   if (options.depth_test) {
@@ -346,6 +352,32 @@ TEST_P(RasterizerKernel, AovsOnMatchScalar) {
   options.layout.aovs = true;
   options.layout.separate_specular = true;
   expectFastPathMatchesScalar(options, 10);
+  options.layout.separate_specular = false;
+  options.layout.flat = true;
+  options.depth_test = false;
+  expectFastPathMatchesScalar(options, 11);
+}
+
+// Every layout runs the kernel: on a SIMD target rasterizeRectSimd draws a triangle of
+// each layout (and does not hand it back to the portable loop).
+TEST_P(RasterizerKernel, EveryLayoutRunsTheKernel) {
+  for (int bits = 0; bits < 16; ++bits) {
+    Options options;
+    options.layout.separate_specular = bits & 1;
+    options.layout.two_sided = bits & 2;
+    options.layout.flat = bits & 4;
+    options.layout.aovs = bits & 8;
+    options.count = 1;
+    std::deque<TriangleSetupExtras> extras;
+    const TriangleSetup setup = randomSetups(options, 12, extras).front();
+    Framebuffer framebuffer(options.width, options.height);
+    if (options.layout.aovs) framebuffer.enableAovs();
+    framebuffer.clear(glm::vec4(0.0f));
+    FragmentState state;
+    state.layout = options.layout;
+    const PixelRect rect{setup.x_min, setup.y_min, setup.x_max + 1, setup.y_max + 1};
+    EXPECT_TRUE(raster_detail::rasterizeRectSimd(setup, state, rect, framebuffer.prepareRect(rect))) << bits;
+  }
 }
 
 // The set-up's bound: when it says the edges fit int32, every value the eight-pixel loop

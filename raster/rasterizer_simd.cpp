@@ -7,7 +7,9 @@
 // multiply-adds), the 24-bit conversion (clamp as an ordered compare and a min that maps
 // NaN to 0, multiply, round to nearest even; kept as a float's bits in a tile buffer,
 // whose depth is encoded so: tileDepthFromUnorm24), the GL_LESS test, 1 / w by exact division,
-// each colour plane times w, the colour sum, and the 8-bit conversion. Edge values step in
+// each colour plane times w, the colour sum, the 8-bit conversion, and with AOVs each AOV
+// plane times w and the normal renormalised (1 / sqrt of its squared length, summed x, y,
+// then z), stored lane by lane into the AOV planes. Edge values step in
 // wrapping 32-bit arithmetic: a lane's value is exact wherever the pixel lies in the
 // rectangle, which the caller checked fits int32; other lanes are masked out, and masked
 // lanes neither read nor write memory (so neighbouring tiles, drawn by other threads, are
@@ -230,23 +232,63 @@ HWY_INLINE bool unitAlpha(const TriangleSetup& setup, const Shading& layout) {
 class AnyShading {
  public:
   explicit AnyShading(const FragmentState& state)
-      : flat_(state.layout.flat), separate_specular_(state.layout.separate_specular), depth_test_(state.depth_test) {}
+      : flat_(state.layout.flat), separate_specular_(state.layout.separate_specular), depth_test_(state.depth_test),
+        aovs_(state.layout.aovs), object_id_(state.object_id) {}
   bool flat() const { return flat_; }
   bool separateSpecular() const { return separate_specular_; }
   bool depthTest() const { return depth_test_; }
+  bool aovs() const { return aovs_; }
+  std::uint32_t objectId() const { return object_id_; }
 
  private:
-  bool flat_, separate_specular_, depth_test_;
+  bool flat_, separate_specular_, depth_test_, aovs_;
+  std::uint32_t object_id_;
 };
 
 struct CommonShading {
   static bool covers(const FragmentState& state) {
-    return state.depth_test && !state.layout.flat && !state.layout.separate_specular;
+    return state.depth_test && !state.layout.flat && !state.layout.separate_specular && !state.layout.aovs;
   }
   static constexpr bool flat() { return false; }
   static constexpr bool separateSpecular() { return false; }
   static constexpr bool depthTest() { return true; }
+  static constexpr bool aovs() { return false; }
+  static constexpr std::uint32_t objectId() { return 0; }
 };
+
+// writeAovs for the block's passing lanes (lane i is pixel (px + i % width, py + i / width)):
+// the AOV planes over w, the normal renormalised where its length is positive, written to
+// the framebuffer's planes (AOV draws never use a tile buffer) with the draw's object id
+// and the triangle's primitive id.
+template <class D, class DF>
+HWY_INLINE void writeAovLanes(D d, DF df, const TriangleSetup& setup, std::uint32_t object_id, hn::Mask<D> pass,
+                              int px, int py, int width, hn::Vec<DF> fx, hn::Vec<DF> fy, const RasterTarget& target) {
+  assert(!target.tile_buffer && target.x_origin == 0 && target.y_origin == 0 && target.aovs);
+  if (hn::AllFalse(d, pass)) return;
+  constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / 4;
+  alignas(64) std::uint32_t on[kMaxLanes];
+  alignas(64) float values[kAovPlanes][kMaxLanes];
+  hn::Store(hn::VecFromMask(d, pass), d, on);
+  const auto w = hn::Div(hn::Set(df, 1.0f), planeAt(df, setup.one_over_w, fx, fy));
+  for (int k = 0; k < kAovPlanes; ++k) hn::Store(hn::Mul(planeAt(df, setup.extras->aov[k], fx, fy), w), df, values[k]);
+  const auto nx = hn::Load(df, values[0]), ny = hn::Load(df, values[1]), nz = hn::Load(df, values[2]);
+  const auto length_squared = hn::Add(hn::Add(hn::Mul(nx, nx), hn::Mul(ny, ny)), hn::Mul(nz, nz));
+  const auto scale = hn::Div(hn::Set(df, 1.0f), hn::Sqrt(length_squared));
+  const auto positive = hn::Gt(length_squared, hn::Zero(df));
+  hn::Store(hn::IfThenElse(positive, hn::Mul(nx, scale), nx), df, values[0]);
+  hn::Store(hn::IfThenElse(positive, hn::Mul(ny, scale), ny), df, values[1]);
+  hn::Store(hn::IfThenElse(positive, hn::Mul(nz, scale), nz), df, values[2]);
+  AovBuffers& aovs = *target.aovs;
+  for (int i = 0; i < int(hn::Lanes(d)); ++i) {
+    if (!on[i]) continue;
+    const std::size_t index = std::size_t(py + i / width) * target.stride + std::size_t(px + i % width);
+    aovs.eye_normal[index] = glm::vec3(values[0][i], values[1][i], values[2][i]);
+    aovs.eye_position[index] = glm::vec3(values[3][i], values[4][i], values[5][i]);
+    aovs.uv[index] = glm::vec2(values[6][i], values[7][i]);
+    aovs.object_id[index] = object_id;
+    aovs.primitive_id[index] = setup.primitive;
+  }
+}
 
 // The rectangle in blocks of kRows rows of Lanes(d) / kRows pixels; kTileBuffer: the
 // target is a tile buffer, with margins (depth and colour are read and written in whole
@@ -339,6 +381,7 @@ HWY_NOINLINE void rasterizeBlocks(D d, const TriangleSetup& setup, const Shading
         storeRows<kRows, true>(d, pass, hn::IfThenElse(pass, color, old_color), color_at);
       } else {
         storeRows<kRows, false>(d, pass, color, color_at);
+        if (shading.aovs()) writeAovLanes(d, df, setup, shading.objectId(), pass, px, py, width, fx, fy, target);
       }
     }
     row_e0 = hn::Add(row_e0, step_rows0);
@@ -419,7 +462,6 @@ HWY_INLINE void withShading(const FragmentState& state, Draw&& draw) {
 bool RasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, const PixelRect& r,
                        const RasterTarget& target) {
 #if FFRASTER_SIMD_KERNEL_TARGET
-  if (state.layout.aovs) return false;
   bool drawn = false;
   withShading(state, [&](const auto& shading) { drawn = rasterizeRect(setup, shading, r, target); });
   return drawn;
@@ -432,7 +474,6 @@ bool RasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, c
 bool RasterizeTriangleListsSimd(const TriangleList* lists, std::size_t list_count, const FragmentState& state,
                                 const PreparedTile& tile) {
 #if FFRASTER_SIMD_KERNEL_TARGET
-  if (state.layout.aovs) return false;
   withShading(state, [&](const auto& shading) {
     raster_detail::forEachTriangle(lists, list_count, [&](const TriangleSetup& setup) {
       PixelRect r;

@@ -4,7 +4,8 @@
 // `rect` (pending clears done) exactly as the portable loop of rasterizer.cpp does, bit
 // for bit, on the best SIMD target this CPU runs (raster/simd_kernels.h), and returns
 // true; it draws nothing and returns false where it does not apply: a target without a
-// fused multiply-add, a draw with AOVs, or edge values that leave int32 in the rectangle.
+// fused multiply-add, or edge values that leave int32 in the rectangle. Every layout is
+// drawn, AOVs included (into the framebuffer's planes: an AOV draw has no tile buffer).
 // rasterizeTriangleListsSimd does the same for a tile's whole lists, with one dispatch.
 #ifndef FFRASTER_RASTER_RASTERIZER_SIMD_H
 #define FFRASTER_RASTER_RASTERIZER_SIMD_H
