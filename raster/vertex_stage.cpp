@@ -179,17 +179,18 @@ void FixedFunctionVertexProcessing::processBatch(const glm::vec3* positions, con
   }
 }
 
-// Without AOVs, every varying the layout reads is in the lanes: the raster vertices are
-// written from them. With AOVs (eye values and uv too), through ShadedVertex records.
+// Every varying a layout reads is in the lanes (with AOVs, the eye values too, and uv from
+// the arrays): the raster vertices are written from them.
 void FixedFunctionVertexProcessing::processBatchRaster(const glm::vec3* positions, const glm::vec3* normals,
                                                        const glm::vec2* uvs, std::size_t count,
                                                        const Viewport& viewport, const InterpolationLayout& layout,
                                                        RasterVertex* out) const {
-  if (!layout.aovs && count >= kShortestLaneRun && vertexLanesAvailable()) {
+  if (count >= kShortestLaneRun && vertexLanesAvailable()) {
     processLanes(positions, normals, count,
                  [&](std::size_t k, int real, const VertexLanes& lanes, const FaceColorLanes& front,
                      const FaceColorLanes& back) {
-                   stage_detail::storeRasterLanes(lanes, front, back, real, viewport, layout, out + k);
+                   stage_detail::storeRasterLanes(lanes, front, back, uvs ? uvs + k : nullptr, real, viewport, layout,
+                                                  out + k);
                  });
     return;
   }

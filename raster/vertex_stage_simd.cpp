@@ -158,16 +158,23 @@ void StoreShadedLanesSimd(const VertexLanes& v, const FaceColorLanes& front, con
 #endif
 }
 
-void StoreRasterLanesSimd(const VertexLanes& v, const FaceColorLanes& front, const FaceColorLanes& back, int count,
-                          const Viewport::Transform& t, const InterpolationLayout& layout, RasterVertex* vertices) {
+void StoreRasterLanesSimd(const VertexLanes& v, const FaceColorLanes& front, const FaceColorLanes& back,
+                          const glm::vec2* uv, int count, const Viewport::Transform& t,
+                          const InterpolationLayout& layout, RasterVertex* vertices) {
 #if FFRASTER_VERTEX_LANES_VIA_AVX2
-  N_AVX2::StoreRasterLanesSimd(v, front, back, count, t, layout, vertices);
+  N_AVX2::StoreRasterLanesSimd(v, front, back, uv, count, t, layout, vertices);
 #elif FFRASTER_SIMD_KERNEL_TARGET
   constexpr int kRasterFloats = int(sizeof(RasterVertex) / sizeof(float));
   static_assert(offsetof(RasterVertex, window) == 4 * sizeof(float), "layout");
   static_assert(offsetof(RasterVertex, varyings) == 8 * sizeof(float), "layout");
   const DF df;
   const std::size_t lanes = hn::Lanes(df);
+  // uv: the given values, padded with zeros past count (lanes not stored), or zero.
+  alignas(32) glm::vec2 padded_uv[kVertexLanes] = {};
+  if (uv && count < kVertexLanes) {
+    std::copy_n(uv, count, padded_uv);
+    uv = padded_uv;
+  }
   float* out = reinterpret_cast<float*>(vertices);
   for (std::size_t o = 0; o < kVertexLanes && int(o) < count; o += lanes) {
     float* records = out + o * kRasterFloats;
@@ -189,14 +196,25 @@ void StoreRasterLanesSimd(const VertexLanes& v, const FaceColorLanes& front, con
                  hn::Load(df, color.c[3] + o), records + 8 + slot, kRasterFloats, all);
     };
     storeColor(front.primary, varying::kFrontPrimary);
-    if (layout.separate_specular) storeColor(front.secondary, varying::kFrontSecondary);
-    if (layout.two_sided) {
+    if (layout.separate_specular || layout.aovs) storeColor(front.secondary, varying::kFrontSecondary);
+    if (layout.two_sided || layout.aovs) {
       storeColor(back.primary, varying::kBackPrimary);
       storeColor(back.secondary, varying::kBackSecondary);
     }
+    if (!layout.aovs) continue;
+    // setRasterVaryings' AOV values: eye normal and position, uv (slots 16 to 23).
+    static_assert(varying::kEyePosition == varying::kEyeNormal + 3 && varying::kUv == varying::kEyeNormal + 6,
+                  "two quads of AOV varyings");
+    auto u = hn::Zero(df), w_uv = hn::Zero(df);
+    if (uv) hn::LoadInterleaved2(df, &uv[o].x, u, w_uv);
+    storeQuads(hn::Load(df, v.eye_normal.c[0] + o), hn::Load(df, v.eye_normal.c[1] + o),
+               hn::Load(df, v.eye_normal.c[2] + o), hn::Load(df, v.eye_position.c[0] + o),
+               records + 8 + varying::kEyeNormal, kRasterFloats, all);
+    storeQuads(hn::Load(df, v.eye_position.c[1] + o), hn::Load(df, v.eye_position.c[2] + o), u, w_uv,
+               records + 8 + varying::kEyeNormal + 4, kRasterFloats, all);
   }
 #else
-  (void)v, (void)front, (void)back, (void)count, (void)t, (void)layout, (void)vertices;
+  (void)v, (void)front, (void)back, (void)uv, (void)count, (void)t, (void)layout, (void)vertices;
 #endif
 }
 
@@ -218,9 +236,10 @@ void storeShadedLanes(const VertexLanes& v, const FaceColorLanes& front, const F
   HWY_DYNAMIC_DISPATCH(StoreShadedLanesSimd)(v, front, back, uv, count, out);
 }
 
-void storeRasterLanes(const VertexLanes& v, const FaceColorLanes& front, const FaceColorLanes& back, int count,
-                      const Viewport& viewport, const InterpolationLayout& layout, RasterVertex* out) {
-  HWY_DYNAMIC_DISPATCH(StoreRasterLanesSimd)(v, front, back, count, viewport.transform(), layout, out);
+void storeRasterLanes(const VertexLanes& v, const FaceColorLanes& front, const FaceColorLanes& back,
+                      const glm::vec2* uv, int count, const Viewport& viewport, const InterpolationLayout& layout,
+                      RasterVertex* out) {
+  HWY_DYNAMIC_DISPATCH(StoreRasterLanesSimd)(v, front, back, uv, count, viewport.transform(), layout, out);
 }
 }  // namespace stage_detail
 }  // namespace ffraster

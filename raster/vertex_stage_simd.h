@@ -6,10 +6,11 @@
 // from the blocks, uv from uv[0, count) (or (0, 0) when uv is null). Data movement only,
 // so the records have the blocks' bits. Only on a kernel target (vertexLanesAvailable(),
 // which vertex_stage_simd.cpp defines too). storeRasterLanes writes the first `count`
-// RasterVertex records of one block of lanes as setRasterPosition and the layout's colours
-// would (toRasterVertex without AOVs): clip; the window position, by Viewport::toWindow's
-// operations (an exact division, products and fused multiply-adds), where the clip
-// position is inside the frustum; the colours the layout interpolates.
+// RasterVertex records of one block of lanes as toRasterVertices would: clip; the window
+// position, by Viewport::toWindow's operations (an exact division, products and fused
+// multiply-adds), where the clip position is inside the frustum; the colours the layout
+// interpolates; with AOVs every colour, the eye normal and position, and uv from
+// uv[0, count) (or (0, 0) when uv is null), as setRasterVaryings does.
 #ifndef FFRASTER_RASTER_VERTEX_STAGE_SIMD_H
 #define FFRASTER_RASTER_VERTEX_STAGE_SIMD_H
 
@@ -22,8 +23,9 @@ namespace ffraster::stage_detail {
 
 void storeShadedLanes(const VertexLanes& v, const FaceColorLanes& front, const FaceColorLanes& back,
                       const glm::vec2* uv, int count, ShadedVertex* out);
-void storeRasterLanes(const VertexLanes& v, const FaceColorLanes& front, const FaceColorLanes& back, int count,
-                      const Viewport& viewport, const InterpolationLayout& layout, RasterVertex* out);
+void storeRasterLanes(const VertexLanes& v, const FaceColorLanes& front, const FaceColorLanes& back,
+                      const glm::vec2* uv, int count, const Viewport& viewport, const InterpolationLayout& layout,
+                      RasterVertex* out);
 
 }  // namespace ffraster::stage_detail
 
