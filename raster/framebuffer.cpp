@@ -74,19 +74,6 @@ void fill4(std::uint8_t* out, std::size_t count, const std::uint8_t (&value)[4],
   for (std::size_t i = 0; i < count; ++i) std::memcpy(out + 4 * i, &word, 4);
 }
 
-// The `count` depth values of a plane at `in` to a tile buffer at `out`, encoded
-// (tileDepthFromUnorm24; a loop the compiler vectorises).
-void loadTileDepth(std::uint32_t* out, const std::uint32_t* in, std::size_t count) {
-  for (std::size_t i = 0; i < count; ++i) out[i] = tileDepthFromUnorm24(in[i]);
-}
-
-// The `count` encoded depth values of a tile buffer at `in` to a plane at `out`, decoded
-// (unorm24FromTileDepth: a truncating conversion of an integral float), with streaming
-// stores (see fill4).
-void storeTileDepth(std::uint32_t* out, const std::uint32_t* in, std::size_t count) {
-  storeTruncatedStreaming(out, in, count);
-}
-
 }  // namespace
 
 // `count` pixels of colour (RGBA8) or depth (uint32) take the clear value.

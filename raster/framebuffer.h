@@ -24,98 +24,15 @@
 #ifndef FFRASTER_RASTER_FRAMEBUFFER_H
 #define FFRASTER_RASTER_FRAMEBUFFER_H
 
-#include <raster/huge_pages.h>
-#include <raster/tuning.h>
+#include <raster/deferred_clear.h>
+#include <raster/planes.h>
+#include <raster/tile_buffer.h>
 
 #include <glm/glm.hpp>
 
-#include <atomic>
 #include <cstdint>
-#include <cstring>
-#include <mutex>
-#include <utility>
-#include <vector>
 
 namespace ffraster {
-
-inline constexpr std::uint32_t kDepthMax = 0xFFFFFFu;  // 2^24 - 1, a 24-bit depth buffer
-
-// A tile buffer's depth (TileBuffer) holds each 24-bit value d as the bits of float(d):
-// exact (d < 2^24), and ordered as d is (non-negative floats order as their bits read as
-// integers), so the depth test compares the bits as it would compare d. The SIMD kernel
-// then makes a fragment's depth with one rounding instruction and no conversion to an
-// integer. loadTile encodes, storeTile decodes; the planes hold d itself.
-inline std::uint32_t tileDepthFromUnorm24(std::uint32_t depth) {
-  const float value = float(std::int32_t(depth));
-  std::uint32_t bits;
-  std::memcpy(&bits, &value, sizeof bits);
-  return bits;
-}
-inline std::uint32_t unorm24FromTileDepth(std::uint32_t bits) {
-  float value;
-  std::memcpy(&value, &bits, sizeof value);
-  return std::uint32_t(std::int32_t(value));
-}
-
-// The unit of the raster stage's parallel work and of deferred clears (kTileBits,
-// raster/tuning.h): a tile is only ever drawn by one thread at a time, so its pending flag
-// needs no synchronisation.
-inline constexpr int kTileSize = 1 << kTileBits;
-
-struct PixelRect {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // half-open
-};
-
-// A plane of pixels. Its storage is not written when allocated: the first touch of its
-// pages is the deferred clear's (or the draw's), tile by tile on the raster threads, in
-// parallel and in cache, instead of a single-threaded fill of 16-100 MB before the draw.
-template <typename T>
-using Plane = HugePageVector<T>;
-
-struct AovBuffers {
-  Plane<glm::vec3> eye_normal;
-  Plane<glm::vec3> eye_position;
-  Plane<glm::vec2> uv;
-  Plane<std::uint32_t> object_id;
-  Plane<std::uint32_t> primitive_id;
-};
-
-// Raw pixel access for the raster stage, valid inside the rectangle it was prepared for:
-// pixel (x, y) is colorRow(y)[4 * (x - x_origin)] and depthRow(y)[x - x_origin]. The
-// framebuffer's own planes have origin (0, 0) and a stride of its width; a tile buffer's
-// origin is its tile's corner.
-struct RasterTarget {
-  std::uint8_t* color;   // RGBA8, row-major
-  std::uint32_t* depth;  // row-major
-  AovBuffers* aovs;      // nullptr without AOVs (only the framebuffer's own planes have them)
-  int stride;            // pixels from one row to the next
-  int x_origin = 0, y_origin = 0;
-  // True for a tile buffer (private to its thread, with margins): the colour and depth of the
-  // kTileMarginRows rows below any row of the tile and of the kTileMarginPixels pixels
-  // after any pixel may be read and written back, so the SIMD kernel reads and writes whole
-  // blocks (which later loads of the same pixels take straight from the store) instead of
-  // masked lanes (which they must wait for until the store has reached the cache, and
-  // whose masked stores cost more); and its depth is encoded (tileDepthFromUnorm24).
-  bool tile_buffer = false;
-  std::uint8_t* colorRow(int y) const { return color + std::size_t(y - y_origin) * stride * 4; }
-  std::uint32_t* depthRow(int y) const { return depth + std::size_t(y - y_origin) * stride; }
-};
-
-// One tile's colour and depth in buffers of their own (Framebuffer::loadTile, storeTile).
-// A raster thread reuses its buffer from tile to tile, so it stays in cache: the tile's
-// clear is written there, not to the framebuffer (which would read every line for
-// ownership first), and the framebuffer is written once per visit of the tile (per batch
-// that reaches it), with streaming stores.
-// Its depth is encoded (tileDepthFromUnorm24), and its colour and depth have margins
-// (RasterTarget::tile_buffer): the pixels past its last row that a block of a rectangle in
-// the tile may reach, rows of kTileSize pixels.
-inline constexpr int kTileMarginRows = 3;     // a block of 4 rows starting at the tile's last row
-inline constexpr int kTileMarginPixels = 7;  // a block row of 8 pixels starting at a row's last pixel
-struct TileBuffer {
-  static constexpr std::size_t kPixels = std::size_t(kTileSize) * (kTileSize + kTileMarginRows) + kTileMarginPixels;
-  std::vector<std::uint32_t> color = std::vector<std::uint32_t>(kPixels);  // RGBA8
-  std::vector<std::uint32_t> depth = std::vector<std::uint32_t>(kPixels);
-};
 
 class Framebuffer {
  public:
@@ -163,32 +80,8 @@ class Framebuffer {
   static std::uint64_t bytesNeeded(int width, int height, bool with_aovs);
 
  private:
-  // The parts of a tile that may wait for the recorded clear (bits of a pending flag).
-  static constexpr std::uint8_t kColorPending = 1;  // colour, and the AOVs with it
-  static constexpr std::uint8_t kDepthPending = 2;
-
-  // Which tiles still wait for the recorded clear, and in which parts. Copyable and movable
-  // (a copy gets its own mutex); the moves do not throw, so a framebuffer moves (never
-  // copies) when a container of them grows.
-  struct PendingClears {
-    std::vector<std::uint8_t> tiles;  // per tile, row-major: its pending parts
-    // The parts some tile may still have pending (tiles drawn since do not unset them).
-    std::atomic<std::uint8_t> parts{0};
-    std::mutex resolving;  // serialises concurrent resolves of const readers
-    PendingClears() = default;
-    PendingClears(const PendingClears& other) : tiles(other.tiles), parts(other.parts.load()) {}
-    PendingClears(PendingClears&& other) noexcept : tiles(std::move(other.tiles)), parts(other.parts.exchange(0)) {}
-    PendingClears& operator=(const PendingClears& other) {
-      tiles = other.tiles;
-      parts = other.parts.load();
-      return *this;
-    }
-    PendingClears& operator=(PendingClears&& other) noexcept {
-      tiles = std::move(other.tiles);
-      parts = other.parts.exchange(0);
-      return *this;
-    }
-  };
+  static constexpr std::uint8_t kColorPending = DeferredClears::kColorPending;
+  static constexpr std::uint8_t kDepthPending = DeferredClears::kDepthPending;
 
   std::uint8_t& pendingFlag(int tile_x, int tile_y) const {
     return pending_.tiles[std::size_t(tile_y) * tileColumns() + tile_x];
@@ -209,7 +102,7 @@ class Framebuffer {
   bool has_aovs_ = false;
   mutable AovBuffers aovs_;
   std::uint8_t clear_rgba_[4] = {0, 0, 0, 0};
-  mutable PendingClears pending_;
+  mutable DeferredClears pending_;
 };
 
 }  // namespace ffraster

@@ -11,7 +11,7 @@
 // - fillStreaming4 writes `count` copies of the 4-byte `word` from `out` (4-byte aligned).
 // - storeTruncatedStreaming writes out[i] = int32(float with the bits in[i]), truncated,
 //   for `count` values (4-byte aligned): it decodes a tile buffer's depth
-//   (unorm24FromTileDepth, raster/framebuffer.h).
+//   (unorm24FromTileDepth, raster/tile_buffer.h).
 // The stores are weakly ordered: the writing thread calls fenceStreamingStores before
 // another thread may read them (a task's end, a lock's release), and reads back its own
 // stores in program order as usual. Where the CPU has no streaming store, they are plain.
