@@ -94,7 +94,7 @@ void writeFrame(const DrawnFrame& frame, const FramePipelineOptions& options) {
   const AovFileOptions& aov_options = options.aov_options;
   const FramePlan& plan = *frame.plan;
   if (plan.write_beauty) {
-    writeImage(plan.beauty_path, frame.framebuffer, options.image_options, {{kSceneHashKey, beautyStamp(frame.scene)}});
+    writeImage(plan.beauty_path, frame.framebuffer, options.image_options, {{kSceneHashKey, beautyStamp(frame.scene, plan.beauty_path, options.image_options)}});
   }
   if (plan.write_aovs) {
     writeAovFile(plan.aov_path, frame.scene, frame.framebuffer, aov_options,

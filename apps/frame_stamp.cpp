@@ -27,7 +27,7 @@ std::string aovSettings(const AovFileOptions& options) {
   char background[16];
   std::snprintf(background, sizeof background, "%08x", unsigned(bits));
   return std::string("normal_space=") + (options.normal_space == NormalSpace::kEye ? "eye" : "world") +
-         " depth_background=" + background + " compression=" + compressionName(options.compression);
+         " depth_background=" + background + " compression=" + compressionName(options.compression) + " beauty=" + exrBeautyName(options.beauty);
 }
 
 }  // namespace
@@ -47,8 +47,9 @@ std::string sha256Hex(const std::string& bytes) {
   return hex;
 }
 
-std::string beautyStamp(const Scene& frame_scene) {
-  return "sha256:" + sha256Hex("ffraster-beauty-v1\n" + sceneToJson(frame_scene));
+std::string beautyStamp(const Scene& frame_scene, const std::string& beauty_path, const ImageWriteOptions& options) {
+  const std::string exr = lowerExtension(beauty_path) == ".exr" ? "\nexr_beauty=" + exrBeautyName(options.exr_beauty) : "";
+  return "sha256:" + sha256Hex("ffraster-beauty-v1\n" + sceneToJson(frame_scene) + exr);
 }
 
 std::string aovStamp(const Scene& frame_scene, const AovFileOptions& options) {

@@ -6,9 +6,10 @@
 // (GNU Nettle's, a library small enough to cost nothing at start-up, unlike OpenSSL's
 // libcrypto) of a text that names the kind of file and everything its bytes
 // depend on:
-//   beauty: "ffraster-beauty-v1\n" + sceneToJson(frame scene)
+//   beauty: "ffraster-beauty-v1\n" + sceneToJson(frame scene), and for an .exr beauty
+//           "\nexr_beauty=linear|display"
 //   AOVs:   "ffraster-aovs-v1\n" + sceneToJson(frame scene) + "\nnormal_space=eye|world
-//           depth_background=<float bits, hex> compression=<name>"
+//           depth_background=<float bits, hex> compression=<name> beauty=linear|display"
 // where the frame scene is the scene with that frame's camera (the turntable's orbit
 // applied), so the camera is part of it. The thread count is not: output never depends on
 // it. Every output file carries its stamp under kSceneHashKey (PNG tEXt, EXR string
@@ -18,6 +19,7 @@
 #define FFRASTER_APPS_FRAME_STAMP_H
 
 #include <io/aov_file.h>
+#include <io/image_file.h>
 #include <scene/scene.h>
 
 #include <string>
@@ -27,7 +29,8 @@ namespace ffraster {
 inline constexpr const char* kSceneHashKey = "ffraster:scene-hash";
 
 std::string sha256Hex(const std::string& bytes);
-std::string beautyStamp(const Scene& frame_scene);
+std::string beautyStamp(const Scene& frame_scene, const std::string& beauty_path = "",
+                        const ImageWriteOptions& options = {});
 std::string aovStamp(const Scene& frame_scene, const AovFileOptions& options);
 bool fileHasStamp(const std::string& path, const std::string& stamp);
 

@@ -57,7 +57,7 @@ int runRender(const RenderArguments& args) {
   if (const int status = planOrFail(args, plan); status != 0) return status;
   const bool show_progress = progressWanted(args.quiet);
   if (args.skip_existing) {
-    skipUpToDateOutputs(plan, args.aov_options);
+    skipUpToDateOutputs(plan, args.aov_options, args.image_options);
     if (show_progress && plan.skipped_frames > 0) {
       std::fprintf(stderr, "ffraster: %d frame(s) already up to date, skipped\n", plan.skipped_frames);
     }
@@ -96,6 +96,19 @@ void addAovOptions(CLI::App& command, RenderArguments& args) {
       ->transform(CLI::CheckedTransformer(types));
 }
 
+// --exr-beauty: the R, G, B of every EXR written, the AOV file's and an .exr beauty's alike.
+void addExrBeautyOption(CLI::App& command, RenderArguments& args) {
+  command.add_option_function<ExrBeauty>(
+             "--exr-beauty",
+             [&args](const ExrBeauty& beauty) {
+               args.aov_options.beauty = beauty;
+               args.image_options.exr_beauty = beauty;
+             },
+             "R G B of EXR files: linear (scene-linear Rec.709, the sRGB decode; default) or display "
+             "(the 8-bit values / 255, tagged sRGB)")
+      ->transform(CLI::CheckedTransformer(exrBeautyNames()));
+}
+
 void addSequenceOptions(CLI::App& command, RenderArguments& args) {
   command.add_option("--frames", args.frames, "render frames A-B (or one frame N); paths take out.####.png or out.%04d.png");
   command.add_option("--orbit", args.orbit_degrees,
@@ -125,6 +138,7 @@ void addRenderCommand(CLI::App& app, CommandResult& result) {
                           std::to_string(kDefaultPngCompression))
       ->check(CLI::Range(0, 9));
   addAovOptions(*command, *args);
+  addExrBeautyOption(*command, *args);
   addSequenceOptions(*command, *args);
   command->add_option("--export-mesh", args->mesh_path, "also write the mesh as drawn to this PLY file");
   command->add_option("--max-memory", args->max_memory, "refuse renders needing more (K, M, G, KiB, ...; default half the RAM)")

@@ -174,11 +174,11 @@ Scene frameScene(const RenderPlan& plan, const FramePlan& frame) {
   return scene;
 }
 
-void skipUpToDateOutputs(RenderPlan& plan, const AovFileOptions& aov_options) {
+void skipUpToDateOutputs(RenderPlan& plan, const AovFileOptions& aov_options, const ImageWriteOptions& image_options) {
   std::vector<FramePlan> pending;
   for (FramePlan& frame : plan.frames) {
     const Scene scene = frameScene(plan, frame);
-    frame.write_beauty = !fileHasStamp(frame.beauty_path, beautyStamp(scene));
+    frame.write_beauty = !fileHasStamp(frame.beauty_path, beautyStamp(scene, frame.beauty_path, image_options));
     frame.write_aovs = !frame.aov_path.empty() && !fileHasStamp(frame.aov_path, aovStamp(scene, aov_options));
     if (frame.write_beauty || frame.write_aovs) {
       pending.push_back(std::move(frame));

@@ -80,7 +80,7 @@ struct RenderPlan {
 
 RenderPlan planRender(const RenderArguments& args);
 Scene frameScene(const RenderPlan& plan, const FramePlan& frame);
-void skipUpToDateOutputs(RenderPlan& plan, const AovFileOptions& aov_options);
+void skipUpToDateOutputs(RenderPlan& plan, const AovFileOptions& aov_options, const ImageWriteOptions& image_options);
 
 }  // namespace ffraster
 

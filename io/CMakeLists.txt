@@ -13,7 +13,7 @@ target_compile_definitions(ffraster_io PRIVATE
 # Every use of OpenImageIO, in a module opened with dlopen only when a format other than
 # PNG is written or read: Debian's OpenImageIO maps ~260 libraries, which cost ~0.45 s at
 # start-up. Built next to the tool (build/), installed in the libdir.
-add_library(ffraster_oiio MODULE oiio/oiio_module.cpp)
+add_library(ffraster_oiio MODULE oiio/oiio_module.cpp srgb_decode.cpp)
 target_include_directories(ffraster_oiio PRIVATE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(ffraster_oiio PRIVATE glm::glm ffraster_fp_flags OpenImageIO::OpenImageIO)
 set_target_properties(ffraster_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}

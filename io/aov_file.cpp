@@ -2,6 +2,7 @@
 #include <io/aov_file.h>
 
 #include <io/cryptomatte.h>
+#include <io/exr_beauty.h>
 #include <io/exr_file.h>
 #include <io/image_file.h>
 #include <scene/scene_file.h>
@@ -29,17 +30,6 @@ glm::dmat3 normalTransform(const Scene& scene, NormalSpace space) {
   if (space == NormalSpace::kEye) return glm::dmat3(1.0);
   // The view is a rotation and a translation, so its inverse rotation is the transpose.
   return glm::transpose(glm::dmat3(viewMatrix(scene.camera)));
-}
-
-// A channel whose row y holds value(i) of pixels i = y * width .. y * width + width - 1.
-template <typename Sample, typename Value>
-ExrChannel pixelChannel(std::string name, ExrPixelType type, int width, Value value) {
-  static_assert(sizeof(Sample) == 2 || sizeof(Sample) == 4, "EXR samples are HALF, FLOAT or UINT");
-  return {std::move(name), type, [width, value](int y, void* row) {
-            Sample* out = static_cast<Sample*>(row);
-            const std::size_t first = std::size_t(y) * std::size_t(width);
-            for (int x = 0; x < width; ++x) out[x] = Sample(value(first + std::size_t(x)));
-          }};
 }
 
 // The channels of one render, each computed from the framebuffer's planes row by row as
@@ -89,11 +79,9 @@ class AovChannels {
  private:
   bool covered(std::size_t i) const { return eye_position_[i] != glm::vec3(0.0f); }
 
-  // The beauty exactly as the 8-bit image holds it, value / 255.
+  // The beauty from the 8-bit image: scene-linear or display values (io/exr_beauty.h).
   ExrChannel beauty(const char* name, int component) const {
-    const std::uint8_t* rgba = framebuffer_.color().data() + component;
-    return pixelChannel<float>(name, ExrPixelType::kFloat, width_,
-                               [rgba](std::size_t i) { return float(rgba[4 * i]) / 255.0f; });
+    return beautyChannel(name, framebuffer_.color().data(), component, width_, options_.beauty, ExrPixelType::kFloat);
   }
   ExrChannel coverage() const {
     return pixelChannel<float>("A", ExrPixelType::kFloat, width_,
@@ -235,10 +223,7 @@ const std::map<std::string, ExrCompression>& exrCompressionNames() {
 }
 
 void checkAovOutputPath(const std::string& path) {
-  std::string extension = std::filesystem::path(path).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  if (extension != ".exr") throw ImageFileError(path + ": AOV files are OpenEXR; the name must end in .exr");
+  if (lowerExtension(path) != ".exr") throw ImageFileError(path + ": AOV files are OpenEXR; the name must end in .exr");
   checkOutputLocation(path);
 }
 
@@ -253,6 +238,9 @@ void writeAovFile(const std::string& path, const Scene& scene, const Framebuffer
   image.compression = options.compression;
   image.channels = channels.selected();
   image.attributes = cameraAttributes(scene);
+  if (wanted(options, "R") || wanted(options, "G") || wanted(options, "B")) {
+    for (ExrAttribute& attribute : beautyColourAttributes(options.beauty)) image.attributes.push_back(std::move(attribute));
+  }
   for (const auto& [key, value] : metadata) image.attributes.push_back({key, value});
   // The Cryptomatte attributes (name, hash, conversion, manifest) go with its channels.
   if (wanted(options, kCryptoObjectLayer)) {

@@ -5,7 +5,9 @@
 // the whole image, row 0 on top (EXR's y grows downward, like the framebuffer), with FLOAT
 // channels (see docs/aovs.md for the full listing; options.channels keeps only some groups,
 // options.type = kHalf stores N and uv as HALF):
-//   R G B        the beauty exactly as the 8-bit image holds it, value / 255
+//   R G B        the beauty: scene-linear Rec.709, the sRGB decode of the 8-bit image's
+//                values (options.beauty = kLinear), or those values / 255 (kDisplay); tagged
+//                as io/exr_beauty.h says (chromaticities, oiio:ColorSpace)
 //   A            coverage: 1 where the surface was drawn, 0 on the background
 //   N.X N.Y N.Z  the unit normal used for lighting (eye space, or world space)
 //   Z            positive eye-space depth -P.z; background: options.depth_background
@@ -27,7 +29,8 @@
 // "ffraster/projection" ("perspective" or "orthographic"), then "ffraster/fovy" (vertical,
 // degrees), "ffraster/frustum" (a camera.frustum; box2f at the near plane: left, bottom - right,
 // top) or "ffraster/orthoWindow" (box2f: left, bottom - right, top), and the scene as
-// "ffraster/scene" (scene_file.h's canonical JSON), then each metadata pair as a string
+// "ffraster/scene" (scene_file.h's canonical JSON), then, when any of R G B is written, the
+// beauty's colour attributes, then each metadata pair as a string
 // attribute (io/file_metadata.h). Written through the atomic file writer
 // (io/file_writer.h): a failing file system throws IoError naming the file and the reason;
 // other errors ImageFileError naming the path. The framebuffer must have its AOV planes
@@ -35,6 +38,7 @@
 #ifndef FFRASTER_IO_AOV_FILE_H
 #define FFRASTER_IO_AOV_FILE_H
 
+#include <io/exr_beauty.h>
 #include <io/exr_file.h>
 #include <io/file_metadata.h>
 #include <raster/framebuffer.h>
@@ -57,6 +61,7 @@ struct AovFileOptions {
   ExrCompression compression = ExrCompression::kZip;
   std::vector<std::string> channels;  // aovChannelNames() entries; empty: all
   AovType type = AovType::kFloat;
+  ExrBeauty beauty = ExrBeauty::kLinear;
 };
 
 // The channel groups --aov-channels takes: R G B A N (N.X N.Y N.Z) Z depth.window

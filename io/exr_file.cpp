@@ -6,6 +6,7 @@
 #include <raster/huge_pages.h>
 
 #include <OpenEXR/ImfBoxAttribute.h>
+#include <OpenEXR/ImfChromaticitiesAttribute.h>
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFloatAttribute.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -242,6 +243,10 @@ void setCoreAttribute(CoreWriter& writer, const ExrAttribute& attribute) {
   } else if (const auto* box = std::get_if<ExrBox2f>(&attribute.value)) {
     const exr_attr_box2f_t value{{box->min_x, box->min_y}, {box->max_x, box->max_y}};
     writer.check(exr_attr_set_box2f(context, 0, name, &value));
+  } else if (const auto* c = std::get_if<ExrChromaticities>(&attribute.value)) {
+    const exr_attr_chromaticities_t value{c->red_x,  c->red_y,  c->green_x, c->green_y,
+                                          c->blue_x, c->blue_y, c->white_x, c->white_y};
+    writer.check(exr_attr_set_chromaticities(context, 0, name, &value));
   } else {
     exr_attr_m44f_t value;
     std::copy_n(std::get<ExrMatrix44f>(attribute.value).begin(), 16, value.m);
@@ -344,6 +349,10 @@ void insertImfAttribute(Imf::Header& header, const ExrAttribute& attribute) {
     header.insert(attribute.name, Imf::FloatAttribute(*number));
   } else if (const auto* box = std::get_if<ExrBox2f>(&attribute.value)) {
     header.insert(attribute.name, Imf::Box2fAttribute(Imath::Box2f({box->min_x, box->min_y}, {box->max_x, box->max_y})));
+  } else if (const auto* c = std::get_if<ExrChromaticities>(&attribute.value)) {
+    header.insert(attribute.name, Imf::ChromaticitiesAttribute(Imf::Chromaticities(
+                                      {c->red_x, c->red_y}, {c->green_x, c->green_y}, {c->blue_x, c->blue_y},
+                                      {c->white_x, c->white_y})));
   } else {
     const ExrMatrix44f& m = std::get<ExrMatrix44f>(attribute.value);
     header.insert(attribute.name, Imf::M44fAttribute(Imath::M44f(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8],

@@ -33,6 +33,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -55,10 +56,14 @@ struct ExrBox2f {
 };
 // Imath's M44f order: m[4 * row + column], applied to row vectors (p * M).
 using ExrMatrix44f = std::array<float, 16>;
+// OpenEXR's chromaticities: the CIE xy of the red, green and blue primaries and the white point.
+struct ExrChromaticities {
+  float red_x, red_y, green_x, green_y, blue_x, blue_y, white_x, white_y;
+};
 
 struct ExrAttribute {
   std::string name;
-  std::variant<std::string, float, ExrBox2f, ExrMatrix44f> value;
+  std::variant<std::string, float, ExrBox2f, ExrMatrix44f, ExrChromaticities> value;
 };
 
 struct ExrScanlineImage {
@@ -74,6 +79,17 @@ struct ExrScanlineImage {
 inline constexpr int kDeflateLevel = 1;
 
 void writeExrFile(const std::string& path, const ExrScanlineImage& image);
+
+// A channel whose row y holds Sample(value(i)) of pixels i = y * width .. y * width + width - 1.
+template <typename Sample, typename Value>
+ExrChannel pixelChannel(std::string name, ExrPixelType type, int width, Value value) {
+  static_assert(sizeof(Sample) == 2 || sizeof(Sample) == 4, "EXR samples are HALF, FLOAT or UINT");
+  return {std::move(name), type, [width, value](int y, void* row) {
+            Sample* out = static_cast<Sample*>(row);
+            const std::size_t first = std::size_t(y) * std::size_t(width);
+            for (int x = 0; x < width; ++x) out[x] = Sample(value(first + std::size_t(x)));
+          }};
+}
 
 }  // namespace ffraster
 

@@ -7,6 +7,7 @@
 
 #include <Imath/half.h>
 #include <OpenEXR/ImfBoxAttribute.h>
+#include <OpenEXR/ImfChromaticitiesAttribute.h>
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFloatAttribute.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -76,7 +77,8 @@ ExrScanlineImage testImage(int width, int height, ExrCompression compression) {
                                 }
                               }});
   }
-  image.attributes = {{"ffraster/scene", std::string("{\"version\":1}")},
+  image.attributes = {{"chromaticities", ExrChromaticities{0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.6f, 0.7f, 0.8f}},
+                      {"ffraster/scene", std::string("{\"version\":1}")},
                       {"ffraster/near", 0.5f},
                       {"ffraster/orthoWindow", ExrBox2f{-1.0f, -2.0f, 3.0f, 4.0f}},
                       {"worldToCamera", ExrMatrix44f{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16}}};
@@ -175,6 +177,13 @@ TEST(ExrFile, OwnEncoderWritesTheHeaderOpenExrsLibraryWrites) {
   EXPECT_EQ(a.typedAttribute<Imf::FloatAttribute>("ffraster/near").value(), 0.5f);
   const Imath::Box2f box = a.typedAttribute<Imf::Box2fAttribute>("ffraster/orthoWindow").value();
   EXPECT_EQ(box, Imath::Box2f({-1.0f, -2.0f}, {3.0f, 4.0f}));
+  for (const Imf::Header* header : {&a, &b}) {  // both writers store every number in its place
+    const Imf::Chromaticities c = header->typedAttribute<Imf::ChromaticitiesAttribute>("chromaticities").value();
+    EXPECT_EQ(c.red, Imath::V2f(0.1f, 0.2f));
+    EXPECT_EQ(c.green, Imath::V2f(0.3f, 0.4f));
+    EXPECT_EQ(c.blue, Imath::V2f(0.5f, 0.6f));
+    EXPECT_EQ(c.white, Imath::V2f(0.7f, 0.8f));
+  }
   EXPECT_EQ(a.typedAttribute<Imf::M44fAttribute>("worldToCamera").value(),
             b.typedAttribute<Imf::M44fAttribute>("worldToCamera").value());
   EXPECT_EQ(a.typedAttribute<Imf::M44fAttribute>("worldToCamera").value()[1][2], 7.0f);

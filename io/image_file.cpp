@@ -1,4 +1,4 @@
-// Image files: PNG through io/png_file.h, every other format through the OpenImageIO module
+// Image files: PNG through io/png_file.h, OpenEXR through io/exr_beauty.h, every other format through the OpenImageIO module
 // (io/oiio_loader.h) encoding to memory; see image_file.h for the contract.
 #include <io/image_file.h>
 
@@ -14,14 +14,8 @@ namespace ffraster {
 
 namespace {
 
-std::string lowerExtension(const std::string& path) {
-  std::string extension = std::filesystem::path(path).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return extension;
-}
-
 bool isPngPath(const std::string& path) { return lowerExtension(path) == ".png"; }
+bool isExrPath(const std::string& path) { return lowerExtension(path) == ".exr"; }
 
 // OpenImageIO encodes into memory; the bytes go through the atomic writer.
 void writeThroughOiio(const std::string& path, int width, int height, const std::uint8_t* pixels,
@@ -36,12 +30,21 @@ void writeRgba8(const std::string& path, int width, int height, const std::uint8
                 const ImageWriteOptions& options, const FileMetadata& metadata) {
   if (isPngPath(path)) {
     writePng(path, width, height, pixels, options.png_compression, metadata);
+  } else if (isExrPath(path)) {
+    writeBeautyExr(path, width, height, pixels, options.exr_beauty, metadata);
   } else {
     writeThroughOiio(path, width, height, pixels, metadata);
   }
 }
 
 }  // namespace
+
+std::string lowerExtension(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  return extension;
+}
 
 std::string parentDirectory(const std::string& path) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
@@ -63,7 +66,7 @@ void checkOutputLocation(const std::string& path) {
 
 void checkImageOutputPath(const std::string& path) {
   checkOutputLocation(path);
-  if (isPngPath(path)) return;
+  if (isPngPath(path) || isExrPath(path)) return;
   const std::string refusal = oiioModule().checkWritable(path);
   if (!refusal.empty()) throw ImageFileError(refusal);
 }

@@ -1,6 +1,7 @@
 // Image files: the beauty image, format by file extension. PNG through ffraster's own
-// encoder and libpng (io/png_file.h); every other format through OpenImageIO, in a module
-// loaded only when such a format is asked for (io/oiio_loader.h).
+// encoder and libpng (io/png_file.h), OpenEXR (.exr) through OpenEXR (io/exr_beauty.h:
+// scene-linear by default); every other format, and reading anything but PNG, through
+// OpenImageIO, in a module loaded only when such a format is asked for (io/oiio_loader.h).
 //
 // Contract: checkImageOutputPath refuses (ImageFileError), before any rendering, a path
 // whose extension no writer knows or whose directory is missing or not writable, or that
@@ -8,11 +9,14 @@
 // file writer (io/file_writer.h): a failed write leaves no partial image and an existing
 // target byte-identical, and throws IoError naming the file and the system's reason.
 // metadata goes into the file as text (io/file_metadata.h). readImage reads any image as
-// 8-bit RGBA (a missing alpha opaque): ImageFileError for a file it cannot decode,
+// 8-bit RGBA (a missing alpha opaque), a scene-linear one tagged "lin_rec709" (an .exr
+// ffraster wrote) sRGB-encoded back to exactly the bytes it was made from (io/srgb_decode.h):
+// ImageFileError for a file it cannot decode,
 // IoError for one it cannot open.
 #ifndef FFRASTER_IO_IMAGE_FILE_H
 #define FFRASTER_IO_IMAGE_FILE_H
 
+#include <io/exr_beauty.h>
 #include <io/file_metadata.h>
 #include <io/file_writer.h>
 #include <raster/framebuffer.h>
@@ -44,6 +48,7 @@ inline constexpr int kDefaultPngCompression = 4;
 
 struct ImageWriteOptions {
   int png_compression = kDefaultPngCompression;  // zlib level 0..9; PNG only
+  ExrBeauty exr_beauty = ExrBeauty::kLinear;      // the R, G, B of an .exr (io/exr_beauty.h)
 };
 
 void checkImageOutputPath(const std::string& path);
@@ -55,6 +60,9 @@ void writeImage(const std::string& path, const Framebuffer& framebuffer, const I
 void writeImage(const std::string& path, const Rgba8Image& image, const ImageWriteOptions& options = {},
                 const FileMetadata& metadata = {});
 Rgba8Image readImage(const std::string& path);
+
+// The path's extension in lower case, with its dot (".exr"); empty without one.
+std::string lowerExtension(const std::string& path);
 
 // The directory a path's file lives in ("." for a bare name).
 std::string parentDirectory(const std::string& path);

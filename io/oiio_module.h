@@ -30,7 +30,8 @@ struct OiioModule {
   // The file's bytes, encoded in memory (the caller writes them through io/file_writer.h).
   std::string (*encodeRgba8)(const std::string& path, int width, int height, const std::uint8_t* rgba,
                              const FileMetadata& metadata, std::vector<unsigned char>& bytes);
-  // Any image as 8-bit RGBA (a missing alpha opaque).
+  // Any image as 8-bit RGBA (a missing alpha opaque); one tagged oiio:ColorSpace
+  // "lin_rec709" (ffraster's EXRs) with R G B sRGB-encoded back to display values.
   std::string (*readRgba8)(const std::string& path, Rgba8Image& image);
 };
 

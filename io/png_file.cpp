@@ -47,6 +47,9 @@ void putChunk(std::string& out, const char type[4], const std::string& data) {
   putChunkWith(out, type, [&](std::string& o) { o += data; });
 }
 
+// The sRGB chunk's rendering intent (PNG 1.2, 11.3.3.5): 0 is perceptual.
+constexpr int kSrgbPerceptual = 0;
+
 std::string headerChunkData(int width, int height) {
   std::string data;
   putBigEndian32(data, std::uint32_t(width));
@@ -328,6 +331,7 @@ std::string encodePng(int width, int height, const std::uint8_t* rgba, int compr
   const int level = std::clamp(compression, 0, 9);
   std::string out("\x89PNG\r\n\x1a\n", 8);
   putChunk(out, "IHDR", headerChunkData(width, height));
+  putChunk(out, "sRGB", std::string(1, char(kSrgbPerceptual)));
   for (const auto& [key, value] : metadata) putChunk(out, "tEXt", textChunkData(key, value));
   putChunkWith(out, "IDAT", [&](std::string& o) { appendImageData(o, width, height, rgba, level); });
   putChunk(out, "IEND", std::string());

@@ -2,8 +2,9 @@
 // through libpng.
 //
 // Contract: encodePng gives the bytes of a PNG of an 8-bit RGBA image (row 0 on top):
-// IHDR (colour type 6, bit depth 8, not interlaced), one tEXt chunk per metadata pair in
-// order, one IDAT, IEND. The rows are filtered one by one (compression 0: filter None;
+// IHDR (colour type 6, bit depth 8, not interlaced), sRGB (rendering intent 0, perceptual:
+// the pixels are sRGB-encoded display values; no gAMA or cHRM, which sRGB makes redundant for
+// every reader that knows it), one tEXt chunk per metadata pair in order, one IDAT, IEND. The rows are filtered one by one (compression 0: filter None;
 // otherwise libpng's heuristic, the filter with the least sum of absolute values) and
 // deflated in fixed bands of kPngBandRows rows, in parallel on the caller's TBB arena, each
 // band primed with the 32 KiB before it and ended by a sync flush, into one zlib stream

@@ -3,10 +3,13 @@
 #include <io/png_file.h>
 
 #include <gtest/gtest.h>
+#include <png.h>
 #include <tbb/task_arena.h>
 #include <unistd.h>
 
+#include <csetjmp>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -52,6 +55,42 @@ TEST(PngFile, EveryLevelDecodesToTheSamePixels) {
       EXPECT_EQ(decode(bytes, "levels.png"), rgba) << width << "x" << height << " level " << level;
     }
   }
+}
+
+// The chunk after IHDR, as libpng reads it: sRGB, rendering intent 0 (perceptual).
+struct MemoryReader {
+  const std::string& bytes;
+  std::size_t at = 0;
+};
+
+extern "C" void readFromMemory(png_structp png, png_bytep out, png_size_t size) {
+  auto* reader = static_cast<MemoryReader*>(png_get_io_ptr(png));
+  if (reader->at + size > reader->bytes.size()) png_error(png, "read past the end");
+  std::memcpy(out, reader->bytes.data() + reader->at, size);
+  reader->at += size;
+}
+
+// -1: no sRGB chunk (or a libpng error).
+int srgbIntentOf(const std::string& bytes) {
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  int intent = -1;
+  MemoryReader reader{bytes};
+  if (setjmp(png_jmpbuf(png)) == 0) {
+    png_set_read_fn(png, &reader, readFromMemory);
+    png_read_info(png, info);
+    if (png_get_sRGB(png, info, &intent) != PNG_INFO_sRGB) intent = -1;
+  }
+  png_destroy_read_struct(&png, &info, nullptr);
+  return intent;
+}
+
+TEST(PngFile, AnSrgbChunkWithPerceptualIntentFollowsTheHeader) {
+  const std::vector<std::uint8_t> rgba = testImage(9, 5);
+  const std::string bytes = encodePng(9, 5, rgba.data(), 4, {{"k", "v"}});
+  EXPECT_EQ(srgbIntentOf(bytes), PNG_sRGB_INTENT_PERCEPTUAL);
+  // Signature (8) and IHDR (25), then length 1, "sRGB", intent 0 and the chunk's CRC-32.
+  EXPECT_EQ(bytes.substr(33, 13), std::string("\0\0\0\x01sRGB\0\xae\xce\x1c\xe9", 13));
 }
 
 TEST(PngFile, BytesDoNotDependOnTheThreadCount) {

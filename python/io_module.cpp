@@ -72,9 +72,16 @@ ExrCompression compressionNamed(const std::string& name) {
   throw py::value_error("compression: '" + name + "' is not one of " + known);
 }
 
+ExrBeauty beautyNamed(const std::string& name) {
+  const auto found = exrBeautyNames().find(name);
+  if (found != exrBeautyNames().end()) return found->second;
+  throw py::value_error("beauty: '" + name + "' is not \"linear\" or \"display\"");
+}
+
 void writeAovs(const RenderResult& result, const std::string& path, const std::string& normal_space,
-               float depth_background, const std::string& compression) {
+               float depth_background, const std::string& compression, const std::string& beauty) {
   AovFileOptions options;
+  options.beauty = beautyNamed(beauty);
   options.normal_space = normalSpaceNamed(normal_space);
   options.depth_background = depth_background;
   options.compression = compressionNamed(compression);
@@ -120,7 +127,8 @@ PYBIND11_MODULE(_io, m) {
   m.def("write_png", &writePng, py::arg("result"), py::arg("path"));
   m.def("write_array_png", &writeArrayPng, py::arg("path"), py::arg("pixels"));
   m.def("write_aovs", &writeAovs, py::arg("result"), py::arg("path"), py::arg("normal_space") = "eye",
-        py::arg("depth_background") = std::numeric_limits<float>::infinity(), py::arg("compression") = "zip");
+        py::arg("depth_background") = std::numeric_limits<float>::infinity(), py::arg("compression") = "zip",
+        py::arg("beauty") = "linear");
   m.def("mesh_file_reader", [] {
     return py::capsule(reinterpret_cast<void*>(&readModelFile), "ffraster.FileMeshReader");
   });

@@ -15,12 +15,20 @@
 #include <scene/scene_file.h>
 #include <scene/scene_setup.h>
 
+#include <io/srgb_decode.h>
+
+#include <OpenEXR/ImfChromaticitiesAttribute.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
 #include <OpenImageIO/imageio.h>
 #include <Imath/half.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <optional>
@@ -240,10 +248,52 @@ TEST(AovFile, DepthWindowAndBeautyEqualTheFramebuffer) {
     for (int x = 0; x < image.spec.width; ++x) {
       const std::size_t i = std::size_t(y) * image.spec.width + x;
       ASSERT_EQ(image.at(x, y, "depth.window"), float(double(framebuffer.depth()[i]) / double(kDepthMax)));
-      ASSERT_EQ(image.at(x, y, "R"), framebuffer.color()[4 * i] / 255.0f);
-      ASSERT_EQ(image.at(x, y, "B"), framebuffer.color()[4 * i + 2] / 255.0f);
+      ASSERT_EQ(image.at(x, y, "R"), srgbDecodeFloat()[framebuffer.color()[4 * i]]);
+      ASSERT_EQ(image.at(x, y, "B"), srgbDecodeFloat()[framebuffer.color()[4 * i + 2]]);
     }
   }
+}
+
+// Read with OpenEXR itself, as a compositor would: the tags, and R of the background pixel
+// (a clear colour's red 0.05 is byte 13, decoded 0.0040238..., float 0x3b83e1c6).
+TEST(AovFile, BeautyIsSceneLinearRec709AndSaysSo) {
+  Framebuffer framebuffer(1, 1);
+  Scene scene = smoothTorusScene();
+  scene.image.clear_color = {0.05f, 0.05f, 0.08f, 1.0f};
+  const std::string path = writeAovsOf(scene, "ffraster_aov_linear.exr", &framebuffer);
+  Imf::InputFile file(path.c_str());
+  const Imf::Header& header = file.header();
+  EXPECT_EQ(header.typedAttribute<Imf::StringAttribute>("oiio:ColorSpace").value(), "lin_rec709");
+  const Imf::Chromaticities chromaticities = header.typedAttribute<Imf::ChromaticitiesAttribute>("chromaticities").value();
+  EXPECT_EQ(chromaticities.red, Imath::V2f(0.64f, 0.33f));
+  EXPECT_EQ(chromaticities.green, Imath::V2f(0.30f, 0.60f));
+  EXPECT_EQ(chromaticities.blue, Imath::V2f(0.15f, 0.06f));
+  EXPECT_EQ(chromaticities.white, Imath::V2f(0.3127f, 0.3290f));
+  std::vector<float> red(std::size_t(framebuffer.width()) * framebuffer.height());
+  Imf::FrameBuffer slices;
+  slices.insert("R", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(red.data()), 4, 4 * std::size_t(framebuffer.width())));
+  file.setFrameBuffer(slices);
+  file.readPixels(header.dataWindow().min.y, header.dataWindow().max.y);
+  ASSERT_EQ(framebuffer.color()[0], 13);
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, &red[0], 4);
+  EXPECT_EQ(bits, 0x3b83e1c6u);
+  std::filesystem::remove(path);
+}
+
+TEST(AovFile, DisplayBeautyIsTheBytesOver255TaggedSrgb) {
+  Framebuffer framebuffer(1, 1);
+  AovFileOptions options;
+  options.beauty = ExrBeauty::kDisplay;
+  const std::string path = writeAovsOf(smoothTorusScene(), "ffraster_aov_display.exr", &framebuffer, options);
+  const ExrImage image = readExr(path);
+  EXPECT_EQ(image.spec.get_string_attribute("oiio:ColorSpace"), "sRGB");
+  EXPECT_FALSE(image.spec.find_attribute("chromaticities"));
+  for (std::size_t i = 0; i < framebuffer.color().size() / 4; ++i) {
+    const int x = int(i % std::size_t(image.spec.width)), y = int(i / std::size_t(image.spec.width));
+    ASSERT_EQ(image.at(x, y, "G"), framebuffer.color()[4 * i + 1] / 255.0f);
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(AovFile, WorldNormalsFollowTheSurfaceAndDepthBackgroundIsConfigurable) {

@@ -87,6 +87,21 @@ TEST(RenderCommand, WritesAnAovFileOiioCanRead) {
   EXPECT_TRUE(fs::exists(directory / "beauty.png"));
 }
 
+// --exr-beauty reaches both EXR writers; linear is the default for both.
+TEST(RenderCommand, ExrBeautyTagsTheAovFileAndAnExrBeautyAlike) {
+  const fs::path directory = freshDirectory("exr_beauty");
+  ASSERT_EQ(render(directory, "-o linear.exr --aovs linear_aovs.exr").status, 0);
+  ASSERT_EQ(render(directory, "-o display.exr --aovs display_aovs.exr --exr-beauty display").status, 0);
+  for (const auto& [name, space] : std::vector<std::pair<std::string, std::string>>{
+           {"linear.exr", "lin_rec709"}, {"linear_aovs.exr", "lin_rec709"},
+           {"display.exr", "sRGB"}, {"display_aovs.exr", "sRGB"}}) {
+    auto input = OIIO::ImageInput::open((directory / name).string());
+    ASSERT_TRUE(input) << name;
+    EXPECT_EQ(input->spec().get_string_attribute("oiio:ColorSpace"), space) << name;
+    EXPECT_EQ(bool(input->spec().find_attribute("chromaticities")), space == "lin_rec709") << name;
+  }
+}
+
 TEST(RenderCommand, ShardsTogetherGiveTheLocalSequence) {
   const fs::path local = freshDirectory("local"), sharded = freshDirectory("sharded");
   const std::string sequence = "-o 'out.####.png' --aovs 'aov.%04d.exr' --frames 3-7 --orbit 360";
@@ -136,6 +151,7 @@ TEST(RenderCommand, BadInputExitsTwoAndWritesNothing) {
       "-o out.png --aovs missing/aovs.exr",
       "-o out.png --exr-compression lzma --aovs a.exr",
       "-o out.png --normal-space object --aovs a.exr",
+      "-o out.exr --exr-beauty srgb --aovs a.exr",
       "-o out.png --export-mesh missing/mesh.ply",
       "-o out.png --export-mesh mesh.obj",
       "-o out.png --max-memory 1K",

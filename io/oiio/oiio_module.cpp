@@ -2,11 +2,13 @@
 // Loaded on demand by io/oiio_loader.cpp; never linked into the tool.
 #include <io/image_file.h>
 #include <io/oiio_module.h>
+#include <io/srgb_decode.h>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
 #include <filesystem>
 
@@ -48,6 +50,20 @@ std::string encodeRgba8(const std::string& path, int width, int height, const st
   }
 }
 
+// A scene-linear file (ffraster's EXRs, io/exr_beauty.h) back to the 8-bit display values:
+// R G B through the sRGB encode (exactly the bytes written), alpha as OpenImageIO converts it.
+std::string readLinearAsDisplay(const std::string& path, OIIO::ImageInput& input, int channels, Rgba8Image& image) {
+  std::vector<float> linear(std::size_t(image.width) * image.height * 4, 1.0f);
+  if (!input.read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, linear.data(), 4 * sizeof(float))) {
+    return path + ": " + input.geterror();
+  }
+  for (std::size_t i = 0; i < linear.size(); ++i) {
+    const float value = linear[i];
+    image.pixels[i] = i % 4 == 3 ? std::uint8_t(std::lround(std::clamp(value, 0.0f, 1.0f) * 255.0f)) : srgbEncodeByte(value);
+  }
+  return {};
+}
+
 std::string readRgba8(const std::string& path, Rgba8Image& image) {
   try {
     auto input = OIIO::ImageInput::open(path);
@@ -58,6 +74,7 @@ std::string readRgba8(const std::string& path, Rgba8Image& image) {
     image.pixels.assign(std::size_t(spec.width) * spec.height * 4, 255);
     // Read whatever channels there are into RGBA; missing alpha stays opaque.
     const int channels = std::min(spec.nchannels, 4);
+    if (spec.get_string_attribute("oiio:ColorSpace") == "lin_rec709") return readLinearAsDisplay(path, *input, channels, image);
     if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, image.pixels.data(), 4)) {
       return path + ": " + input->geterror();
     }

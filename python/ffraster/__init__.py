@@ -101,11 +101,14 @@ def _write_png(result, path):
     _io_module().write_png(result, os.fspath(path))
 
 
-def _write_aovs(result, path, normal_space="eye", depth_background=float("inf"), compression="zip"):
+def _write_aovs(result, path, normal_space="eye", depth_background=float("inf"), compression="zip",
+                beauty="linear"):
     """Writes every pass as one OpenEXR file, exactly as `ffraster render --aovs` does
     (docs/aovs.md): normal_space "eye" or "world", depth_background for Z where nothing was
-    drawn, compression one of none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab."""
-    _io_module().write_aovs(result, os.fspath(path), normal_space, depth_background, compression)
+    drawn, compression one of none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab, beauty
+    "linear" (R G B scene-linear Rec.709, the sRGB decode of the 8-bit colour) or "display"
+    (the 8-bit values / 255, tagged sRGB), as `--exr-beauty`."""
+    _io_module().write_aovs(result, os.fspath(path), normal_space, depth_background, compression, beauty)
 
 
 RenderResult.write_png = _write_png
