@@ -7,11 +7,15 @@
 #include <io/aov_file.h>
 #include <io/image_file.h>
 #include <io/mesh_file.h>
+#include <io/ply_file.h>
+#include <scene/render.h>
+#include <scene/scene_file.h>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <cctype>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -23,9 +27,7 @@ namespace ffraster::python {
 namespace {
 
 void requirePngName(const std::string& path) {
-  std::string extension = std::filesystem::path(path).extension().string();
-  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (extension != ".png") throw py::value_error("write_png: " + path + ": the name must end in .png");
+  if (lowerExtension(path) != ".png") throw py::value_error("write_png: " + path + ": the name must end in .png");
 }
 
 void writePng(const RenderResult& result, const std::string& path) {
@@ -93,8 +95,56 @@ void writeAovs(const RenderResult& result, const std::string& path, const std::s
   writeAovFile(path, result.scene, result.frame->framebuffer, options);
 }
 
-// The tool's model-file reader, for _core's MeshReader (passed as a capsule).
-Mesh readModelFile(const SurfaceObject& object) { return readMeshObject(object); }
+// The tool's model-file reader, for _core's MeshReader (passed as a capsule). A bad or
+// missing file is a SceneError (the package's ffraster.SceneError, .path the file), as a
+// bad scene file is.
+Mesh readModelFile(const SurfaceObject& object) {
+  try {
+    return readMeshObject(object);
+  } catch (const MeshFileError& e) {
+    throw SceneError(e.what());
+  }
+}
+
+MeshNormals meshNormalsNamed(const std::string& name) {
+  if (name == "auto") return MeshNormals::kAuto;
+  if (name == "file") return MeshNormals::kFile;
+  if (name == "mesh") return MeshNormals::kMesh;
+  throw py::value_error("normals: '" + name + "' is not \"auto\", \"file\" or \"mesh\"");
+}
+
+template <typename T, int N, typename Vector>
+py::array_t<T> rowsArray(const std::vector<Vector>& rows) {
+  py::array_t<T> array({py::ssize_t(rows.size()), py::ssize_t(N)});
+  std::memcpy(array.mutable_data(), rows.data(), rows.size() * sizeof(Vector));
+  return array;
+}
+
+// Mesh.from_file: a model file's arrays exactly as the tool draws a {"shape": "mesh"} object
+// naming it (positions, normals as `normals` says, indices (M, 3)).
+py::tuple readMeshArrays(const std::string& path, const std::string& normals) {
+  SurfaceObject object;
+  object.shape = Shape::kMesh;
+  object.file = path;
+  object.normals = meshNormalsNamed(normals);
+  Mesh mesh;
+  {
+    py::gil_scoped_release release;
+    mesh = meshObjectGeometry(object, readModelFile);
+  }
+  static_assert(sizeof(glm::vec3) == 3 * sizeof(float), "glm::vec3 is three packed floats");
+  py::array_t<std::uint32_t> indices({py::ssize_t(mesh.indices.size() / 3), py::ssize_t(3)});
+  std::copy(mesh.indices.begin(), mesh.indices.end(), indices.mutable_data());
+  return py::make_tuple(rowsArray<float, 3>(mesh.positions), rowsArray<float, 3>(mesh.normals), indices);
+}
+
+// Mesh.write_ply: the tool's --export-mesh writer (io/ply_file.h; u v are 0).
+void writeMeshPly(const std::string& path, const Mesh& mesh) {
+  if (lowerExtension(path) != ".ply") throw py::value_error("write_ply: " + path + ": the name must end in .ply");
+  py::gil_scoped_release release;
+  checkOutputLocation(path);
+  writePly(path, mesh);
+}
 
 py::array_t<std::uint8_t> readRgba8(const std::string& path) {
   Rgba8Image image;
@@ -132,5 +182,8 @@ PYBIND11_MODULE(_io, m) {
   m.def("mesh_file_reader", [] {
     return py::capsule(reinterpret_cast<void*>(&readModelFile), "ffraster.FileMeshReader");
   });
+  m.def("read_mesh_file", &readMeshArrays, py::arg("path"), py::arg("normals") = "auto",
+        "A model file's (positions, normals, indices) as the tool draws it");
+  m.def("write_ply", &writeMeshPly, py::arg("path"), py::arg("mesh"), "A NativeMesh as the tool's PLY");
   m.def("read_image", &readRgba8, py::arg("path"), "An image file as (H, W, 4) uint8 RGBA");
 }

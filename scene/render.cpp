@@ -15,21 +15,6 @@ namespace ffraster {
 
 namespace {
 
-// A mesh object's arrays: the file's floats, with the normals the scene asks for.
-Mesh meshObjectGeometry(const SurfaceObject& object, const MeshReader& read_mesh) {
-  if (!read_mesh) throw SceneError(object.file + ": this program cannot read mesh files");
-  Mesh mesh = read_mesh(object);
-  const bool file_has_normals = !mesh.normals.empty();
-  if (object.normals == MeshNormals::kFile && !file_has_normals) {
-    throw SceneError(object.file + ": has no vertex normals, but the scene asks for \"normals\": \"file\"");
-  }
-  if (object.normals == MeshNormals::kMesh || !file_has_normals) {
-    mesh.normals = areaWeightedNormals(mesh.positions, mesh.indices);
-  }
-  mesh.uvs.clear();
-  return mesh;
-}
-
 // One glDrawElements of `geometry` with `state`: the fixed-function shader over the
 // arrays, or the surface evaluated in the vertex stage over a (u, v) grid.
 DrawStatistics drawObject(const PipelineState& state, const SurfaceObject& object, const Mesh& geometry,
@@ -60,6 +45,20 @@ Framebuffer clearedFramebuffer(const Scene& scene, const RenderOptions& options)
 }
 
 }  // namespace
+
+Mesh meshObjectGeometry(const SurfaceObject& object, const MeshReader& read_mesh) {
+  if (!read_mesh) throw SceneError(object.file + ": this program cannot read mesh files");
+  Mesh mesh = read_mesh(object);
+  const bool file_has_normals = !mesh.normals.empty();
+  if (object.normals == MeshNormals::kFile && !file_has_normals) {
+    throw SceneError(object.file + ": has no vertex normals, but the scene asks for \"normals\": \"file\"");
+  }
+  if (object.normals == MeshNormals::kMesh || !file_has_normals) {
+    mesh.normals = areaWeightedNormals(mesh.positions, mesh.indices);
+  }
+  mesh.uvs.clear();
+  return mesh;
+}
 
 PreparedScene::PreparedScene(Scene scene, const MeshReader& read_mesh) : scene_(std::move(scene)) {
   objects_.reserve(scene_.objects.size());

@@ -33,6 +33,11 @@ struct RenderOptions {
 // on a bad file. io/mesh_file.h's readMeshObject is the one the tool uses.
 using MeshReader = std::function<Mesh(const SurfaceObject& object)>;
 
+// A mesh object's arrays as they are drawn: read_mesh's, with the normals the object's
+// `normals` asks for (the file's, or area-weighted ones: scene/mesh_normals.h), uvs empty.
+// SceneError without a reader or for "file" normals of a file that has none.
+Mesh meshObjectGeometry(const SurfaceObject& object, const MeshReader& read_mesh);
+
 class PreparedScene {
  public:
   // Builds or reads every object's arrays. A mesh object takes its normals as the scene

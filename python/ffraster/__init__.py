@@ -39,8 +39,9 @@ def render(scene, threads=0, aovs=False):
     result.depth is positive eye-space depth in scene units (the distance along the view
     axis, -z in GL eye space), +inf on the background. The GIL is released while drawing.
     """
+    native = scene._drawable()
     meshes, file_reader = scene._native_meshes()
-    return _core.render(scene._native, threads, aovs, meshes, file_reader)
+    return _core.render(native, threads, aovs, meshes, file_reader)
 
 
 class Renderer:
@@ -58,6 +59,7 @@ class Renderer:
     """
 
     def __init__(self, scene, aovs=False, threads=0):
+        scene._drawable()  # refuses an empty scene
         self._scene = scene.copy()
         self.threads = threads
         meshes, file_reader = self._scene._native_meshes()
@@ -116,9 +118,35 @@ RenderResult.write_aovs = _write_aovs
 
 
 def write_png(path, pixels):
-    """Writes an (H, W, 3) or (H, W, 4) uint8 array (row 0 on top) as PNG, through the tool's
-    writer, e.g. a normal map: ``((result.normal * 0.5 + 0.5) * 255).round().astype(np.uint8)``."""
-    _io_module().write_array_png(os.fspath(path), pixels)
+    """Writes an image array (row 0 on top) as 8-bit RGBA PNG through the tool's writer:
+    (H, W) grey, (H, W, 3) RGB or (H, W, 4) RGBA, either uint8 (written as it is) or
+    floating point in [0, 1], converted exactly as
+
+        byte = floor(clip(x, 0, 1) * 255 + 0.5)    (in float64: round half up, clamped)
+
+    so 0.5 is 128 and 1/255 is 1; a NaN is refused. Grey is written as R = G = B, a missing
+    alpha as 255. E.g. a normal map: ``ffraster.write_png("n.png", result.normal * 0.5 + 0.5)``."""
+    _io_module().write_array_png(os.fspath(path), _rgb_bytes(pixels))
+
+
+def _rgb_bytes(pixels):
+    """write_png's array as (H, W, 3) or (H, W, 4) uint8."""
+    import numpy as np
+    array = np.asarray(pixels)
+    if array.ndim == 2:
+        array = array[..., None]
+    elif array.ndim != 3 or array.shape[2] not in (3, 4):
+        raise ValueError(f"write_png: expected (H, W), (H, W, 3) or (H, W, 4), got shape {array.shape}")
+    if array.dtype.kind == "f":
+        if np.isnan(array).any():
+            row, column = (int(i) for i in np.argwhere(np.isnan(array))[0][:2])
+            raise ValueError(f"write_png: pixel ({column}, {row}) is NaN; floats must be in [0, 1]")
+        array = np.floor(np.clip(array.astype(np.float64), 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+    elif array.dtype != np.uint8:
+        raise ValueError(f"write_png: dtype {array.dtype}; expected uint8, or floats in [0, 1]")
+    if array.shape[2] == 1:
+        array = np.repeat(array, 3, axis=2)
+    return array
 
 
 def read_image(path):

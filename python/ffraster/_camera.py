@@ -9,7 +9,7 @@ world_to_camera is OpenEXR's (the AOV file's attribute: +z forward, y up).
 
 import math
 
-from ._scene import Section
+from ._scene import Section, _scene_error
 
 
 def frustum_from_intrinsics(fx, fy, cx, cy, width, height, near):
@@ -37,15 +37,29 @@ class Camera(Section):
     """scene.camera: eye, center, up, projection, fovy, ortho, frustum, near, far (the scene
     format's fields), plus intrinsics, poses and the matrices."""
 
-    _optional = ("frustum",)
+    # A perspective camera has either fovy or frustum: reading the other gives None.
+    _optional = ("frustum", "fovy")
 
     def _apply(self, section, fields):
-        # frustum and fovy exclude each other: setting one drops the other.
+        # frustum and fovy exclude each other. Setting a frustum replaces fovy (that is what
+        # set_intrinsics does); setting fovy on a frustum camera is refused unless the same
+        # update removes the frustum, since it would silently throw the intrinsics away.
         if fields.get("frustum") is not None and "fovy" not in fields:
             section.pop("fovy", None)
-        if fields.get("fovy") is not None and "frustum" not in fields:
-            section.pop("frustum", None)
+        if fields.get("fovy") is not None and "frustum" in section and "frustum" not in fields:
+            raise _scene_error("camera.fovy", "this camera has a frustum (from set_intrinsics or camera.frustum), "
+                               "which fixes its field of view; to use fovy instead, drop the frustum in the "
+                               "same edit: camera.update(fovy=..., frustum=None)")
         Section._apply(self, section, fields)
+
+    def look_at(self, eye, center, up=None):
+        """Points the camera: eye, center and (when given) up in one checked edit, as gluLookAt
+        takes them (world coordinates; up need not be perpendicular to the view). The
+        projection (fovy, frustum or ortho) stays as it is."""
+        fields = {"eye": eye, "center": center}
+        if up is not None:
+            fields["up"] = up
+        self.update(**fields)
 
     def set_intrinsics(self, fx, fy, cx, cy, width, height, near=None, far=None):
         """A perspective camera with this pinhole model (pixels; see the module's conventions).

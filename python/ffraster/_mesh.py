@@ -7,6 +7,8 @@ would be rounded to float32, so ffraster asks for `a.astype(np.float32)` instead
 drawing floats the caller did not give.
 """
 
+import os
+
 from . import _core
 
 
@@ -74,6 +76,24 @@ class Mesh:
         else:
             self.normals = _vectors("normals", normals, self.positions.shape[0])
         self._native = _core.NativeMesh(self.positions, self.normals, self.indices)
+
+    @classmethod
+    def from_file(cls, path, normals="auto"):
+        """A model file (.ply, .obj, .gltf, .glb, .stl) read as the tool reads a scene's
+        {"shape": "mesh", "file": path} object (Assimp, the file's own floats, io/mesh_file.h):
+        the same positions, indices and normals bit for bit. normals as the scene format's
+        field: "auto" (the file's when it has them, else area-weighted), "file" or "mesh"
+        (area-weighted). A missing or bad file raises SceneError, .path the file."""
+        from . import _io  # the tool's readers (Assimp): loaded on the first file read
+        positions, file_normals, indices = _io.read_mesh_file(os.fspath(path), normals)
+        return cls(positions, indices, file_normals)
+
+    def write_ply(self, path):
+        """Writes the mesh as the tool's binary PLY (`--export-mesh`: x y z nx ny nz u v, u and
+        v 0; triangles in order), which a scene names as {"shape": "mesh", "file": path} and
+        Mesh.from_file reads back to the same arrays. Raises ImageFileError naming the file."""
+        from . import _io
+        _io.write_ply(os.fspath(path), self._native)
 
     @property
     def vertex_count(self):

@@ -16,6 +16,14 @@ from . import _core
 SceneError = _core.SceneError
 
 
+def _scene_error(path, message):
+    """A SceneError as the native parser makes them: the message starts with the JSON path,
+    which is also its .path."""
+    error = SceneError(f"{path}: {message}")
+    error.path = path
+    return error
+
+
 def _jsonable(value):
     """json.dumps' fallback: numpy arrays and scalars as plain lists and numbers."""
     if hasattr(value, "tolist"):
@@ -29,14 +37,25 @@ def _dumps(document):
 
 class Scene:
     """A scene, always valid. Build it with from_file, from_json or from_dict (or Scene() for
-    the format's defaults); edit it through its sections (scene.camera.eye = ..., scene.lights[0]
+    the format's defaults, which draw the default torus as object 0; Scene.empty() for no
+    objects); edit it through its sections (scene.camera.eye = ..., scene.lights[0]
     .diffuse = ..., scene.image.width = ...); to_dict() gives the canonical form."""
 
-    __slots__ = ("_native", "_meshes")
+    __slots__ = ("_native", "_meshes", "_empty")
 
-    def __init__(self, _native=None):
+    def __init__(self, _native=None, _empty=False):
         self._native = _native if _native is not None else _core.parse_scene("{}")
         self._meshes = {}  # numpy meshes by the key their object's "file" holds
+        # No objects: the scene format needs one, so _native holds a stand-in the empty scene
+        # never shows (to_dict has no objects) and never draws (render refuses it).
+        self._empty = _empty
+
+    @classmethod
+    def empty(cls):
+        """A scene with no objects and the format's defaults for everything else (camera,
+        lights, materials, image), to add meshes to: its first add_mesh is object 0. It
+        cannot be rendered or written as JSON until it has an object."""
+        return cls(_core.parse_scene("{}"), _empty=True)
 
     @classmethod
     def from_file(cls, path):
@@ -51,14 +70,29 @@ class Scene:
         return cls(_core.parse_scene(_dumps(document)))
 
     def to_json(self):
-        """Canonical JSON: every field, fixed key order, shortest floats."""
+        """Canonical JSON: every field, fixed key order, shortest floats. Raises SceneError for
+        what the scene format cannot hold: no objects, or a numpy mesh (add_mesh), whose
+        arrays live only in Python; write such a mesh with mesh.write_ply(path) and name the
+        file instead: {"shape": "mesh", "file": path}."""
+        if self._empty:
+            raise _scene_error("objects", "the scene is empty (Scene.empty()), and the scene format needs at "
+                               "least one object; add one with add_mesh or objects.append")
+        for i, entry in enumerate(self.to_dict()["objects"]):
+            if entry["shape"] == "mesh" and entry["file"] in self._meshes:
+                raise _scene_error(f"objects[{i}]", "a numpy mesh (ffraster.Mesh, from add_mesh) is not representable "
+                                   "in the scene format, whose mesh objects name model files; write it with "
+                                   "mesh.write_ply(\"mesh.ply\") and use {\"shape\": \"mesh\", \"file\": \"mesh.ply\"} "
+                                   "(Mesh.from_file reads it back with the same floats)")
         return self._native.to_json()
 
     def to_dict(self):
-        return json.loads(self._native.to_json())
+        document = json.loads(self._native.to_json())
+        if self._empty:
+            document["objects"] = []
+        return document
 
     def copy(self):
-        twin = Scene(_core.parse_scene(self._native.to_json()))
+        twin = Scene(_core.parse_scene(self._native.to_json()), _empty=self._empty)
         twin._meshes = dict(self._meshes)  # meshes are never modified: shared
         return twin
 
@@ -67,7 +101,8 @@ class Scene:
         """Adds `mesh` (an ffraster.Mesh) as an object: {"shape": "mesh"} whose "file" is the
         mesh's key ("numpy:<n>"; the arrays are not part of to_dict()). transform is the format's
         list of rotate/translate/scale ops, material a material dict, name its ID-pass name.
-        replace=True makes it the scene's only object (a scene always has at least one)."""
+        replace=True makes it the scene's only object; on Scene.empty() the first mesh added is
+        object 0 either way (Scene() starts with the default torus as object 0)."""
         key = f"numpy:{id(mesh):x}"
         entry = {"shape": "mesh", "file": key}
         for field, value in (("name", name), ("transform", transform), ("material", material),
@@ -91,7 +126,20 @@ class Scene:
         """Applies change(document) to the scene's dict and checks the result as a whole."""
         document = self.to_dict()
         change(document)
-        self._native = _core.parse_scene(_dumps(document))
+        if document.get("objects") == []:
+            if "fit" in document["camera"]:
+                raise _scene_error("camera.fit", "an empty scene has nothing to frame; add its objects first")
+            native = _core.parse_scene(_dumps(dict(document, objects=[{}])))  # the stand-in object
+        else:
+            native = _core.parse_scene(_dumps(document))
+        self._native, self._empty = native, document.get("objects") == []
+
+    def _drawable(self):
+        """The native scene to render; SceneError for an empty one."""
+        if self._empty:
+            raise _scene_error("objects", "the scene is empty (Scene.empty()): add an object (add_mesh) "
+                               "before rendering")
+        return self._native
 
     @property
     def objects(self):
@@ -147,10 +195,10 @@ class Scene:
         return Lights(self)
 
     def __repr__(self):
-        return f"ffraster.Scene({self.to_json()})"
+        return f"ffraster.Scene({_dumps(self.to_dict())})"
 
     def __eq__(self, other):
-        return isinstance(other, Scene) and other.to_json() == self.to_json()
+        return isinstance(other, Scene) and other.to_dict() == self.to_dict()
 
 
 def _lookup(document, path):

@@ -90,3 +90,30 @@ def test_frustum_from_intrinsics_checks_its_input():
         ffraster.frustum_from_intrinsics(0, 1, 0, 0, 10, 10, 0.1)
     left, right, bottom, top = ffraster.frustum_from_intrinsics(100, 100, 4.5, 4.5, 10, 10, 1.0)
     assert (left, right, bottom, top) == (-0.05, 0.05, -0.05, 0.05)
+
+
+def test_look_at_sets_eye_center_and_up_in_one_checked_edit(small_scene):
+    camera = small_scene.camera
+    camera.look_at([3, -3, 1], [0, 0, 0.5], up=[0, 0, 1])
+    assert (camera.eye, camera.center, camera.up) == ([3.0, -3.0, 1.0], [0.0, 0.0, 0.5], [0.0, 0.0, 1.0])
+    camera.look_at((0, -5, 0), (0, 0, 0))  # up kept
+    assert camera.up == [0.0, 0.0, 1.0] and camera.eye == [0.0, -5.0, 0.0]
+    expected = small_scene.copy()
+    expected.camera.update(eye=[0, -5, 0], center=[0, 0, 0])
+    assert np.array_equal(camera.view_matrix, expected.camera.view_matrix)
+    with pytest.raises(ffraster.SceneError) as error:
+        camera.look_at([0, 0, 0], [0, 0, 0])  # eye on center: the parser's check
+    assert error.value.path.startswith("camera")
+    assert camera.eye == [0.0, -5.0, 0.0]  # refused: unchanged
+
+
+def test_fovy_reads_back_and_is_none_for_an_intrinsics_camera(small_scene):
+    camera = small_scene.camera
+    assert camera.fovy == 40.0
+    camera.set_intrinsics(fx=200, fy=200, cx=79.5, cy=59.5, width=160, height=120)
+    assert camera.fovy is None and len(camera.frustum) == 4
+    frustum = camera.frustum
+    with pytest.raises(ffraster.SceneError, match="has a frustum") as error:
+        camera.fovy = 50
+    assert error.value.path == "camera.fovy"
+    assert camera.frustum == frustum  # the intrinsics are kept

@@ -2,6 +2,7 @@
 
 import glob
 import os
+import shutil
 import subprocess
 import sys
 import textwrap
@@ -48,6 +49,48 @@ def test_write_aovs_matches_the_tool(small_scene, tmp_path):
         assert f"    {channel} 32-bit floating-point" in header, channel
     assert "piz" in header
     assert '"width":160' in header  # the scene as drawn
+
+
+def test_write_png_takes_grey_and_floats(tmp_path):
+    grey = np.arange(12, dtype=np.uint8).reshape(3, 4) * 20
+    ffraster.write_png(tmp_path / "grey.png", grey)
+    back = ffraster.read_image(tmp_path / "grey.png")
+    assert np.array_equal(back[..., 0], grey) and np.array_equal(back[..., 2], grey)
+    assert (back[..., 3] == 255).all()
+    # floor(clip(x, 0, 1) * 255 + 0.5): half up, clamped.
+    values = np.array([[-0.5, 0.0, 0.5 / 255, 1.5 / 255, 0.5, 1.0, 7.0]])
+    expected = np.array([[0, 0, 1, 2, 128, 255, 255]], np.uint8)
+    for dtype in (np.float64, np.float32):
+        ffraster.write_png(tmp_path / "f.png", values.astype(dtype))
+        assert np.array_equal(ffraster.read_image(tmp_path / "f.png")[..., 1], expected), dtype
+    rgba = np.zeros((2, 2, 4), np.float32)
+    rgba[..., 3] = 0.25
+    ffraster.write_png(tmp_path / "rgba.png", rgba)
+    assert (ffraster.read_image(tmp_path / "rgba.png")[..., 3] == 64).all()
+    with pytest.raises(ValueError, match=r"pixel \(1, 0\) is NaN"):
+        ffraster.write_png(tmp_path / "nan.png", np.array([[0.0, np.nan]]))
+    with pytest.raises(ValueError, match="dtype int64"):
+        ffraster.write_png(tmp_path / "int.png", np.zeros((2, 2), np.int64))
+    with pytest.raises(ValueError, match="shape"):
+        ffraster.write_png(tmp_path / "two.png", np.zeros((2, 2, 2), np.uint8))
+    assert not (tmp_path / "nan.png").exists()
+
+
+def test_pngs_say_srgb_and_exr_beauty_is_linear(small_scene, tmp_path):
+    r = ffraster.render(small_scene, aovs=True)
+    r.write_png(tmp_path / "out.png")
+    data = (tmp_path / "out.png").read_bytes()
+    assert data[33:46] == b"\0\0\0\x01sRGB\0\xae\xce\x1c\xe9"  # right after IHDR, perceptual
+    if shutil.which("exrheader") is None:
+        pytest.skip("exrheader (openexr) not installed")
+    for beauty, space in (("linear", "lin_rec709"), ("display", "sRGB")):
+        path = tmp_path / f"{beauty}.exr"
+        r.write_aovs(path, beauty=beauty)
+        header = subprocess.run(["exrheader", str(path)], capture_output=True, text=True, check=True).stdout
+        assert f'oiio:ColorSpace (type string): "{space}"' in header
+        assert ("chromaticities (type chromaticities)" in header) == (beauty == "linear")
+    with pytest.raises(ValueError, match="beauty"):
+        r.write_aovs(tmp_path / "x.exr", beauty="srgb")
 
 
 def loaded_libraries(code):

@@ -88,3 +88,45 @@ def test_the_example_runs_as_written(tmp_path):
     assert np.array_equal(ffraster.read_image(tmp_path / "normal.png")[..., :3],
                           ((normal * 0.5 + 0.5) * 255).round().astype(np.uint8))
     assert (tmp_path / "depth.png").stat().st_size > 0
+
+
+WUSON = pathlib.Path("/usr/share/assimp/models/PLY/Wuson.ply")
+
+
+def test_from_file_is_the_tools_mesh_bit_for_bit():
+    if not WUSON.exists():
+        pytest.skip("assimp-testmodels not installed")
+    mesh = ffraster.Mesh.from_file(WUSON)
+    assert mesh.positions.dtype == np.float32 and mesh.indices.dtype == np.uint32
+    assert mesh.triangle_count > 0 and mesh.normals.shape == mesh.positions.shape
+    # Drawn from numpy, it is the same image as the scene naming the file.
+    document = {"image": {"width": 96, "height": 72},
+                "camera": {"eye": [0, -3, 1.5], "center": [0, 0, 0.2], "up": [0, 0, 1], "fovy": 40},
+                "objects": [{"shape": "mesh", "file": str(WUSON), "transform": [{"rotate": [90, 1, 0, 0]}]}]}
+    from_file = ffraster.render(ffraster.Scene.from_dict(document), aovs=True)
+    scene = ffraster.Scene.from_dict(document)
+    scene.add_mesh(mesh, transform=[{"rotate": [90, 1, 0, 0]}], replace=True)
+    from_numpy = ffraster.render(scene, aovs=True)
+    assert np.array_equal(from_numpy.color, from_file.color)
+    assert np.array_equal(from_numpy.normal, from_file.normal)
+    assert from_file.coverage.any()
+    # normals="mesh": area-weighted, as the scene format's field asks.
+    recomputed = ffraster.Mesh.from_file(WUSON, normals="mesh")
+    assert np.array_equal(recomputed.positions, mesh.positions)
+    with pytest.raises(ValueError, match="normals"):
+        ffraster.Mesh.from_file(WUSON, normals="smooth")
+
+
+def test_write_ply_reads_back_to_the_same_arrays(tmp_path):
+    positions, indices = quad()
+    mesh = ffraster.Mesh(positions, indices)
+    path = tmp_path / "quad.ply"
+    mesh.write_ply(path)
+    again = ffraster.Mesh.from_file(path)
+    for name in ("positions", "normals", "indices"):
+        assert np.array_equal(getattr(again, name), getattr(mesh, name)), name
+    with pytest.raises(ValueError, match=r"\.ply"):
+        mesh.write_ply(tmp_path / "quad.obj")
+    with pytest.raises(ffraster.SceneError) as error:
+        ffraster.Mesh.from_file(tmp_path / "quad.txt")
+    assert error.value.path == str(tmp_path / "quad.txt")

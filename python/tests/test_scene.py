@@ -88,5 +88,73 @@ def test_frustum_and_fovy_exclude_each_other(default_scene):
     with pytest.raises(ffraster.SceneError) as error:
         camera.projection = "ortho"
     assert error.value.path == "camera.frustum"
-    camera.fovy = 30
+    # fovy on a frustum camera would drop the intrinsics: refused, unless the edit drops them.
+    with pytest.raises(ffraster.SceneError) as error:
+        camera.fovy = 30
+    assert error.value.path == "camera.fovy" and "frustum=None" in str(error.value)
+    assert camera.frustum == [-0.2, 0.3, -0.15, 0.2]  # the refused edit changed nothing
+    assert camera.fovy is None  # a frustum camera has no fovy
+    camera.update(fovy=30, frustum=None)
     assert camera.frustum is None and camera.fovy == 30
+
+
+def test_empty_scene_takes_meshes_from_object_0():
+    import numpy as np
+    scene = ffraster.Scene.empty()
+    assert len(scene.objects) == 0 and scene.to_dict()["objects"] == []
+    defaults = ffraster.Scene().to_dict()
+    assert dict(scene.to_dict(), objects=defaults["objects"]) == defaults  # the format's defaults otherwise
+    with pytest.raises(ffraster.SceneError, match="empty") as error:
+        ffraster.render(scene)
+    assert error.value.path == "objects"
+    with pytest.raises(ffraster.SceneError, match="empty"):
+        ffraster.Renderer(scene)
+    with pytest.raises(ffraster.SceneError, match="nothing to frame"):
+        scene.camera.fit = True
+    scene.image.update(width=32, height=24)  # edits of an empty scene are checked as usual
+    positions = np.array([[-1, -1, 0], [1, -1, 0], [0, 1, 0]], np.float32)
+    scene.add_mesh(ffraster.Mesh(positions, np.array([[0, 1, 2]])), name="tri")
+    assert [o.name for o in scene.objects] == ["tri"]
+    result = ffraster.render(scene, aovs=True)
+    assert set(np.unique(result.object_id)) == {0, 1}  # the mesh is object 0: id 1
+    # Scene() keeps the default torus as object 0.
+    assert ffraster.Scene().to_dict()["objects"][0]["shape"] == "torus"
+    del scene.objects[0]
+    assert len(scene.objects) == 0
+    assert scene.copy().to_dict()["objects"] == []
+
+
+def test_to_json_names_what_the_format_cannot_hold(tmp_path):
+    import numpy as np
+    with pytest.raises(ffraster.SceneError, match="at least one object"):
+        ffraster.Scene.empty().to_json()
+    scene = ffraster.Scene()
+    mesh = ffraster.Mesh(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32), np.array([[0, 1, 2]]))
+    scene.add_mesh(mesh)
+    with pytest.raises(ffraster.SceneError) as error:
+        scene.to_json()
+    assert error.value.path == "objects[1]"
+    assert "numpy mesh" in str(error.value) and "not representable in the scene format" in str(error.value)
+    assert "write_ply" in str(error.value)
+    # The way around it, as the message says.
+    mesh.write_ply(tmp_path / "mesh.ply")
+    scene.objects[1] = {"shape": "mesh", "file": str(tmp_path / "mesh.ply")}
+    assert json.loads(scene.to_json())["objects"][1]["file"] == str(tmp_path / "mesh.ply")
+    assert repr(scene).startswith("ffraster.Scene(")  # repr and == never raise
+    assert scene == scene.copy()
+
+
+def test_missing_files_raise_scene_error_with_the_path(tmp_path):
+    missing = str(tmp_path / "missing.json")
+    with pytest.raises(ffraster.SceneError) as error:
+        ffraster.Scene.from_file(missing)
+    assert error.value.path == missing
+    model = str(tmp_path / "missing.ply")
+    scene = ffraster.Scene.from_dict({"image": {"width": 16, "height": 16},
+                                      "objects": [{"shape": "mesh", "file": model}]})
+    for attempt in (lambda: ffraster.render(scene), lambda: ffraster.Renderer(scene),
+                    lambda: ffraster.Mesh.from_file(model)):
+        with pytest.raises(ffraster.SceneError) as error:
+            attempt()
+        assert error.value.path == model
+        assert "no such mesh file" in str(error.value)
