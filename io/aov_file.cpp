@@ -11,8 +11,6 @@
 #include <Imath/half.h>
 
 #include <algorithm>
-#include <cctype>
-#include <filesystem>
 #include <utility>
 #include <vector>
 

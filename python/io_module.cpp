@@ -1,7 +1,9 @@
 // The _io extension of the Python module ffraster: a result written through the tool's own
-// writers (io/image_file.h, io/aov_file.h), with the same checks and the same atomic
-// write-then-rename. Imported by the package only when a file is written or read, because
-// the image library it links is slow to load. Errors raise ffraster.ImageFileError.
+// writers (io/image_file.h, io/aov_file.h, io/ply_file.h), with the same checks and the same
+// atomic write-then-rename, and model files read through the tool's reader. Imported by the
+// package only when a file is written or read, because the libraries it links are slow to
+// load. Write errors raise ffraster.ImageFileError; a bad or missing model file raises
+// ffraster.SceneError (.path the file).
 #include <python/render_frame.h>
 
 #include <io/aov_file.h>
@@ -14,9 +16,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include <cctype>
 #include <cstring>
-#include <filesystem>
 #include <limits>
 #include <string>
 

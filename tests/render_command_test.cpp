@@ -232,6 +232,15 @@ TEST(RenderSequence, EveryFileRecordsTheStampOfItsFrame) {
   AovFileOptions world;
   world.normal_space = NormalSpace::kWorld;
   EXPECT_NE(aovStamp(frame1, world), aovStamp(frame1, AovFileOptions{}));
+  // The EXR beauty mode changes an EXR's values, so its stamp; a PNG has no such mode.
+  AovFileOptions display_aovs;
+  display_aovs.beauty = ExrBeauty::kDisplay;
+  EXPECT_NE(aovStamp(frame1, display_aovs), aovStamp(frame1, AovFileOptions{}));
+  ImageWriteOptions display_image;
+  display_image.exr_beauty = ExrBeauty::kDisplay;
+  EXPECT_NE(beautyStamp(frame1, "b.exr", display_image), beautyStamp(frame1, "b.exr"));
+  EXPECT_NE(beautyStamp(frame1, "b.exr"), beautyStamp(frame1));
+  EXPECT_EQ(beautyStamp(frame1, "b.png", display_image), beautyStamp(frame1));
   EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");  // FIPS 180-2
 }
 
