@@ -2,9 +2,11 @@
 # only the tool needs (frame patterns and shards, progress, the memory budget, the diff
 # verdict) are the static library ffraster_cli, which the tests link too.
 add_library(ffraster_cli STATIC frame_sequence.cpp progress.cpp render_budget.cpp image_compare.cpp
-  render_plan.cpp frame_stamp.cpp frame_pipeline.cpp)
+  render_plan.cpp frame_stamp.cpp frame_pipeline.cpp option_text.cpp version_text.cpp)
 target_include_directories(ffraster_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(ffraster_cli PUBLIC ffraster_io ffraster_scene PRIVATE PkgConfig::NETTLE)
+target_link_libraries(ffraster_cli PUBLIC ffraster_io ffraster_scene CLI11::CLI11 PRIVATE PkgConfig::NETTLE)
+# --version prints the project version.
+set_source_files_properties(version_text.cpp PROPERTIES COMPILE_DEFINITIONS "FFRASTER_VERSION=\"${PROJECT_VERSION}\"")
 
 file(GLOB FFRASTER_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/ffraster_main.cpp)

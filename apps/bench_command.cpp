@@ -9,6 +9,8 @@
 // product never links Mesa); bench/ffraster_bench does that.
 #include "command_line.h"
 
+#include <apps/option_text.h>
+
 #include <io/mesh_file.h>
 #include <raster/pipeline.h>
 #include <scene/default_scene.h>
@@ -89,9 +91,10 @@ int runBench(const BenchArguments& args) {
 void addBenchCommand(CLI::App& app, CommandResult& result) {
   auto args = std::make_shared<BenchArguments>();
   CLI::App* command = app.add_subcommand("bench", "time clear + draw of a scene, print one JSON line");
-  command->add_option("scene", args->scene_path, "scene file (JSON); default: the built-in bumpy torus");
-  command->add_option("--frames", args->frames, "timed frames after one warm-up")->check(CLI::Range(1, 100000));
-  command->add_option("--threads", args->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  command->add_option("scene", args->scene_path, "scene file (JSON); default: the built-in bumpy torus")
+      ->type_name("SCENE");
+  inIntegerRange(command->add_option("--frames", args->frames, "timed frames after one warm-up"), 1, 100000);
+  inIntegerRange(command->add_option("--threads", args->threads, "worker threads (0: all cores)"), 0, 1024);
   command->callback([args, &result] { result.exit_status = runBench(*args); });
 }
 

@@ -2,6 +2,7 @@
 // subcommand (apps/*_command.cpp) calls the library.
 #include "command_line.h"
 
+#include <apps/version_text.h>
 #include <io/file_writer.h>
 
 #include <cstdio>
@@ -20,19 +21,20 @@ int main(int argc, char** argv) {
   using namespace ffraster;
   // An interrupted run removes its half-written temporaries and exits 128 + the signal.
   installTemporaryCleanupOnSignals();
-  CLI::App app{"ffraster: OpenGL 2.1 fixed-function lighting on the CPU, bit for bit"};
+  CLI::App app{"ffraster: OpenGL 2.1 fixed-function lighting on the CPU, bit for bit", "ffraster"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", versionText(), "print the version and the SIMD target this CPU runs, and exit");
   CommandResult result;
   addRenderCommand(app, result);
   addBenchCommand(app, result);
   addDiffCommand(app, result);
+  // Bare `ffraster` asks what the tool is: the help on stdout, exit status 0, as cargo does.
+  if (argc <= 1) return app.exit(CLI::CallForHelp());
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // --help and --version are "errors" with exit code 0: CLI11 prints them.
+    if (e.get_exit_code() == 0) return app.exit(e);
     return fail(kExitBadInput, e.what());
   } catch (const std::exception& e) {
     return fail(kExitFailure, e.what());

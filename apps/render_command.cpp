@@ -8,6 +8,7 @@
 #include "command_line.h"
 
 #include <apps/frame_pipeline.h>
+#include <apps/option_text.h>
 #include <apps/progress.h>
 #include <apps/render_budget.h>
 #include <apps/render_plan.h>
@@ -78,32 +79,45 @@ int runRender(const RenderArguments& args) {
   return 0;
 }
 
+// Every channel group io/aov_file.h writes, as --aov-channels names them.
+const char* const kAovsHelp =
+    "also write the AOVs to this OpenEXR file: RGBA, N, Z, depth.window, P, uv, id (id.object, id.primitive) "
+    "and CryptoObject (Cryptomatte), or the groups --aov-channels names";
+
 void addAovOptions(CLI::App& command, RenderArguments& args) {
-  command.add_option("--aovs", args.aov_path, "also write the AOVs (RGBA, N, Z, depth.window, P, uv) to this OpenEXR file");
-  const std::map<std::string, NormalSpace> spaces{{"eye", NormalSpace::kEye}, {"world", NormalSpace::kWorld}};
-  command.add_option("--normal-space", args.aov_options.normal_space, "space of the N.X N.Y N.Z channels (default eye)")
-      ->transform(CLI::CheckedTransformer(spaces));
+  CLI::Option* aovs = command.add_option("--aovs", args.aov_path, kAovsHelp)->type_name("FILE");
+  const std::vector<std::pair<std::string, NormalSpace>> spaces{{"eye", NormalSpace::kEye}, {"world", NormalSpace::kWorld}};
+  addChoiceOption(command, "--normal-space", args.aov_options.normal_space, spaces,
+                  "space of the N.X N.Y N.Z channels (default eye)");
   command.add_option("--depth-background", args.aov_options.depth_background,
-                     "Z of background pixels (default +inf; Cycles uses 1e10)");
-  command.add_option("--exr-compression", args.aov_options.compression, "AOV file compression (default zip)")
-      ->transform(CLI::CheckedTransformer(exrCompressionNames()));
+                     "Z of background pixels (default +inf; Cycles uses 1e10)")
+      ->type_name("Z");
+  addChoiceOption(command, "--exr-compression", args.aov_options.compression, exrCompressionNames(),
+                  "AOV file compression (default zip)");
   command.add_option("--aov-channels", args.aov_options.channels,
-                     "write only these AOV channel groups, comma-separated: R,G,B,A,N,Z,depth.window,P,uv,id,CryptoObject (default all)")
+                     "write only these AOV channel groups, comma-separated: " + joinNames(aovChannelNames(), ", ") +
+                         " (default all)")
       ->delimiter(',')
-      ->check(CLI::IsMember(aovChannelNames()));
-  const std::map<std::string, AovType> types{{"float", AovType::kFloat}, {"half", AovType::kHalf}};
-  command.add_option("--aov-type", args.aov_options.type, "half: N and uv as 16-bit HALF; Z, depth.window, P stay float (default float)")
-      ->transform(CLI::CheckedTransformer(types));
+      ->type_name("GROUP,...")
+      ->check(choiceValidator(aovChannelNames()))
+      ->needs(aovs);
+  const std::vector<std::pair<std::string, AovType>> types{{"float", AovType::kFloat}, {"half", AovType::kHalf}};
+  addChoiceOption(command, "--aov-type", args.aov_options.type, types,
+                  "half: N and uv as 16-bit HALF; Z, depth.window, P stay float (default float)");
 }
 
 void addSequenceOptions(CLI::App& command, RenderArguments& args) {
-  command.add_option("--frames", args.frames, "render frames A-B (or one frame N); paths take out.####.png or out.%04d.png");
+  command.add_option("--frames", args.frames, "render frames A-B (or one frame N); paths take out.####.png or out.%04d.png")
+      ->type_name("A-B");
   command.add_option("--orbit", args.orbit_degrees,
-                     "turn the camera about world z through camera.center by DEGREES over the range "
-                     "(frame f: DEGREES * (f - A) / (B - A + 1))");
+                     "turn the camera about camera.up through camera.center by DEGREES over the range "
+                     "(frame f: DEGREES * (f - A) / (B - A + 1))")
+      ->type_name("DEGREES");
   command.add_option("--orbit-range", args.orbit_range,
-                     "the frames A-B the orbit spans, when --frames is one chunk of them (default: --frames)");
-  command.add_option("--shard", args.shard, "render only the frames whose index in the range is I modulo N (0-based I)");
+                     "the frames A-B the orbit spans, when --frames is one chunk of them (default: --frames)")
+      ->type_name("A-B");
+  command.add_option("--shard", args.shard, "render only the frames whose index in the range is I modulo N (0-based I)")
+      ->type_name("I/N");
   command.add_flag("--skip-existing", args.skip_existing,
                    "render only frames whose files are missing, damaged or made from another scene or camera");
   command.add_flag("-q,--quiet", args.quiet, "no progress bar");
@@ -116,19 +130,26 @@ void addRenderCommand(CLI::App& app, CommandResult& result) {
   args->max_memory = defaultMemoryLimit();
   CLI::App* command = app.add_subcommand("render", "render a scene file to an image");
   command->add_option("scene", args->scene_paths,
-                      "scene files (JSON); default: the built-in bumpy torus. With several, paths need {name}");
+                      "scene files (JSON); default: the built-in bumpy torus. With several, paths need {name}")
+      ->type_name("SCENE");
   command->add_option("-o,--output", args->output_path,
-                      "output image (.png, .tif, .exr, ...); {name}: the scene file's stem")->required();
-  command->add_option("--threads", args->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 1024));
-  command->add_option("--png-compression", args->image_options.png_compression,
-                      "zlib level of PNG output, 0 (none, fastest) to 9 (smallest); default " +
-                          std::to_string(kDefaultPngCompression))
-      ->check(CLI::Range(0, 9));
+                      "output image (.png, .tif, .exr, ...); {name}: the scene file's stem")
+      ->type_name("FILE")
+      ->required();
+  inIntegerRange(command->add_option("--threads", args->threads, "worker threads (0: all cores)"), 0, 1024);
+  inIntegerRange(command->add_option("--png-compression", args->image_options.png_compression,
+                                     "zlib level of PNG output, 0 (none, fastest) to 9 (smallest); default " +
+                                         std::to_string(kDefaultPngCompression)),
+                 0, 9);
   addAovOptions(*command, *args);
   addSequenceOptions(*command, *args);
-  command->add_option("--export-mesh", args->mesh_path, "also write the mesh as drawn to this PLY file");
-  command->add_option("--max-memory", args->max_memory, "refuse renders needing more (K, M, G, KiB, ...; default half the RAM)")
-      ->transform(CLI::AsSizeValue(false));
+  command->add_option("--export-mesh", args->mesh_path, "also write the mesh as drawn to this PLY file")
+      ->type_name("FILE");
+  CLI::Validator size = CLI::AsSizeValue(false);
+  command->add_option("--max-memory", args->max_memory,
+                      "refuse renders needing more: bytes, or with a unit K, M, G, KiB, ... (default half the RAM)")
+      ->type_name("SIZE")
+      ->transform(size.description(""));
   command->callback([args, &result] { result.exit_status = runRender(*args); });
 }
 

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -23,6 +24,7 @@
 #include <limits>
 #include <set>
 #include <utility>
+#include <vector>
 
 namespace ffraster {
 namespace {
@@ -378,6 +380,36 @@ const char* nameOf(E enumerator, const NameTable<E> (&names)[N]) {
 // ---------------------------------------------------------------------------------------------
 // Objects: the keys a JSON object may have, and reading the ones it has.
 
+// Levenshtein distance (insertions, deletions, substitutions), byte by byte.
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t substituted = diagonal + (a[i - 1] == b[j - 1] ? 0 : 1);
+      diagonal = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, substituted});
+    }
+  }
+  return row[b.size()];
+}
+
+// "; did you mean K?" for the known key nearest `key` (the first of equals), when it is at most
+// two edits away and those edits change at most half of `key`; else nothing (a guess that far
+// off would mislead).
+std::string suggestion(const std::string& key, std::initializer_list<const char*> known_keys) {
+  const char* nearest = nullptr;
+  std::size_t best = std::numeric_limits<std::size_t>::max();
+  for (const char* candidate : known_keys) {
+    const std::size_t distance = editDistance(key, candidate);
+    if (distance < best) best = distance, nearest = candidate;
+  }
+  if (nearest == nullptr || best > 2 || 2 * best > key.size()) return "";
+  return std::string("; did you mean ") + nearest + "?";
+}
+
 class ObjectFields {
  public:
   // Throws unless `value` is an object whose keys are all in `known_keys`.
@@ -387,7 +419,7 @@ class ObjectFields {
     for (const auto& item : value.items()) {
       bool known = false;
       for (const char* key : known_keys) known = known || item.key() == key;
-      if (!known) fail(pathOf(item.key()), "unknown key");
+      if (!known) fail(pathOf(item.key()), "unknown key" + suggestion(item.key(), known_keys));
     }
   }
 

@@ -242,6 +242,7 @@ TEST_F(BadInputTest, TinyNumbersAreValidAndRender) {
 TEST_F(BadInputTest, UnknownKeys) {
   expectSceneRefused(R"({"version": 1, "imagez": {}})", "imagez: unknown key");
   expectSceneRefused(R"({"version": 1, "lights": [{}, {"colour": [1, 1, 1, 1]}]})", "lights[1].colour: unknown key");
+  expectSceneRefused(R"({"version": 1, "camera": {"fov": 30}})", "camera.fov: unknown key; did you mean fovy?");
 }
 
 TEST_F(BadInputTest, DuplicateKeys) {
@@ -302,9 +303,11 @@ TEST_F(BadInputTest, UnknownOption) {
   expectRefused({"render", "scene.json", "-o", "out.png", "--bogus"}, "--bogus");
 }
 
-TEST_F(BadInputTest, UnknownSubcommandOrNone) {
+// Bare `ffraster` prints the help and exits 0 (tests/command_line_test.cpp); an unknown
+// subcommand or a top-level option that is not one is bad input.
+TEST_F(BadInputTest, UnknownSubcommandOrOption) {
   expectRefused({"paint", "-o", "out.png"}, "ffraster: error:");
-  expectRefused({}, "subcommand");
+  expectRefused({"--paint"}, "A subcommand is required");
 }
 
 TEST_F(BadInputTest, MissingValues) {

@@ -288,7 +288,7 @@ TEST(SceneFileErrors, MessagesInTheFormatDocsStyle) {
   expectErrors({
       {R"({"lights": [{}, {}, {"spot_cutoff": 95}]})",
        "lights[2].spot_cutoff: 95 is not in [0, 90] and not 180"},
-      {R"({"object": {"bumps": {"normls": "tbn"}}})", "object.bumps.normls: unknown key"},
+      {R"({"object": {"bumps": {"normls": "tbn"}}})", "object.bumps.normls: unknown key; did you mean normals?"},
       {R"({"camera": {"eye": [1, 2]}})", "camera.eye: expected an array of 3 numbers, got 2"},
       {R"({"image": {"width": "640"}})", R"(image.width: expected an integer, got "640")"},
   });
@@ -296,17 +296,28 @@ TEST(SceneFileErrors, MessagesInTheFormatDocsStyle) {
 
 TEST(SceneFileErrors, UnknownKeysAtEveryLevel) {
   expectErrors({
-      {R"({"lightz": []})", "lightz: unknown key"},
-      {R"({"image": {"widht": 3}})", "image.widht: unknown key"},
-      {R"({"camera": {"fov": 3}})", "camera.fov: unknown key"},
+      {R"({"lightz": []})", "lightz: unknown key; did you mean lights?"},
+      {R"({"image": {"widht": 3}})", "image.widht: unknown key; did you mean width?"},
+      {R"({"camera": {"fov": 3}})", "camera.fov: unknown key; did you mean fovy?"},
       {R"({"object": {"radius": 3}})", "object.radius: unknown key"},
       {R"({"object": {"transform": [{"rotat": [1, 0, 0, 1]}]}})",
-       "object.transform[0].rotat: unknown key"},
+       "object.transform[0].rotat: unknown key; did you mean rotate?"},
       {R"({"material": {"shine": 3}})", "material.shine: unknown key"},
       {R"({"back_material": {"color": 3}})", "back_material.color: unknown key"},
       {R"({"lights": [{}, {"pos": 3}]})", "lights[1].pos: unknown key"},
-      {R"({"light_model": {"twoside": true}})", "light_model.twoside: unknown key"},
+      {R"({"light_model": {"twoside": true}})", "light_model.twoside: unknown key; did you mean two_side?"},
       {R"({"state": {"culling": "back"}})", "state.culling: unknown key"},
+  });
+}
+
+// A key one or two edits from a known one gets it suggested; one further off gets nothing.
+TEST(SceneFileErrors, UnknownKeysSuggestOnlyANearKnownKey) {
+  expectErrors({
+      {R"({"camera": {"fovy": 40, "cneter": [0, 0, 0]}})", "camera.cneter: unknown key; did you mean center?"},
+      {R"({"object": {"shpe": "plane"}})", "object.shpe: unknown key; did you mean shape?"},
+      {R"({"camera": {"x": 1}})", "camera.x: unknown key"},
+      {R"({"camera": {"zoom": 1}})", "camera.zoom: unknown key"},
+      {R"({"material": {"shine": 3}})", "material.shine: unknown key"},
   });
 }
 
