@@ -83,14 +83,17 @@ Camera orbitCamera(const Camera& camera, double angle_degrees) {
   // detCos/detSin, not libm: the orbit camera is part of the deterministic output.
   const double radians = angle_degrees * (kPi / 180.0);
   const double c = detCos(radians), s = detSin(radians);
-  const auto turn = [c, s](const glm::dvec3& v) {
-    return glm::dvec3(c * v.x - s * v.y, s * v.x + c * v.y, v.z);
-  };
-  Camera turned = camera;
+  // Rodrigues' rotation about the unit axis u, the offset split into its part along u (kept)
+  // and across it (turned): for u = +z this is exactly (c x - s y, s x + c y, z).
+  const glm::dvec3 u = glm::normalize(glm::dvec3(camera.up));
   const glm::dvec3 center(camera.center);
-  turned.eye = glm::vec3(center + turn(glm::dvec3(camera.eye) - center));
-  turned.up = glm::vec3(turn(glm::dvec3(camera.up)));
-  return turned;
+  const glm::dvec3 offset = glm::dvec3(camera.eye) - center;
+  const glm::dvec3 along = u * glm::dot(u, offset);
+  const glm::dvec3 across = offset - along;
+  const glm::dvec3 turned_across = c * across + s * glm::cross(u, across);
+  Camera turned = camera;
+  turned.eye = glm::vec3(center + (turned_across + along));
+  return turned;  // up is the axis: it stays as given
 }
 
 bool hasFramePattern(const std::string& path) {

@@ -8,9 +8,10 @@
 //    the frames f of the range with (f - A) % N == I, so the N shards partition the range.
 //  * orbitAngleDegrees(range, degrees, f) = degrees * (f - A) / (B - A + 1): a 360 degree
 //    turntable ends one step short of where it started, so the sequence loops without a
-//    duplicated frame. orbitCamera turns eye and up by that angle about the world z axis
-//    through camera.center (counter-clockwise seen from +z: the object appears to turn
-//    clockwise).
+//    duplicated frame. orbitCamera turns the eye by that angle about the axis camera.up
+//    through camera.center (counter-clockwise seen from the tip of up: the object appears to
+//    turn clockwise), so a Y-up model turns upright; up stays as given. For up = +z the eye
+//    is exactly (c x - s y, s x + c y, z) about the centre, a turn about world z.
 //  * A frame pattern is a run of '#' (one digit of zero padding each: "out.####.png" gives
 //    "out.0007.png") or a printf integer conversion "%d" / "%0Nd". expandFramePattern
 //    replaces every pattern in the path by the frame number; a path without one is returned

@@ -56,6 +56,9 @@ int planOrFail(const RenderArguments& args, RenderPlan& plan) {
 int runRender(const RenderArguments& args) {
   RenderPlan plan;
   if (const int status = planOrFail(args, plan); status != 0) return status;
+  for (const ScenePlan& scene : plan.scenes) {
+    for (const std::string& warning : scene.warnings) std::fprintf(stderr, "ffraster: warning: %s\n", warning.c_str());
+  }
   const bool show_progress = progressWanted(args.quiet);
   if (args.skip_existing) {
     skipUpToDateOutputs(plan, args.aov_options);
@@ -141,6 +144,8 @@ void addRenderCommand(CLI::App& app, CommandResult& result) {
                                      "zlib level of PNG output, 0 (none, fastest) to 9 (smallest); default " +
                                          std::to_string(kDefaultPngCompression)),
                  0, 9);
+  command->add_flag("--fit", args->fit,
+                    "frame every object: as if the scene's camera said \"fit\": true (docs/scene-format.md)");
   addAovOptions(*command, *args);
   addSequenceOptions(*command, *args);
   command->add_option("--export-mesh", args->mesh_path, "also write the mesh as drawn to this PLY file")

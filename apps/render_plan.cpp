@@ -6,6 +6,7 @@
 #include <io/image_file.h>
 #include <io/mesh_file.h>
 #include <scene/default_scene.h>
+#include <scene/scene_bounds.h>
 #include <scene/scene_file.h>
 
 #include <filesystem>
@@ -28,9 +29,10 @@ std::string expandName(std::string path, const std::string& name) {
   return path;
 }
 
-Scene loadScene(const std::string& path) {
+Scene loadScene(const std::string& path, bool fit) {
+  const SceneReadOptions options{fit};
   try {
-    return path.empty() ? defaultScene() : loadSceneFile(path);
+    return path.empty() ? parseScene(defaultSceneJson(), options) : loadSceneFile(path, options);
   } catch (const SceneError& e) {
     // File-level errors already name the file; format errors start with the JSON path.
     const std::string source = path.empty() ? "default scene" : path;
@@ -124,15 +126,37 @@ void prepareScene(ScenePlan& plan, bool aovs, std::uint64_t max_memory) {
   checkRenderBudget(plan.scene, aovs, max_memory, loaded);
 }
 
+// The scene's objects whose world-space box holds some frame's eye: drawn from inside, an
+// object usually hides the rest.
+std::vector<std::string> eyeInsideWarnings(const ScenePlan& scene, const std::vector<FramePlan>& frames, int first) {
+  const std::vector<Bounds> bounds = objectWorldBounds(*scene.prepared);
+  std::vector<std::string> warnings;
+  for (std::size_t i = 0; i < bounds.size(); ++i) {
+    for (std::size_t f = std::size_t(first); f < frames.size(); ++f) {
+      const glm::vec3 eye = frames[f].camera.eye;
+      if (!bounds[i].contains(glm::dvec3(eye))) continue;
+      warnings.push_back(scene.source + ": the eye (" + std::to_string(eye.x) + ", " + std::to_string(eye.y) + ", " +
+                         std::to_string(eye.z) + ") of frame " + std::to_string(frames[f].frame) +
+                         " is inside the bounds of object '" + scene.scene.objects[i].name +
+                         "'; it may hide the scene (camera.fit or --fit frames every object)");
+      break;
+    }
+  }
+  return warnings;
+}
+
 void addScene(RenderPlan& plan, const RenderArguments& args, const std::string& scene_path,
               const FrameRange& orbit, const std::vector<int>& frames, OutputPaths& outputs) {
-  ScenePlan scene{sceneName(scene_path), loadScene(scene_path), nullptr, ""};
+  ScenePlan scene;
+  scene.name = sceneName(scene_path);
+  scene.scene = loadScene(scene_path, args.fit);
+  scene.source = scene_path.empty() ? "default scene" : scene_path;
   const bool sequence = !args.frames.empty();
+  const std::size_t first_frame = plan.frames.size();
   for (const int frame : frames) {
     FramePlan job;
     job.scene = int(plan.scenes.size());
     job.frame = frame;
-    job.camera = orbitCamera(scene.scene.camera, orbitAngleDegrees(orbit, args.orbit_degrees, frame));
     job.beauty_path = framePath(args.output_path, sequence, frame, scene.name);
     checkImageOutputPath(job.beauty_path);
     outputs.add(job.beauty_path);
@@ -150,6 +174,13 @@ void addScene(RenderPlan& plan, const RenderArguments& args, const std::string& 
     outputs.add(scene.mesh_path);
   }
   prepareScene(scene, !args.aov_path.empty(), args.max_memory);
+  // Preparing fits the camera (camera.fit); the orbit turns the fitted one.
+  scene.scene.camera = scene.prepared->scene().camera;
+  for (std::size_t f = first_frame; f < plan.frames.size(); ++f) {
+    FramePlan& job = plan.frames[f];
+    job.camera = orbitCamera(scene.scene.camera, orbitAngleDegrees(orbit, args.orbit_degrees, job.frame));
+  }
+  scene.warnings = eyeInsideWarnings(scene, plan.frames, int(first_frame));
   plan.scenes.push_back(std::move(scene));
 }
 

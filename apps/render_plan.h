@@ -10,7 +10,9 @@
 // (frame_sequence.h) are expanded before "{name}", so a scene name cannot act as one.
 // Each scene is prepared (scene/render.h: its surfaces built, its model files read within the
 // memory budget) while planning, so a bad model file is bad input too; a MeshFileError or
-// SceneError from that passes through.
+// SceneError from that passes through. Preparing also fits a camera with camera.fit (or
+// --fit) to the objects; every frame's camera is the fitted one, orbited. A frame whose eye
+// lies inside an object's world-space box gets a warning in its ScenePlan.
 // The orbit's turn spans --orbit-range when given (a scheduler's chunk --frames 9-16 of a
 // 1-24 turntable: --orbit-range 1-24), else the --frames range; every frame rendered must lie
 // in it. The frames are listed scene by scene, in frame order. skipUpToDateOutputs (--skip-existing)
@@ -48,6 +50,7 @@ struct RenderArguments {
   int threads = 0;
   bool quiet = false;
   bool skip_existing = false;
+  bool fit = false;  // --fit: every scene as if its camera said "fit": true
 };
 
 // Bad input that is not a scene's syntax: always exit status 2.
@@ -60,6 +63,8 @@ struct ScenePlan {
   Scene scene;
   std::shared_ptr<const PreparedScene> prepared;  // every object's arrays, built or read once
   std::string mesh_path;  // expanded; empty: no PLY
+  std::string source;     // the scene file, or "default scene": what messages name
+  std::vector<std::string> warnings;  // for stderr: things that render, but likely not as meant
 };
 
 struct FramePlan {

@@ -76,8 +76,10 @@ void bindScene(py::module_& m) {
       .def("view_matrix", [](const Scene& s) { return matrixArray(viewMatrix(s.camera)); })
       .def("projection_matrix", [](const Scene& s) { return matrixArray(projectionMatrix(s)); })
       .def("world_to_camera", [](const Scene& s) { return matrixArray(worldToCameraMatrix(s)); });
-  m.def("parse_scene", &parseScene, py::arg("json_text"), "Parses scene JSON; raises SceneError");
-  m.def("load_scene", &loadSceneFile, py::arg("path"), "Reads a scene file; raises SceneError");
+  m.def("parse_scene", [](const std::string& text) { return parseScene(text); }, py::arg("json_text"),
+        "Parses scene JSON; raises SceneError");
+  m.def("load_scene", [](const std::string& path) { return loadSceneFile(path); }, py::arg("path"),
+        "Reads a scene file; raises SceneError");
 }
 
 }  // namespace ffraster::python

@@ -3,7 +3,9 @@
 
 #include <raster/pipeline.h>
 #include <raster/vertex_stage.h>
+#include <scene/camera_fit.h>
 #include <scene/mesh_normals.h>
+#include <scene/scene_bounds.h>
 #include <scene/scene_file.h>
 #include <scene/scene_setup.h>
 #include <scene/surface.h>
@@ -75,6 +77,8 @@ PreparedScene::PreparedScene(Scene scene, const MeshReader& read_mesh) : scene_(
     }
     objects_.push_back(std::move(prepared));
   }
+  // camera.fit needs the objects' vertices: resolved here, once, for every frame drawn.
+  if (scene_.camera.fit) scene_.camera = fitCamera(scene_.camera, scene_.image, boundingSphere(*this));
 }
 
 std::uint64_t PreparedScene::triangleCount() const {

@@ -38,7 +38,8 @@ class PreparedScene {
   // Builds or reads every object's arrays. A mesh object takes its normals as the scene
   // says (the file's, or area-weighted ones: scene/mesh_normals.h); SceneError when the
   // scene has a mesh object and no reader was given, or asks for the file's normals of a
-  // file that has none. Whatever read_mesh throws passes through.
+  // file that has none. Whatever read_mesh throws passes through. A camera with `fit` is
+  // then fitted to the objects (scene/camera_fit.h): scene() holds the fitted camera.
   explicit PreparedScene(Scene scene, const MeshReader& read_mesh = {});
 
   const Scene& scene() const { return scene_; }

@@ -28,6 +28,16 @@ struct ImageSettings {
 
 enum class Projection { kPerspective, kOrtho };
 
+inline constexpr float kDefaultFitMargin = 0.05f;
+
+// camera.fit: frame every object (scene/camera_fit.h). Which clip planes the file gave is
+// kept because fitting sets the others (and, written back, only the given ones are written).
+struct CameraFit {
+  float margin = kDefaultFitMargin;  // a fraction of the view's smaller half-extent, in [0, 1)
+  bool near_given = false;
+  bool far_given = false;
+};
+
 struct Camera {
   glm::vec3 eye{0.0f, -4.0f, 2.0f};
   glm::vec3 center{0.0f, 0.0f, 0.0f};
@@ -40,6 +50,9 @@ struct Camera {
   std::optional<glm::vec4> frustum;
   float near_plane = 0.5f;
   float far_plane = 20.0f;
+  // Present: the camera is still to be fitted to the objects (PreparedScene does it, once);
+  // a fitted camera has none.
+  std::optional<CameraFit> fit;
 };
 
 enum class Shape { kTorus, kPlane, kMesh };

@@ -513,11 +513,27 @@ void checkViewDirection(const Camera& camera, const ObjectFields& fields) {
   }
 }
 
-Camera parseCamera(const Json& value, const std::string& path) {
+// camera.fit: true, or {"margin": m} with m in [0, 1).
+CameraFit readFit(const Json& value, const std::string& path) {
+  CameraFit fit;
+  if (value.is_boolean() && value.get<bool>()) return fit;
+  if (!value.is_object()) fail(path, "expected true or an object {\"margin\": m}, got " + describe(value));
+  const ObjectFields fields(value, path, {"margin"});
+  fields.read("margin", fit.margin, floatIn(FloatRange{0.0f, 1.0f, false, true}));
+  return fit;
+}
+
+Camera parseCamera(const Json& value, const std::string& path, bool fit_camera) {
   Camera camera;
   const ObjectFields fields(value, path,
                             {"eye", "center", "up", "projection", "fovy", "ortho", "frustum", "near",
-                             "far"});
+                             "far", "fit"});
+  fields.read("fit", camera.fit, readFit);
+  if (fit_camera && !camera.fit) camera.fit = CameraFit{};
+  if (camera.fit) {
+    camera.fit->near_given = fields.find("near") != nullptr;
+    camera.fit->far_given = fields.find("far") != nullptr;
+  }
   fields.read("eye", camera.eye, readVec3);
   fields.read("center", camera.center, readVec3);
   fields.read("up", camera.up, readVec3);
@@ -823,7 +839,7 @@ Material readMaterialFromGlDefaults(const Json& value, const std::string& path) 
   return parseMaterial(value, path, Material{});
 }
 
-Scene parseSceneObject(const Json& root) {
+Scene parseSceneObject(const Json& root, const SceneReadOptions& options) {
   if (!root.is_object()) {
     throw SceneError("scene: expected a JSON object at the top level, got " + describe(root));
   }
@@ -834,7 +850,11 @@ Scene parseSceneObject(const Json& root) {
                             {"version", "image", "camera", "object", "objects", "material",
                              "back_material", "lights", "light_model", "state"});
   fields.read("image", scene.image, parseImage);
-  fields.read("camera", scene.camera, parseCamera);
+  const auto read_camera = [&](const Json& value, const std::string& path) {
+    return parseCamera(value, path, options.fit_camera);
+  };
+  if (!fields.find("camera") && options.fit_camera) scene.camera = read_camera(Json::object(), "camera");
+  fields.read("camera", scene.camera, read_camera);
   if (fields.find("object") && fields.find("objects")) {
     fail("objects", "a scene has either \"object\" or \"objects\", never both");
   }
@@ -899,8 +919,11 @@ Json cameraJson(const Camera& camera) {
     json["fovy"] = floatJson(camera.fovy);
   }
   json["ortho"] = floatsJson(camera.ortho);
-  json["near"] = floatJson(camera.near_plane);
-  json["far"] = floatJson(camera.far_plane);
+  // A camera still to be fitted writes the clip planes it was given only, so that reading it
+  // back leaves the others to the fit.
+  if (!camera.fit || camera.fit->near_given) json["near"] = floatJson(camera.near_plane);
+  if (!camera.fit || camera.fit->far_given) json["far"] = floatJson(camera.far_plane);
+  if (camera.fit) json["fit"] = Json{{"margin", floatJson(camera.fit->margin)}};
   return json;
 }
 
@@ -1036,7 +1059,7 @@ std::string readFileText(const std::string& path) {
 
 }  // namespace
 
-Scene parseScene(const std::string& json_text) {
+Scene parseScene(const std::string& json_text, const SceneReadOptions& options) {
   if (isBlank(json_text)) throw SceneError("scene: the text is empty");
   checkNoNulByte(json_text);
   checkJsonStructure(json_text);
@@ -1046,13 +1069,13 @@ Scene parseScene(const std::string& json_text) {
   } catch (const nlohmann::json::exception& error) {  // not expected after the check above
     throw SceneError(std::string("scene: not valid JSON: ") + error.what());
   }
-  return parseSceneObject(root);
+  return parseSceneObject(root, options);
 }
 
-Scene loadSceneFile(const std::string& path) {
+Scene loadSceneFile(const std::string& path, const SceneReadOptions& options) {
   const std::string text = readFileText(path);
   if (isBlank(text)) throw SceneError(path + ": the file is empty");
-  Scene scene = parseScene(text);
+  Scene scene = parseScene(text, options);
   // Model files are named relative to the scene file.
   const std::filesystem::path directory = std::filesystem::path(path).parent_path();
   for (SurfaceObject& object : scene.objects) {

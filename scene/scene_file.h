@@ -32,12 +32,18 @@ class SceneError : public std::runtime_error {
 // Maximum nesting of JSON arrays and objects accepted; the format itself needs 4 levels.
 inline constexpr int kMaxSceneJsonDepth = 64;
 
+// How a scene text is read. fit_camera: as if the camera said "fit": true when it has no
+// `fit` of its own (the command line's --fit).
+struct SceneReadOptions {
+  bool fit_camera = false;
+};
+
 // Parses a scene from JSON text. Throws SceneError.
-Scene parseScene(const std::string& json_text);
+Scene parseScene(const std::string& json_text, const SceneReadOptions& options = {});
 
 // Reads and parses a scene file. Throws SceneError when the file is missing, is a directory,
 // cannot be read, is larger than 64 MiB, is empty, or does not follow the format.
-Scene loadSceneFile(const std::string& path);
+Scene loadSceneFile(const std::string& path, const SceneReadOptions& options = {});
 
 // Writes every field of the scene as canonical JSON; see the contract above.
 std::string sceneToJson(const Scene& scene);

@@ -1,6 +1,7 @@
 // Frame sequences (apps/frame_sequence.h): range and shard syntax, the shard partition, the
 // turntable angle formula and camera, and the ####/%04d file-name patterns.
 #include <apps/frame_sequence.h>
+#include <raster/det_math.h>
 
 #include <gtest/gtest.h>
 
@@ -65,7 +66,7 @@ TEST(Orbit, AngleSplitsTheTurnWithoutRepeatingTheFirstFrame) {
   EXPECT_DOUBLE_EQ(orbitAngleDegrees(FrameRange{4, 4}, 360.0, 4), 0.0);
 }
 
-TEST(Orbit, CameraTurnsAboutWorldZThroughTheCentre) {
+TEST(Orbit, CameraTurnsAboutUpThroughTheCentre) {
   Camera camera;
   camera.center = {1.0f, 2.0f, 0.5f};
   camera.eye = {1.0f, -2.0f, 3.0f};  // 4 units along -y from the centre
@@ -76,14 +77,35 @@ TEST(Orbit, CameraTurnsAboutWorldZThroughTheCentre) {
   EXPECT_NEAR(turned.eye.y, 2.0f, 1e-6f);
   EXPECT_FLOAT_EQ(turned.eye.z, 3.0f);
   EXPECT_EQ(turned.center, camera.center);
-  EXPECT_NEAR(turned.up.z, 1.0f, 1e-7f);
-  Camera looking_along_y;
-  looking_along_y.eye = {0, -4, 0};
-  looking_along_y.center = {0, 0, 0};
-  looking_along_y.up = {1, 0, 0};
-  const Camera tilted_up = orbitCamera(looking_along_y, 90.0);
-  EXPECT_NEAR(tilted_up.up.y, 1.0f, 1e-6f);
+  EXPECT_EQ(turned.up, camera.up);
   EXPECT_EQ(orbitCamera(camera, 0.0).eye, camera.eye);
+  // A Y-up camera turns about y: +z turns to +x, and up stays.
+  Camera y_up;
+  y_up.eye = {0, 1, 4};
+  y_up.center = {0, 1, 0};
+  y_up.up = {0, 2, 0};
+  const Camera upright = orbitCamera(y_up, 90.0);
+  EXPECT_NEAR(upright.eye.x, 4.0f, 1e-6f);
+  EXPECT_FLOAT_EQ(upright.eye.y, 1.0f);
+  EXPECT_NEAR(upright.eye.z, 0.0f, 1e-6f);
+  EXPECT_EQ(upright.up, y_up.up);
+}
+
+// For up = +z the turn is bit for bit the plain turn about world z, so Z-up sequences keep
+// their bytes and their stamps.
+TEST(Orbit, ZUpTurnIsExactlyTheTurnAboutWorldZ) {
+  Camera camera;
+  camera.center = {0.25f, -0.5f, 0.125f};
+  camera.eye = {0.5f, -3.5f, 1.8f};
+  camera.up = {0.0f, 0.0f, 3.0f};
+  for (const double degrees : {0.0, 15.0, 90.0, 137.5, 200.0, 345.0}) {
+    const double radians = degrees * (kPi / 180.0);
+    const double c = detCos(radians), s = detSin(radians);
+    const glm::dvec3 center(camera.center);
+    const glm::dvec3 v = glm::dvec3(camera.eye) - center;
+    const glm::vec3 expected(center + glm::dvec3(c * v.x - s * v.y, s * v.x + c * v.y, v.z));
+    EXPECT_EQ(orbitCamera(camera, degrees).eye, expected) << degrees;
+  }
 }
 
 TEST(FramePattern, ExpandsHashesAndPrintfConversions) {
