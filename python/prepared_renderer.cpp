@@ -41,7 +41,8 @@ std::uint64_t PreparedRenderer::framebuffersAllocated() const {
   return pool_.size();
 }
 
-RenderResult PreparedRenderer::render(const Camera& camera, int threads) {
+RenderResult PreparedRenderer::render(const Camera& given, int threads) {
+  const Camera camera = prepared_->resolveCamera(given);  // camera.fit: framed from this direction
   RenderResult result{takeFrame(), prepared_->scene()};
   result.scene.camera = camera;
   Framebuffer& framebuffer = result.frame->framebuffer;

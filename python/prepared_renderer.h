@@ -31,6 +31,7 @@ void runWithThreads(int threads, Work&& work);
 class PreparedRenderer {
  public:
   PreparedRenderer(const Scene& scene, const MeshReader& read_mesh, bool aovs, int threads);
+  // A camera with `fit` is fitted to the prepared objects first (PreparedScene::resolveCamera).
   RenderResult render(const Camera& camera, int threads);
 
   std::uint64_t meshReads() const { return mesh_reads_; }

@@ -12,6 +12,7 @@
 #include <python/render_frame.h>
 
 #include <scene/render.h>
+#include <scene/scene_bounds.h>
 #include <scene/scene_file.h>
 
 #include <pybind11/numpy.h>
@@ -156,11 +157,13 @@ RenderResult renderOnce(const Scene& scene, int threads, bool aovs, std::map<std
   options.threads = threads;
   options.aovs = aovs;
   std::shared_ptr<RenderFrame> frame;
+  std::unique_ptr<PreparedScene> prepared;
   runWithThreads(threads, [&] {
-    frame = std::make_shared<RenderFrame>(renderScene(scene, options, read_mesh));
+    prepared = std::make_unique<PreparedScene>(scene, read_mesh);
+    frame = std::make_shared<RenderFrame>(prepared->render(options));
     frame->framebuffer.resolveClears();
   });
-  return RenderResult{std::move(frame), scene};
+  return RenderResult{std::move(frame), prepared->scene()};  // the camera as drawn (fitted)
 }
 
 void bindResult(py::module_& m) {
@@ -206,6 +209,25 @@ void bindRenderer(py::module_& m) {
       .def("_geometry_addresses", &PreparedRenderer::geometryAddresses);
 }
 
+// The world-space box of every object's vertices (scene/scene_bounds.h) as two numpy (3,)
+// float64 arrays. The camera plays no part (a fit is not resolved, so it cannot fail here).
+py::tuple sceneBounds(Scene scene, std::map<std::string, const Mesh*> numpy_meshes, const py::object& file_reader) {
+  const MeshReader read_mesh = meshReader(std::move(numpy_meshes), file_reader);
+  scene.camera.fit.reset();
+  Bounds bounds;
+  {
+    py::gil_scoped_release release;
+    bounds = worldBounds(PreparedScene(std::move(scene), read_mesh));
+  }
+  if (bounds.empty) throw py::value_error("Scene.bounds: the scene has no vertex");
+  const auto array = [](const glm::dvec3& v) {
+    py::array_t<double> out(3);
+    for (int k = 0; k < 3; ++k) out.mutable_at(k) = v[k];
+    return out;
+  };
+  return py::make_tuple(array(bounds.lo), array(bounds.hi));
+}
+
 }  // namespace
 
 void bindRender(py::module_& m) {
@@ -213,6 +235,7 @@ void bindRender(py::module_& m) {
   bindRenderer(m);
   m.def("render", &renderOnce, py::arg("scene"), py::arg("threads"), py::arg("aovs"), py::arg("numpy_meshes"),
         py::arg("file_reader"));
+  m.def("scene_bounds", &sceneBounds, py::arg("scene"), py::arg("numpy_meshes"), py::arg("file_reader"));
 }
 
 }  // namespace ffraster::python

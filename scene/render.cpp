@@ -78,7 +78,11 @@ PreparedScene::PreparedScene(Scene scene, const MeshReader& read_mesh) : scene_(
     objects_.push_back(std::move(prepared));
   }
   // camera.fit needs the objects' vertices: resolved here, once, for every frame drawn.
-  if (scene_.camera.fit) scene_.camera = fitCamera(scene_.camera, scene_.image, boundingSphere(*this));
+  scene_.camera = resolveCamera(scene_.camera);
+}
+
+Camera PreparedScene::resolveCamera(const Camera& camera) const {
+  return camera.fit ? fitCamera(camera, scene_.image, boundingSphere(*this)) : camera;
 }
 
 std::uint64_t PreparedScene::triangleCount() const {

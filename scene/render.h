@@ -43,6 +43,9 @@ class PreparedScene {
   explicit PreparedScene(Scene scene, const MeshReader& read_mesh = {});
 
   const Scene& scene() const { return scene_; }
+  // `camera` as drawn: one with `fit` fitted to these objects (scene/camera_fit.h; a pass
+  // over every vertex), any other unchanged.
+  Camera resolveCamera(const Camera& camera) const;
   std::size_t objectCount() const { return objects_.size(); }
   // The arrays drawn for object i (positions and normals empty on the vertex-shader path,
   // which draws a grid of (u, v) only).

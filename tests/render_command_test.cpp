@@ -113,6 +113,47 @@ TEST(RenderCommand, OrbitFrameEqualsTheTurnedCameraRenderedAlone) {
   EXPECT_TRUE(readFile(directory / "f.1.png") != readFile(alone / "single.png"));
 }
 
+// --fit is "fit": true: the golden reference/13_engine_fit.json (which says it) against the
+// same scene without it, fitted on the command line.
+TEST(RenderCommand, FitFlagFramesAsCameraFitDoes) {
+  std::string text = readFile(fs::path(FFRASTER_SOURCE_DIR) / "reference" / "13_engine_fit.json");
+  const std::size_t fit = text.find(R"(, "fit": true)");
+  ASSERT_NE(fit, std::string::npos);
+  text.erase(fit, std::string(R"(, "fit": true)").size());
+  const fs::path directory = freshDirectory("fit", text);
+  const ToolRun run = render(directory, "-o fitted.png --aovs fitted.exr");
+  ASSERT_EQ(run.status, 0) << run.error_output;
+  EXPECT_NE(run.error_output.find("ffraster: warning: scene.json: the eye"), std::string::npos) << run.error_output;
+  const ToolRun fitted = render(directory, "--fit -o fitted.png --aovs fitted.exr");
+  ASSERT_EQ(fitted.status, 0) << fitted.error_output;
+  EXPECT_EQ(fitted.error_output, "");  // a fitted eye is outside the model
+  const auto pixels = [](const fs::path& path) {
+    auto input = OIIO::ImageInput::open(path.string());
+    std::vector<unsigned char> data(std::size_t(input->spec().image_pixels()) * input->spec().nchannels);
+    input->read_image(0, 0, 0, -1, OIIO::TypeDesc::UINT8, data.data());
+    return data;
+  };
+  EXPECT_TRUE(pixels(directory / "fitted.png") == pixels(fs::path(FFRASTER_SOURCE_DIR) / "reference" / "13_engine_fit.png"));
+  // The AOV file records the fitted camera: it renders the same image again, without a fit.
+  auto aovs = OIIO::ImageInput::open((directory / "fitted.exr").string());
+  const Scene recorded = parseScene(aovs->spec().get_string_attribute("ffraster/scene"));
+  EXPECT_FALSE(recorded.camera.fit.has_value());
+  const fs::path again = freshDirectory("fit_again", sceneToJson(recorded));
+  ASSERT_EQ(render(again, "-o again.png").status, 0);
+  EXPECT_TRUE(pixels(again / "again.png") == pixels(directory / "fitted.png"));
+}
+
+TEST(RenderCommand, WarnsWhenTheEyeIsInsideAnObject) {
+  const fs::path directory = freshDirectory("eye_inside", R"({"image": {"width": 16, "height": 12},
+    "camera": {"eye": [1, 0, 0.2]}, "object": {"segments": [8, 16]}})");
+  const ToolRun run = render(directory, "-o out.png");
+  EXPECT_EQ(run.status, 0);
+  EXPECT_EQ(run.error_output.rfind("ffraster: warning: scene.json: the eye (1.000000, 0.000000, 0.200000) of frame 0 "
+                                   "is inside the bounds of object 'object0'", 0), 0u) << run.error_output;
+  EXPECT_TRUE(fs::exists(directory / "out.png"));
+  EXPECT_EQ(render(directory, "-o out.png --fit").error_output, "");
+}
+
 TEST(RenderCommand, ExportsTheMeshAsDrawn) {
   const fs::path directory = freshDirectory("mesh");
   ASSERT_EQ(render(directory, "-o beauty.png --export-mesh mesh.ply --max-memory 1GiB").status, 0);

@@ -97,6 +97,13 @@ class Scene:
     def objects(self):
         return Objects(self)
 
+    def bounds(self):
+        """The world-space axis-aligned box of every object's vertices (each after its
+        ``transform``): ``(lo, hi)``, two numpy float64 arrays of shape (3,). The meshes are
+        built or read to find it; the box is the one ``camera.fit`` frames (docs/scene-format.md)."""
+        meshes, file_reader = self._native_meshes()
+        return _core.scene_bounds(self._native, meshes, file_reader)
+
     def _native_meshes(self):
         """What the renderer needs for the mesh objects: the numpy meshes in use by key, and the
         model-file reader when an object names a file (it loads the _io extension)."""

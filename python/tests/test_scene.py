@@ -90,3 +90,36 @@ def test_frustum_and_fovy_exclude_each_other(default_scene):
     assert error.value.path == "camera.frustum"
     camera.fovy = 30
     assert camera.frustum is None and camera.fovy == 30
+
+
+def test_bounds_are_the_world_box_of_every_objects_vertices():
+    scene = ffraster.Scene.from_dict({"objects": [
+        {"shape": "plane", "segments": [1, 1], "transform": [{"translate": [2, 3, 4]}, {"scale": [5, 6, 1]}]},
+        {"shape": "plane", "segments": [1, 1], "transform": [{"translate": [-1, 0, -2]}]}]})
+    lo, hi = scene.bounds()
+    assert lo.shape == hi.shape == (3,) and lo.dtype == hi.dtype == "float64"
+    assert lo.tolist() == [-1.0, 0.0, -2.0]
+    assert hi.tolist() == [7.0, 9.0, 4.0]
+
+
+def test_bounds_of_a_model_file_and_of_a_fitted_scene():
+    engine = REPO / "reference" / "13_engine_fit.json"
+    lo, hi = ffraster.Scene.from_file(engine).bounds()
+    assert (hi - lo > 100).all()  # the engine is hundreds of units across
+    # camera.fit frames the sphere about the box's centre.
+    result = ffraster.render(ffraster.Scene.from_file(engine))
+    fitted = json.loads(result.scene_json)["camera"]
+    assert "fit" not in fitted
+    assert fitted["center"] == pytest.approx(((lo + hi) / 2).tolist(), abs=1e-3)
+
+
+def test_a_renderer_draws_a_fitted_camera_as_render_does():
+    scene = ffraster.Scene.from_dict({"image": {"width": 32, "height": 24}, "camera": {"fit": True},
+                                      "object": {"segments": [8, 16], "transform": [{"translate": [20, 0, 0]}]}})
+    once = ffraster.render(scene)
+    renderer = ffraster.Renderer(scene)
+    kept = renderer.render()
+    assert kept.scene_json == once.scene_json
+    assert "fit" not in json.loads(kept.scene_json)["camera"]
+    assert (kept.color == once.color).all()
+    assert once.color[..., 3].any()  # the moved torus is in view
