@@ -173,7 +173,11 @@ void addScene(RenderPlan& plan, const RenderArguments& args, const std::string& 
     checkMeshOutputPath(scene.mesh_path);
     outputs.add(scene.mesh_path);
   }
-  prepareScene(scene, !args.aov_path.empty(), args.max_memory);
+  try {
+    prepareScene(scene, !args.aov_path.empty(), args.max_memory);
+  } catch (const SceneError& e) {  // a mesh's missing normals, a camera.fit refused
+    throw RenderInputError(scene.source + ": " + e.what());
+  }
   // Preparing fits the camera (camera.fit); the orbit turns the fitted one.
   scene.scene.camera = scene.prepared->scene().camera;
   for (std::size_t f = first_frame; f < plan.frames.size(); ++f) {

@@ -1,7 +1,7 @@
 // libFuzzer target: the whole render (scene/render.h) of a fuzzed scene at small size.
 //
-// Contract: every scene parseScene accepts must render without a crash, hang or sanitizer
-// report, and with no NaN or infinity in the AOV planes (eye normal, eye position, uv).
+// Contract: every scene parseScene accepts must render (or, with camera.fit, be refused with a
+// SceneError naming camera.fit) without a crash, hang or sanitizer report, and with no NaN or infinity in the AOV planes (eye normal, eye position, uv).
 // The scene is clamped AFTER parsing, so the parser sees the raw input: the image to at
 // most 64 x 64 pixels and the grid to at most 64 x 64 segments (clamping only lowers
 // sizes the parser accepted, so the scene stays one the renderer must draw). One thread,
@@ -67,7 +67,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ffraster::RenderOptions options;
   options.threads = 1;
   options.aovs = true;
-  const ffraster::Framebuffer framebuffer = ffraster::renderScene(scene, options);
-  checkAovsFinite(framebuffer, ffraster::sceneToJson(scene));
+  try {
+    const ffraster::Framebuffer framebuffer = ffraster::renderScene(scene, options);
+    checkAovsFinite(framebuffer, ffraster::sceneToJson(scene));
+  } catch (const ffraster::SceneError& e) {
+    // camera.fit is resolved against the geometry: a fit the objects cannot give is refused.
+    if (std::string(e.what()).rfind("camera.fit: ", 0) == 0) return 0;
+    throw;
+  }
   return 0;
 }

@@ -28,6 +28,10 @@ double perspectiveSlope(const Camera& camera, const ImageSettings& image) {
   return detSin(half) / detCos(half) * std::min(1.0, aspect);  // det*: the fit is part of the output
 }
 
+bool allFinite(const glm::vec4& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
+}
+
 [[noreturn]] void refuse(const std::string& why) { throw SceneError("camera.fit: " + why); }
 
 }  // namespace
@@ -58,6 +62,9 @@ Camera fitCamera(const Camera& camera, const ImageSettings& image, const Boundin
   if (camera.frustum && !fit.near_given) {  // the window lies at the near plane: keep its angles
     fitted.frustum = glm::vec4(glm::dvec4(*camera.frustum) * (double(fitted.near_plane) / double(camera.near_plane)));
   }
+  const bool finite = allFinite(glm::vec4(fitted.eye, fitted.far_plane)) && allFinite(fitted.ortho) &&
+                      (!fitted.frustum || allFinite(*fitted.frustum));
+  if (!finite) refuse("the scene is too large for the fitted camera to be held in float");
   if (fitted.eye == fitted.center) refuse("the sphere is too small for float to place the eye apart from its centre");
   if (!(fitted.near_plane < fitted.far_plane) ||
       (camera.projection == Projection::kPerspective && !(fitted.near_plane > 0.0f))) {

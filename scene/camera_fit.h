@@ -14,7 +14,8 @@
 // just outside the sphere; a frustum's window (given at the near plane) is scaled with its
 // near plane, so its angles stay. Everything in double, rounded to float once. The result has
 // no fit. Throws SceneError (naming camera.fit) when the view window does not contain its
-// axis, the sphere is a point, or a given clip plane leaves far <= near.
+// axis, the sphere is a point, the fitted camera overflows float, or a given clip plane leaves
+// far <= near.
 #ifndef FFRASTER_SCENE_CAMERA_FIT_H
 #define FFRASTER_SCENE_CAMERA_FIT_H
 

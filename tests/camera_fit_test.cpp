@@ -129,6 +129,22 @@ TEST(CameraFit, GivenClipPlanesStayAndAConflictIsRefused) {
   }
 }
 
+TEST(CameraFit, RefusesWhatFloatCannotHold) {
+  const Camera camera = cameraWithFit(R"({"fit": true})");
+  const auto message = [&](const BoundingSphere& sphere) -> std::string {
+    try {
+      fitCamera(camera, {}, sphere);
+    } catch (const SceneError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  EXPECT_EQ(message({{0, 0, 0}, 1e38}), "camera.fit: the scene is too large for the fitted camera to be held in float");
+  EXPECT_EQ(message({{1, 2, 3}, 0}), "camera.fit: every vertex of the scene is one point; there is nothing to frame");
+  EXPECT_EQ(message({{1e8, 1e8, 1e8}, 1e-6}),
+            "camera.fit: the sphere is too small for float to place the eye apart from its centre");
+}
+
 TEST(CameraFit, FrustumKeepsItsAnglesAndUsesItsNearestEdge) {
   const Camera camera = cameraWithFit(R"({"frustum": [-0.1, 0.3, -0.2, 0.15], "near": 0.5, "fit": {"margin": 0}})");
   EXPECT_TRUE(camera.fit->near_given);

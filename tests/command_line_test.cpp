@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <regex>
 #include <string>
 
 namespace ffraster {
@@ -54,8 +55,8 @@ TEST(CommandLine, BareToolPrintsTheHelpAndExitsZero) {
 TEST(CommandLine, VersionNamesTheProjectVersionAndTheSimdTarget) {
   const Output version = runFfraster("--version");
   EXPECT_EQ(version.status, 0);
-  EXPECT_EQ(version.out.rfind("ffraster 0.", 0), 0u) << version.out;
-  EXPECT_NE(version.out.find("\nSIMD target: "), std::string::npos) << version.out;
+  EXPECT_TRUE(std::regex_match(version.out, std::regex("ffraster [0-9]+\\.[0-9]+\\.[0-9]+\nSIMD target: [A-Z0-9_]+ \\(.*\\)\n")))
+      << version.out;
 }
 
 TEST(CommandLine, HelpShowsChoicesAndRangesWithoutTypeTags) {

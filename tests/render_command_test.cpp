@@ -154,6 +154,16 @@ TEST(RenderCommand, WarnsWhenTheEyeIsInsideAnObject) {
   EXPECT_EQ(render(directory, "-o out.png --fit").error_output, "");
 }
 
+TEST(RenderCommand, RefusedFitNamesTheSceneFileAndWritesNothing) {
+  const fs::path directory = freshDirectory("fit_refused", R"({"camera": {"frustum": [0.1, 0.3, -0.2, 0.15]},
+    "object": {"segments": [8, 16]}})");
+  const ToolRun run = render(directory, "-o out.png --fit");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(run.error_output, "ffraster: error: scene.json: camera.fit: camera.frustum does not contain the view axis, "
+                              "so the sphere cannot be centred in it\n");
+  EXPECT_EQ(filesIn(directory), std::vector<std::string>{"scene.json"});
+}
+
 TEST(RenderCommand, ExportsTheMeshAsDrawn) {
   const fs::path directory = freshDirectory("mesh");
   ASSERT_EQ(render(directory, "-o beauty.png --export-mesh mesh.ply --max-memory 1GiB").status, 0);
