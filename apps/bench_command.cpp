@@ -13,6 +13,8 @@
 // product never links Mesa); bench/ffraster_bench does that.
 #include "command_line.h"
 
+#include <apps/option_text.h>
+
 #include <io/mesh_file.h>
 #include <raster/pipeline.h>
 #include <scene/default_scene.h>
@@ -23,9 +25,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <map>
 #include <cstdio>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace ffraster {
@@ -117,16 +119,17 @@ int runBench(const BenchArguments& args) {
 void addBenchCommand(CLI::App& app, CommandResult& result) {
   auto args = std::make_shared<BenchArguments>();
   CLI::App* command = app.add_subcommand("bench", "time clear + draw of a scene, print one JSON line");
-  command->add_option("scene", args->scene_path, "scene file (JSON); default: the built-in bumpy torus");
-  command->add_option("--frames", args->frames, "timed frames after one warm-up")->check(CLI::Range(1, 100000));
-  command->add_option("--threads", args->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 1024));
-  const std::map<std::string, BenchLayout> layouts = {{"scene", BenchLayout::kScene},
-                                                      {"flat", BenchLayout::kFlat},
-                                                      {"two_sided", BenchLayout::kTwoSided},
-                                                      {"separate_specular", BenchLayout::kSeparateSpecular},
-                                                      {"aovs", BenchLayout::kAovs}};
-  command->add_option("--layout", args->layout, "draw with this state added: scene (as the file says), flat, two_sided, separate_specular or aovs")
-      ->transform(CLI::CheckedTransformer(layouts, CLI::ignore_case));
+  command->add_option("scene", args->scene_path, "scene file (JSON); default: the built-in bumpy torus")
+      ->type_name("SCENE");
+  inIntegerRange(command->add_option("--frames", args->frames, "timed frames after one warm-up"), 1, 100000);
+  inIntegerRange(command->add_option("--threads", args->threads, "worker threads (0: all cores)"), 0, 1024);
+  const std::pair<const char*, BenchLayout> layouts[] = {{"scene", BenchLayout::kScene},
+                                                         {"flat", BenchLayout::kFlat},
+                                                         {"two_sided", BenchLayout::kTwoSided},
+                                                         {"separate_specular", BenchLayout::kSeparateSpecular},
+                                                         {"aovs", BenchLayout::kAovs}};
+  addChoiceOption(*command, "--layout", args->layout, layouts,
+                  "draw with this state added to the scene's (scene: as the file says; aovs: every AOV plane)");
   command->callback([args, &result] { result.exit_status = runBench(*args); });
 }
 

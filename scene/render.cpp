@@ -3,7 +3,9 @@
 
 #include <raster/pipeline.h>
 #include <raster/vertex_stage.h>
+#include <scene/camera_fit.h>
 #include <scene/mesh_normals.h>
+#include <scene/scene_bounds.h>
 #include <scene/scene_file.h>
 #include <scene/scene_setup.h>
 #include <scene/surface.h>
@@ -74,6 +76,12 @@ PreparedScene::PreparedScene(Scene scene, const MeshReader& read_mesh) : scene_(
     }
     objects_.push_back(std::move(prepared));
   }
+  // camera.fit needs the objects' vertices: resolved here, once, for every frame drawn.
+  scene_.camera = resolveCamera(scene_.camera);
+}
+
+Camera PreparedScene::resolveCamera(const Camera& camera) const {
+  return camera.fit ? fitCamera(camera, scene_.image, boundingSphere(*this)) : camera;
 }
 
 std::uint64_t PreparedScene::triangleCount() const {

@@ -43,10 +43,14 @@ class PreparedScene {
   // Builds or reads every object's arrays. A mesh object takes its normals as the scene
   // says (the file's, or area-weighted ones: scene/mesh_normals.h); SceneError when the
   // scene has a mesh object and no reader was given, or asks for the file's normals of a
-  // file that has none. Whatever read_mesh throws passes through.
+  // file that has none. Whatever read_mesh throws passes through. A camera with `fit` is
+  // then fitted to the objects (scene/camera_fit.h): scene() holds the fitted camera.
   explicit PreparedScene(Scene scene, const MeshReader& read_mesh = {});
 
   const Scene& scene() const { return scene_; }
+  // `camera` as drawn: one with `fit` fitted to these objects (scene/camera_fit.h; a pass
+  // over every vertex), any other unchanged.
+  Camera resolveCamera(const Camera& camera) const;
   std::size_t objectCount() const { return objects_.size(); }
   // The arrays drawn for object i (positions and normals empty on the vertex-shader path,
   // which draws a grid of (u, v) only).

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -23,6 +24,7 @@
 #include <limits>
 #include <set>
 #include <utility>
+#include <vector>
 
 namespace ffraster {
 namespace {
@@ -378,6 +380,36 @@ const char* nameOf(E enumerator, const NameTable<E> (&names)[N]) {
 // ---------------------------------------------------------------------------------------------
 // Objects: the keys a JSON object may have, and reading the ones it has.
 
+// Levenshtein distance (insertions, deletions, substitutions), byte by byte.
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t substituted = diagonal + (a[i - 1] == b[j - 1] ? 0 : 1);
+      diagonal = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, substituted});
+    }
+  }
+  return row[b.size()];
+}
+
+// "; did you mean K?" for the known key nearest `key` (the first of equals), when it is at most
+// two edits away and those edits change at most half of `key`; else nothing (a guess that far
+// off would mislead).
+std::string suggestion(const std::string& key, std::initializer_list<const char*> known_keys) {
+  const char* nearest = nullptr;
+  std::size_t best = std::numeric_limits<std::size_t>::max();
+  for (const char* candidate : known_keys) {
+    const std::size_t distance = editDistance(key, candidate);
+    if (distance < best) best = distance, nearest = candidate;
+  }
+  if (nearest == nullptr || best > 2 || 2 * best > key.size()) return "";
+  return std::string("; did you mean ") + nearest + "?";
+}
+
 class ObjectFields {
  public:
   // Throws unless `value` is an object whose keys are all in `known_keys`.
@@ -387,7 +419,7 @@ class ObjectFields {
     for (const auto& item : value.items()) {
       bool known = false;
       for (const char* key : known_keys) known = known || item.key() == key;
-      if (!known) fail(pathOf(item.key()), "unknown key");
+      if (!known) fail(pathOf(item.key()), "unknown key" + suggestion(item.key(), known_keys));
     }
   }
 
@@ -481,11 +513,27 @@ void checkViewDirection(const Camera& camera, const ObjectFields& fields) {
   }
 }
 
-Camera parseCamera(const Json& value, const std::string& path) {
+// camera.fit: true, or {"margin": m} with m in [0, 1).
+CameraFit readFit(const Json& value, const std::string& path) {
+  CameraFit fit;
+  if (value.is_boolean() && value.get<bool>()) return fit;
+  if (!value.is_object()) fail(path, "expected true or an object {\"margin\": m}, got " + describe(value));
+  const ObjectFields fields(value, path, {"margin"});
+  fields.read("margin", fit.margin, floatIn(FloatRange{0.0f, 1.0f, false, true}));
+  return fit;
+}
+
+Camera parseCamera(const Json& value, const std::string& path, bool fit_camera) {
   Camera camera;
   const ObjectFields fields(value, path,
                             {"eye", "center", "up", "projection", "fovy", "ortho", "frustum", "near",
-                             "far"});
+                             "far", "fit"});
+  fields.read("fit", camera.fit, readFit);
+  if (fit_camera && !camera.fit) camera.fit = CameraFit{};
+  if (camera.fit) {
+    camera.fit->near_given = fields.find("near") != nullptr;
+    camera.fit->far_given = fields.find("far") != nullptr;
+  }
   fields.read("eye", camera.eye, readVec3);
   fields.read("center", camera.center, readVec3);
   fields.read("up", camera.up, readVec3);
@@ -791,7 +839,7 @@ Material readMaterialFromGlDefaults(const Json& value, const std::string& path) 
   return parseMaterial(value, path, Material{});
 }
 
-Scene parseSceneObject(const Json& root) {
+Scene parseSceneObject(const Json& root, const SceneReadOptions& options) {
   if (!root.is_object()) {
     throw SceneError("scene: expected a JSON object at the top level, got " + describe(root));
   }
@@ -802,7 +850,11 @@ Scene parseSceneObject(const Json& root) {
                             {"version", "image", "camera", "object", "objects", "material",
                              "back_material", "lights", "light_model", "state"});
   fields.read("image", scene.image, parseImage);
-  fields.read("camera", scene.camera, parseCamera);
+  const auto read_camera = [&](const Json& value, const std::string& path) {
+    return parseCamera(value, path, options.fit_camera);
+  };
+  if (!fields.find("camera") && options.fit_camera) scene.camera = read_camera(Json::object(), "camera");
+  fields.read("camera", scene.camera, read_camera);
   if (fields.find("object") && fields.find("objects")) {
     fail("objects", "a scene has either \"object\" or \"objects\", never both");
   }
@@ -867,8 +919,11 @@ Json cameraJson(const Camera& camera) {
     json["fovy"] = floatJson(camera.fovy);
   }
   json["ortho"] = floatsJson(camera.ortho);
-  json["near"] = floatJson(camera.near_plane);
-  json["far"] = floatJson(camera.far_plane);
+  // A camera still to be fitted writes the clip planes it was given only, so that reading it
+  // back leaves the others to the fit.
+  if (!camera.fit || camera.fit->near_given) json["near"] = floatJson(camera.near_plane);
+  if (!camera.fit || camera.fit->far_given) json["far"] = floatJson(camera.far_plane);
+  if (camera.fit) json["fit"] = Json{{"margin", floatJson(camera.fit->margin)}};
   return json;
 }
 
@@ -1004,7 +1059,7 @@ std::string readFileText(const std::string& path) {
 
 }  // namespace
 
-Scene parseScene(const std::string& json_text) {
+Scene parseScene(const std::string& json_text, const SceneReadOptions& options) {
   if (isBlank(json_text)) throw SceneError("scene: the text is empty");
   checkNoNulByte(json_text);
   checkJsonStructure(json_text);
@@ -1014,13 +1069,13 @@ Scene parseScene(const std::string& json_text) {
   } catch (const nlohmann::json::exception& error) {  // not expected after the check above
     throw SceneError(std::string("scene: not valid JSON: ") + error.what());
   }
-  return parseSceneObject(root);
+  return parseSceneObject(root, options);
 }
 
-Scene loadSceneFile(const std::string& path) {
+Scene loadSceneFile(const std::string& path, const SceneReadOptions& options) {
   const std::string text = readFileText(path);
   if (isBlank(text)) throw SceneError(path + ": the file is empty");
-  Scene scene = parseScene(text);
+  Scene scene = parseScene(text, options);
   // Model files are named relative to the scene file.
   const std::filesystem::path directory = std::filesystem::path(path).parent_path();
   for (SurfaceObject& object : scene.objects) {
