@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 
 namespace ffraster {
 
@@ -35,6 +36,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // --help and --version are "errors" with exit code 0: CLI11 prints them.
     if (e.get_exit_code() == 0) return app.exit(e);
+    // CLI11 asks for the subcommand before it looks at what it was given: say what is wrong.
+    const std::string first = argv[1];
+    if (dynamic_cast<const CLI::RequiredError*>(&e)) {
+      const char* const kSubcommands = "the subcommands are render, bench and diff (ffraster SUBCOMMAND --help)";
+      if (!first.empty() && first[0] == '-') return fail(kExitBadInput, first + ": not an option of ffraster; " + kSubcommands);
+      return fail(kExitBadInput, "'" + first + "' is not a subcommand; " + kSubcommands);
+    }
     return fail(kExitBadInput, e.what());
   } catch (const std::exception& e) {
     return fail(kExitFailure, e.what());

@@ -156,8 +156,7 @@ void addRenderCommand(CLI::App& app, CommandResult& result) {
       ->type_name("SCENE");
   command->add_option("-o,--output", args->output_path,
                       "output image (.png, .tif, .exr, ...); {name}: the scene file's stem")
-      ->type_name("FILE")
-      ->required();
+      ->type_name("FILE");  // required, checked by runRender: an unknown option is reported first
   inIntegerRange(command->add_option("--threads", args->threads, "worker threads (0: all cores)"), 0, 1024);
   inIntegerRange(command->add_option("--png-compression", args->image_options.png_compression,
                                      "zlib level of PNG output, 0 (none, fastest) to 9 (smallest); default " +
@@ -175,7 +174,10 @@ void addRenderCommand(CLI::App& app, CommandResult& result) {
                       "refuse renders needing more: bytes, or with a unit K, M, G, KiB, ... (default half the RAM)")
       ->type_name("SIZE")
       ->transform(size.description(""));
-  command->callback([args, &result] { result.exit_status = runRender(*args); });
+  command->callback([args, &result] {
+    result.exit_status = args->output_path.empty() ? fail(kExitBadInput, "--output is required: the image to write, e.g. -o out.png")
+                                                   : runRender(*args);
+  });
 }
 
 }  // namespace ffraster

@@ -301,13 +301,14 @@ TEST_F(BadInputTest, UpParallelToViewDirection) {
 TEST_F(BadInputTest, UnknownOption) {
   write("scene.json", kSmallScene);
   expectRefused({"render", "scene.json", "-o", "out.png", "--bogus"}, "--bogus");
+  expectRefused({"render", "scene.json", "--bogus"}, "--bogus");  // before the missing -o
 }
 
 // Bare `ffraster` prints the help and exits 0 (tests/command_line_test.cpp); an unknown
 // subcommand or a top-level option that is not one is bad input.
 TEST_F(BadInputTest, UnknownSubcommandOrOption) {
-  expectRefused({"paint", "-o", "out.png"}, "ffraster: error:");
-  expectRefused({"--paint"}, "A subcommand is required");
+  expectRefused({"paint", "-o", "out.png"}, "'paint' is not a subcommand; the subcommands are render, bench and diff");
+  expectRefused({"--paint"}, "--paint: not an option of ffraster; the subcommands are render");
 }
 
 TEST_F(BadInputTest, MissingValues) {
