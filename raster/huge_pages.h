@@ -7,21 +7,27 @@
 // touch of 2 MiB costs one page fault instead of 512, and a page fault costs ~10 us on a
 // virtual machine, more than most of a frame's work on the page. Blocks below 2 MiB are
 // carved from shared 8 MiB slabs in multiples of 64 KiB; larger ones get their own
-// mapping, rounded up to 2 MiB. Freed blocks are kept for the next request of their size
-// (a sequence asks for the same sizes every frame, so it faults its pages in once); cached
-// large blocks beyond kCachedLargeBytes are unmapped. Smaller blocks, and every block on a
-// system without MADV_HUGEPAGE, come from operator new. Thread-safe.
+// mapping, rounded up to 2 MiB. Freed blocks are kept, resident, for the next request of
+// their size (a sequence asks for the same sizes every frame, so it faults its pages in
+// once), and the memory of sizes no longer asked for goes back (raster/huge_page_pool.h):
+// cached large blocks beyond max(kCachedFloorBytes, the bytes in use), or beyond
+// kCachedLargeBytes, are unmapped, oldest first, and a cached block unused for
+// kReleaseIdleAfter is released (a large one unmapped, a slab piece's pages dropped). So a
+// long-lived process that changes resolution or scene keeps about its current working set.
+// Smaller blocks, and every block on a system without MADV_HUGEPAGE, come from operator
+// new. Thread-safe.
 // adviseHugePages(data, bytes) gives the same hint for memory allocated elsewhere (a
 // std::vector's storage, before it is first touched): the 2 MiB-aligned stretches inside
 // it get huge pages, its ends ordinary ones.
 // Only performance changes: the bytes of a buffer are what its writer puts there. A block
-// is not zeroed (a reused one holds old bytes), and construct() without arguments
-// default-initialises, so resize() leaves elements without initialisers (bytes, ints,
-// glm vectors) unwritten: the owner writes them before anyone reads them. Element types
-// with default member initialisers get them as usual.
+// is not zeroed (a reused one holds old bytes, or zeros if its pages were released), and
+// construct() without arguments default-initialises, so resize() leaves elements without
+// initialisers (bytes, ints, glm vectors) unwritten: the owner writes them before anyone
+// reads them. Element types with default member initialisers get them as usual.
 #ifndef FFRASTER_RASTER_HUGE_PAGES_H
 #define FFRASTER_RASTER_HUGE_PAGES_H
 
+#include <chrono>
 #include <cstddef>
 #include <new>
 #include <utility>
@@ -31,6 +37,8 @@ namespace ffraster {
 
 inline constexpr std::size_t kPooledBytes = std::size_t{64} << 10;
 inline constexpr std::size_t kCachedLargeBytes = std::size_t{256} << 20;
+inline constexpr std::size_t kCachedFloorBytes = std::size_t{32} << 20;
+inline constexpr std::chrono::seconds kReleaseIdleAfter{5};
 
 // The pool behind the allocator: a block of at least `bytes` (nullptr if the system has
 // none to give), and its return (the same `bytes`).
