@@ -1,6 +1,8 @@
 // The atomic file writer and its registry of temporaries for the signal cleanup: see file_writer.h.
 #include <io/file_writer.h>
 
+#include <io/temporary_names.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -71,13 +73,9 @@ std::mutex g_creation;
   ::_exit(128 + signal_number);
 }
 
-std::string temporaryName(const std::string& target, unsigned attempt) {
+std::string uniqueTemporaryName(const std::string& target, unsigned attempt) {
   static std::atomic<unsigned> counter{0};
-  const std::filesystem::path path(target);
-  std::filesystem::path temporary = path;
-  temporary.replace_filename("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
-                             std::to_string(counter.fetch_add(1) + attempt) + path.extension().string());
-  return temporary.string();
+  return temporaryName(target, counter.fetch_add(1) + attempt);
 }
 
 std::string directoryOf(const std::string& path) {
@@ -106,8 +104,9 @@ std::string systemErrorMessage(const std::string& path, int error_number) {
 }
 
 AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
+  removeStaleTemporaries(target_);
   for (unsigned attempt = 0;; ++attempt) {
-    temporary_ = temporaryName(target_, attempt);
+    temporary_ = uniqueTemporaryName(target_, attempt);
     int error = 0;
     {
       // Registered before it exists, and both under the creation lock, so the cleanup on a

@@ -1,8 +1,9 @@
 // The one writer for every output file (PNG, EXR, PLY and the formats through OpenImageIO).
 //
 // Contract: an AtomicFile writes to a hidden temporary beside the target
-// (".<stem>.tmp<pid>-<n><extension>", same directory so the rename cannot cross file
-// systems, same extension for writers that choose by it). Every write and seek is checked
+// (".<stem>.tmp-<host>-<pid>-<n><extension>", io/temporary_names.h: same directory so the
+// rename cannot cross file systems, same extension for writers that choose by it), after
+// removing the temporaries of the same target that a killed writer left behind. Every write and seek is checked
 // (short writes and EINTR retried). Every few megabytes a background thread fdatasyncs what
 // is written so far, so the disk works while the caller encodes the rest and commit() waits
 // only for the tail; an error of such a flush fails the next write or the commit.

@@ -11,8 +11,15 @@
 #     rewritten (mtimes).
 #  4. tools/farm/render-chunk.sh (OpenCue / Deadline / OpenJD chunks), parallel-shards.sh
 #     and parallel-scenes.sh (GNU parallel) each give the local run's files.
+#  5. Faults: a running task's ffraster is killed with SIGKILL while it writes a frame (its
+#     temporary stays: a SIGKILL cannot be caught); the whole array resubmitted with
+#     --skip-existing completes the sequence and removes that temporary. The array writes
+#     into a tmpfs that holds about half the sequence: tasks fail with status 3 (disk full)
+#     and leave no temporary; the tmpfs is grown and the array resubmitted. Both end
+#     byte-identical to the local run with no temporary left.
 # Needs build/ffraster (tools/setup.sh). Bounded to 8 minutes; measured 1.5-2.5 minutes on a
-# 2-core machine at load 10-14, and 4.9 minutes with a full ctest -j2 running beside it.
+# 2-core machine at load 10-14 (before the fault sections, which add well under a minute),
+# and 4.9 minutes with a full ctest -j2 running beside it.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 if [ -z "${FFRASTER_SLURM_STEP_TIMED:-}" ]; then
@@ -43,9 +50,9 @@ stop_daemons() {
   if [ "$status" -ne 0 ]; then
     for log in "$work"/*.log "$work"/logs/*; do [ -f "$log" ] && { echo "--- $log"; tail -n 20 "$log"; }; done
   fi
-  rm -rf "$work"
   local i
   for (( i=${#mounted[@]}-1; i>=0; i-- )); do umount "${mounted[i]}" 2>/dev/null || true; done
+  rm -rf "$work"
   exit "$status"
 }
 trap stop_daemons EXIT
@@ -215,4 +222,59 @@ for json in $(cat "$work/scenes.txt"); do
     || { echo "50-slurm: parallel-scenes.sh: $name.png differs from its golden" >&2; exit 1; }
 done
 echo "50-slurm: parallel-scenes.sh: $(wc -l < "$work/scenes.txt") scenes equal their goldens"
+
+# --- 5. faults: SIGKILL mid-frame, a full disk --------------------------------------------------
+resubmit_and_compare() {  # resubmit_and_compare OUT_DIR WHAT: the whole array again, then the checks
+  local job
+  job=$(submit "$1" --array=0-3)
+  wait_for_job "$job"
+  task_exit_codes "$job"
+  [ "$(task_exit_codes "$job" | awk '$2 != "0:0"' | wc -l)" -eq 0 ] || { echo "50-slurm: $2: a task failed" >&2; exit 1; }
+  same_files "$work/local" "$1" "$2"
+  no_temporaries "$1" "$2"
+}
+
+# SIGKILL: task 1's ffraster is stopped until it is caught with a temporary of its own open
+# (every frame writes one; between frames it has none), then killed.
+mkdir -p "$work/killed"
+job=$(submit "$work/killed" --array=0-3)
+pid=""
+for _ in $(seq 1200); do
+  pid=$(pgrep -f -- "$work/killed/beauty.*--shard 1/4" | head -n 1 || true)
+  [ -n "$pid" ] && break
+  sleep 0.05
+done
+[ -n "$pid" ] || { echo "50-slurm: task 1's ffraster never started" >&2; exit 1; }
+killed=""
+for _ in $(seq 2000); do
+  kill -STOP "$pid" 2>/dev/null || break
+  if [ -n "$(find "$work/killed" -name ".*.tmp-*-$pid-*" | head -n 1)" ]; then
+    kill -9 "$pid"; killed=yes; break
+  fi
+  kill -CONT "$pid"
+  sleep 0.01
+done
+[ -n "$killed" ] || { echo "50-slurm: task 1 ended before it was caught writing a frame" >&2; exit 1; }
+wait_for_job "$job"
+task_exit_codes "$job"
+left=$(find "$work/killed" -name '.*.tmp*' | wc -l)
+echo "50-slurm: task 1's ffraster (pid $pid) killed with SIGKILL mid-frame; $left temporary file(s) left"
+[ "$left" -ge 1 ] || { echo "50-slurm: SIGKILL left no temporary: the kill came too late to test anything" >&2; exit 1; }
+resubmit_and_compare "$work/killed" "SIGKILL mid-frame, then resubmitted"
+
+# Disk full: a tmpfs with room for about half the sequence's files.
+total_kib=$(du -sk "$work/local" | cut -f1)
+mkdir -p "$work/full"
+mount -t tmpfs -o "size=$((total_kib / 2))k,mode=0755" tmpfs "$work/full"
+mounted+=("$work/full")
+job=$(submit "$work/full" --array=0-3)
+wait_for_job "$job"
+task_exit_codes "$job"
+task_exit_codes "$job" | grep -q ' 3:0 ' || { echo "50-slurm: no task failed with status 3 on the full disk" >&2; exit 1; }
+written=$(frames_of "$work/full" | wc -l)
+[ "$written" -lt 48 ] || { echo "50-slurm: the full disk took every file" >&2; exit 1; }
+no_temporaries "$work/full" "the full disk"
+echo "50-slurm: disk full after $written of 48 files; the failed tasks exited 3 and left no temporary"
+mount -o "remount,size=$((total_kib * 2))k" "$work/full"
+resubmit_and_compare "$work/full" "disk full, space freed, resubmitted"
 echo "50-slurm: passed"
