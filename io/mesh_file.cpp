@@ -1,6 +1,9 @@
 // Mesh files: see mesh_file.h for the contract.
 #include <io/mesh_file.h>
 
+#include <io/mesh_reader.h>
+#include <io/ply_reader.h>
+
 #include <assimp/cimport.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -11,6 +14,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <iterator>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -32,8 +37,8 @@ std::string lowercase(std::string text) {
   return text;
 }
 
-// What can be said about the path before Assimp reads it.
-void checkFile(const std::string& path, std::uint64_t max_bytes) {
+// What can be said about the path before it is read; returns its extension, lower case.
+std::string checkFile(const std::string& path, std::uint64_t max_bytes) {
   namespace fs = std::filesystem;
   std::error_code error;
   const fs::file_status status = fs::status(path, error);
@@ -53,6 +58,7 @@ void checkFile(const std::string& path, std::uint64_t max_bytes) {
                      std::to_string(max_bytes) + " bytes; raise it with --max-memory");
   }
   if (!std::ifstream(path, std::ios::binary)) refuse(path, "cannot be opened for reading");
+  return extension;
 }
 
 // Assimp's C API, opened with dlopen the first time a model file is read: mapped at start-up,
@@ -212,6 +218,59 @@ void appendInstance(const MeshInstance& instance, bool with_normals, Mesh& out) 
   }
 }
 
+std::string fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) refuse(path, "cannot be read");
+  return bytes;
+}
+
+// Once per file: what it holds and the tool does not draw.
+void warnNotDrawn(const std::string& path, const std::vector<std::string>& not_drawn) {
+  if (not_drawn.empty()) return;
+  std::string list;
+  for (const std::string& item : not_drawn) list += (list.empty() ? "" : "; ") + item;
+  std::cerr << "ffraster: warning: " << path << ": not drawn (the mesh keeps positions, normals and faces): " << list << "\n";
+}
+
+void checkFinite(const std::string& path, const std::vector<glm::vec3>& values, const char* what) {
+  for (std::size_t v = 0; v < values.size(); ++v) {
+    if (!std::isfinite(values[v].x) || !std::isfinite(values[v].y) || !std::isfinite(values[v].z)) {
+      refuse(path, "vertex " + std::to_string(v) + ": " + what + " is NaN or infinite");
+    }
+  }
+}
+
+// A file read by the project's own readers (ply_reader.h, ...) as the Mesh Assimp made of it.
+Mesh meshFromFile(const std::string& path, FileMesh file, std::uint64_t max_bytes) {
+  checkFinite(path, file.positions, "a coordinate");
+  checkFinite(path, file.normals, "a normal");
+  std::uint64_t triangles = 0, other_faces = 0;
+  for (const PolygonFaces& faces : file.meshes) {
+    triangles += triangleBound(faces);
+    other_faces += faces.sizes.size();
+  }
+  if (triangles == 0) {
+    refuse(path, other_faces > 0 ? "has only points or lines, no triangles to draw"
+                                 : "has no faces (a point cloud?), no triangles to draw");
+  }
+  const std::uint64_t vertices = file.positions.size();
+  const std::uint64_t bytes = meshArrayBytes(vertices, !file.normals.empty(), triangles);
+  if (bytes > max_bytes) {
+    refuse(path, std::to_string(triangles) + " triangles and " + std::to_string(vertices) + " vertices need " +
+                     std::to_string(bytes) + " bytes, more than the memory limit of " + std::to_string(max_bytes) +
+                     " bytes; raise it with --max-memory");
+  }
+  Mesh mesh;
+  mesh.indices.reserve(triangles * 3);
+  for (const PolygonFaces& faces : file.meshes) triangulate(file.positions, faces, mesh.indices);
+  if (mesh.indices.empty()) refuse(path, "its polygons give no triangles (not one ear found)");
+  mesh.positions = std::move(file.positions);
+  mesh.normals = std::move(file.normals);
+  warnNotDrawn(path, file.not_drawn);  // only for a file that is drawn
+  return mesh;
+}
+
 }  // namespace
 
 std::uint64_t meshArrayBytes(std::uint64_t vertices, bool normals, std::uint64_t triangles) {
@@ -229,6 +288,12 @@ const aiScene* importScene(const AssimpLibrary& assimp, const std::string& path,
 }
 
 Mesh readMeshFile(const std::string& path, std::uint64_t max_bytes) {
+  const std::string extension = checkFile(path, max_bytes);
+  if (extension == ".ply") return meshFromFile(path, readPlyMesh(path, fileBytes(path), max_bytes), max_bytes);
+  return readMeshFileWithAssimp(path, max_bytes);
+}
+
+Mesh readMeshFileWithAssimp(const std::string& path, std::uint64_t max_bytes) {
   checkFile(path, max_bytes);
   Mesh mesh;
   {

@@ -41,6 +41,10 @@ struct MeshFileError : std::runtime_error {
 
 Mesh readMeshFile(const std::string& path,
                   std::uint64_t max_bytes = std::numeric_limits<std::uint64_t>::max());
+// The same file read through Assimp whatever its extension (what readMeshFile does for
+// glTF, GLB and binary STL): the tests compare the project's own readers with it.
+Mesh readMeshFileWithAssimp(const std::string& path,
+                            std::uint64_t max_bytes = std::numeric_limits<std::uint64_t>::max());
 // The arrays a mesh takes (what max_bytes is compared with).
 std::uint64_t meshArrayBytes(std::uint64_t vertices, bool normals, std::uint64_t triangles);
 // readMeshFile(object.file, max_bytes): the scene/render.h MeshReader of the tool.

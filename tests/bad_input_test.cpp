@@ -363,7 +363,7 @@ TEST_F(BadInputTest, BadMeshFilesAreRefusedAndNothingIsWritten) {
       {"missing.ply", "missing.ply: no such mesh file"},
       {models + "/invalid/empty.ply", "empty.ply: the mesh file is empty"},
       {models + "/OBJ/testline.obj", "testline.obj: has only points or lines"},
-      {models + "/PLY/pond.0.ply", "pond.0.ply: not a mesh Assimp can read"},
+      {models + "/PLY/pond.0.ply", "pond.0.ply: element 'vertex' claims 70051 instances, more than the 2171512 bytes after the header can hold"},
       {models + "/glTF2/BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", "NaN or infinite"},
       {models + "/glTF2/IndexOutOfRange/AllIndicesOutOfRange.gltf", "AllIndicesOutOfRange.gltf: "},
   };
@@ -376,6 +376,90 @@ TEST_F(BadInputTest, BadMeshFilesAreRefusedAndNothingIsWritten) {
   const std::uint64_t before_meshes = 640ull * 480 * 8 + kPipelineWorkingSetBytes;
   expectRefused({"render", "scene.json", "-o", "out.png", "--max-memory", std::to_string(before_meshes + 90000)},
                 "1368 triangles and 4104 vertices need");
+}
+
+// A PLY header for `vertices` x y z floats and `faces` uchar-counted int index lists.
+std::string plyHeader(const std::string& format, int vertices, int faces) {
+  return "ply\nformat " + format + " 1.0\nelement vertex " + std::to_string(vertices) +
+         "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(faces) +
+         "\nproperty list uchar int vertex_indices\nend_header\n";
+}
+
+template <typename T>
+void append(std::string& bytes, T value) {
+  bytes.append(reinterpret_cast<const char*>(&value), sizeof value);  // the host is little endian
+}
+
+// One binary little-endian triangle: three vertices, one face, with `index` as its last corner.
+std::string binaryTriangle(int index) {
+  std::string body;
+  for (float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) append(body, v);
+  body.push_back(char(3));
+  for (int i : {0, 1, index}) append(body, i);
+  return body;
+}
+
+TEST_F(BadInputTest, MalformedPlyFilesAreRefusedNamingTheFileAndTheReason) {
+  const std::string good = plyHeader("binary_little_endian", 3, 1) + binaryTriangle(2);
+  struct BadPly {
+    std::string name, bytes, expected;
+  };
+  const BadPly cases[] = {
+      {"truncated.ply", good.substr(0, good.size() - 20),
+       "truncated.ply: element 'vertex' claims 3 instances, more than the 29 bytes after the header can hold "
+       "(12 bytes each at least): is the file truncated?"},
+      {"cut.ply", good.substr(0, good.size() - 3),
+       "cut.ply: element 'face' 0: a list of 3 items, more than the rest of the file holds"},
+      {"count.ply", plyHeader("binary_little_endian", 1000000, 1) + binaryTriangle(2),
+       "count.ply: element 'vertex' claims 1000000 instances, more than the 49 bytes after the header can hold"},
+      {"list.ply", plyHeader("binary_little_endian", 3, 1) + binaryTriangle(2).substr(0, 36) + char(250) + std::string(12, '\0'),
+       "list.ply: element 'face' 0: a list of 250 items, more than the rest of the file holds"},
+      {"index.ply", plyHeader("binary_little_endian", 3, 1) + binaryTriangle(3),
+       "index.ply: element 'face' 0: index 3 is out of range (3 vertices)"},
+      {"negative.ply", plyHeader("binary_little_endian", 3, 1) + binaryTriangle(-1),
+       "negative.ply: element 'face' 0: index -1 is out of range (3 vertices)"},
+      {"header.ply", "ply\nformat ascii 1.0\nproperty float x\nend_header\n",
+       "header.ply: bad PLY header, line 3: a property before any element"},
+      {"type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float3 x\nend_header\n0\n",
+       "type.ply: bad PLY header, line 4: unknown property type 'float3'"},
+      {"noend.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n",
+       "noend.ply: bad PLY header: it ends without end_header"},
+      {"format.ply", "ply\nformat binary_middle_endian 1.0\nelement vertex 0\nend_header\n",
+       "format.ply: unknown PLY format 'binary_middle_endian' (ascii, binary_little_endian or binary_big_endian)"},
+      {"noz.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nend_header\n0 0\n1 0\n0 1\n",
+       "noz.ply: the vertex element has no scalar 'z' property"},
+      {"notply.ply", "solid cube\n", "notply.ply: not a PLY file (its first line is not \"ply\")"},
+      {"word.ply", plyHeader("ascii", 3, 1) + "0 0 0\n1 0 zero\n0 1 0\n3 0 1 2\n",
+       "word.ply: element 'vertex' 1: 'zero' is not a number"},
+  };
+  for (const BadPly& bad : cases) {
+    write(bad.name, bad.bytes);
+    expectSceneRefused(R"({"objects": [{"shape": "mesh", "file": ")" + bad.name + R"("}]})", bad.expected);
+  }
+}
+
+// Byte-mutated copies of assimp-testmodels' cube_binary.ply (a mangled end_header among
+// others) on which Assimp 5.2.5's PLY loader crashed the process with SIGSEGV; the mutations
+// are applied here, each (offset, byte).
+TEST_F(BadInputTest, MutatedBinaryPlyFilesThatCrashedAssimpAreRefused) {
+  const std::string original = readFile("/usr/share/assimp/models/PLY/cube_binary.ply");
+  ASSERT_EQ(original.size(), 447u);
+  const std::vector<std::vector<std::pair<int, int>>> mutations = {
+      {{87, 0xeb}, {105, 0x32}, {177, 0x66}, {193, 0x13}},
+      {{33, 0x78}, {43, 0x14}, {86, 0x44}, {137, 0x6d}, {174, 0xad}, {188, 0x82}, {275, 0x55}, {307, 0xaa}},
+      {{45, 0x8f}, {46, 0xe5}, {184, 0x7e}, {419, 0x29}},
+      {{184, 0xe1}, {366, 0x46}, {398, 0x46}},
+      {{44, 0xbf}, {187, 0x58}, {212, 0xce}, {339, 0xe0}},
+      {{48, 0x58}, {193, 0xe6}, {204, 0x71}, {253, 0x77}, {313, 0x3c}},
+      {{189, 0xc9}, {266, 0x53}},
+  };
+  for (std::size_t m = 0; m < mutations.size(); ++m) {
+    std::string bytes = original;
+    for (const auto& [offset, byte] : mutations[m]) bytes[offset] = char(byte);
+    const std::string name = "mutated" + std::to_string(m) + ".ply";
+    write(name, bytes);
+    expectSceneRefused(R"({"objects": [{"shape": "mesh", "file": ")" + name + R"("}]})", name + ": ");
+  }
 }
 
 }  // namespace

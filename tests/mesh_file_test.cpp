@@ -3,6 +3,7 @@
 // problem. The battery uses Debian's assimp-testmodels (/usr/share/assimp/models; tools/
 // setup.sh installs it) and files written here.
 #include <io/mesh_file.h>
+#include <io/ply_file.h>
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -31,9 +33,15 @@ std::string writeFile(const std::string& name, const std::string& text) {
 
 bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+std::string readFileHead(const std::string& path) {
+  std::string head(256, '\0');
+  std::ifstream(path, std::ios::binary).read(&head[0], std::streamsize(head.size()));
+  return head;
+}
+
 // Decimal values that are not exact in binary, a negative zero and values written with an
 // exponent. Assimp's ASCII number reader (fast_atof) is not correctly rounded for every
-// decimal: AsciiNumbersAssimpRoundsDifferently pins the known cases, which these avoid.
+// decimal (AsciiNumbersAssimpRoundsDifferently pins known cases), so the OBJ tests avoid them.
 const char* const kValues[] = {"0.1", "-0.3333333", "1e-3", "123456.789", "-0", "0.7071068",
                                "1e10", "-0.375", "2.5e-5", "0.30000001", "7", "-1.5"};
 
@@ -90,22 +98,150 @@ TEST(MeshFile, ObjQuadsAreTriangulatedInFileOrderWithTheFilesFloats) {
   }
 }
 
-// Known limit, documented in docs/scene-format.md: through Assimp an ASCII file's decimal
-// may come out one ulp away from the correctly rounded float (strtof). Binary PLY, STL and
-// glTF carry the float bits themselves and are exact. Should Assimp start rounding
-// correctly, this test fails and the documentation can say so.
-TEST(MeshFile, AsciiNumbersAssimpRoundsDifferently) {
-  const char* const off[] = {"-2.75e-3", "3.4028235e38", "1.17549435e-38"};
+// The decimals Assimp's fast_atof rounds one ulp away from strtof: the project's PLY reader
+// gives strtof's float; OBJ and ASCII STL, still read by Assimp, give fast_atof's (should
+// Assimp start rounding correctly, the OBJ half fails and the documentation can say so).
+const char* const kAssimpMisrounds[] = {"-2.75e-3", "3.4028235e38", "1.17549435e-38"};
+
+TEST(MeshFile, AsciiPlyDecimalsAreCorrectlyRounded) {
+  std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const char* value : kAssimpMisrounds) ply += std::string(value) + " 0 0\n";
+  ply += "3 0 1 2\n";
+  const Mesh mesh = readMeshFile(writeFile("rounding.ply", ply));
+  ASSERT_EQ(mesh.vertexCount(), 3u);
+  for (int v = 0; v < 3; ++v) EXPECT_TRUE(sameBits(mesh.positions[v].x, decimal(kAssimpMisrounds[v]))) << kAssimpMisrounds[v];
+}
+
+TEST(MeshFile, AsciiObjNumbersAssimpRoundsDifferently) {
   std::string obj;
-  for (const char* value : off) obj += std::string("v ") + value + " 0 0\n";
+  for (const char* value : kAssimpMisrounds) obj += std::string("v ") + value + " 0 0\n";
   obj += "f 1 2 3\n";
   const Mesh mesh = readMeshFile(writeFile("rounding.obj", obj));
   ASSERT_EQ(mesh.triangleCount(), 1u);
   for (int c = 0; c < 3; ++c) {
-    const float read = mesh.positions[mesh.indices[c]].x, exact = decimal(off[c]);
-    EXPECT_FALSE(sameBits(read, exact)) << off[c];
-    EXPECT_TRUE(sameBits(std::nextafter(exact, read), read)) << off[c] << ": more than one ulp";
+    const float read = mesh.positions[mesh.indices[c]].x, exact = decimal(kAssimpMisrounds[c]);
+    EXPECT_FALSE(sameBits(read, exact)) << kAssimpMisrounds[c];
+    EXPECT_TRUE(sameBits(std::nextafter(exact, read), read)) << kAssimpMisrounds[c] << ": more than one ulp";
   }
+}
+
+// A mesh of random floats (subnormals, negative zeros, large values) and random triangles.
+Mesh randomMesh(unsigned seed, int vertices, int triangles) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<std::uint32_t> any_bits(0, 0xffffffffu);
+  Mesh mesh;
+  const auto randomFloat = [&] {
+    for (;;) {
+      const std::uint32_t b = any_bits(rng);
+      float f;
+      std::memcpy(&f, &b, sizeof f);
+      if (std::isfinite(f)) return f;
+    }
+  };
+  for (int v = 0; v < vertices; ++v) {
+    mesh.positions.emplace_back(randomFloat(), randomFloat(), randomFloat());
+    mesh.normals.emplace_back(randomFloat(), randomFloat(), randomFloat());
+    mesh.uvs.emplace_back(randomFloat(), randomFloat());
+  }
+  std::uniform_int_distribution<std::uint32_t> index(0, std::uint32_t(vertices - 1));
+  for (int i = 0; i < 3 * triangles; ++i) mesh.indices.push_back(index(rng));
+  return mesh;
+}
+
+void expectSameMesh(const Mesh& read, const Mesh& written, const std::string& what) {
+  ASSERT_EQ(read.vertexCount(), written.vertexCount()) << what;
+  ASSERT_EQ(read.normals.size(), written.normals.size()) << what;
+  EXPECT_EQ(read.indices, written.indices) << what;
+  for (std::size_t v = 0; v < read.vertexCount(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_TRUE(sameBits(read.positions[v][k], written.positions[v][k])) << what << " vertex " << v;
+      ASSERT_TRUE(sameBits(read.normals[v][k], written.normals[v][k])) << what << " normal " << v;
+    }
+  }
+}
+
+TEST(MeshFile, BinaryPlyRoundTripsThroughTheExportWriter) {
+  const Mesh mesh = randomMesh(1, 500, 800);
+  const std::string path = writeFile("export.ply", "");
+  writePly(path, mesh);  // binary little endian, with u v the reader warns about
+  expectSameMesh(readMeshFile(path), mesh, "little endian");
+}
+
+// The same mesh as ASCII (9 significant digits give back every float) and as big endian.
+TEST(MeshFile, AsciiAndBigEndianPlyRoundTrip) {
+  const Mesh mesh = randomMesh(2, 300, 400);
+  const std::string header = "element vertex 300\nproperty float x\nproperty float y\nproperty float z\n"
+                             "property float nx\nproperty float ny\nproperty float nz\nelement face 400\n"
+                             "property list uchar uint vertex_indices\nend_header\n";
+  std::string ascii = "ply\nformat ascii 1.0\ncomment random floats\nobj_info none\n" + header;
+  std::string big = "ply\nformat binary_big_endian 1.0\n" + header;
+  const auto appendBig = [&big](const void* value) {
+    const char* bytes = static_cast<const char*>(value);
+    for (int b = 3; b >= 0; --b) big.push_back(bytes[b]);
+  };
+  char number[32];
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    for (const glm::vec3* values : {&mesh.positions[v], &mesh.normals[v]}) {
+      for (int k = 0; k < 3; ++k) {
+        std::snprintf(number, sizeof number, "%.9g ", double((*values)[k]));
+        ascii += number;
+        appendBig(&(*values)[k]);
+      }
+    }
+    ascii += "\r\n";
+  }
+  for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+    ascii += "3";
+    big.push_back(char(3));
+    for (int c = 0; c < 3; ++c) {
+      ascii += " " + std::to_string(mesh.indices[3 * t + c]);
+      appendBig(&mesh.indices[3 * t + c]);
+    }
+    ascii += "\n";
+  }
+  expectSameMesh(readMeshFile(writeFile("random_ascii.ply", ascii)), mesh, "ascii");
+  expectSameMesh(readMeshFile(writeFile("random_big.ply", big)), mesh, "big endian");
+}
+
+// The project's own reader against Assimp's import (what every PLY file went through before)
+// on every PLY file of assimp-testmodels both accept: the same vertices in the same order,
+// the same triangles (Assimp's triangulation of quads and polygons, with its NGON encoding's
+// rotations), the same normals; floats bit for bit in binary files, and in ASCII files
+// either the same or one ulp apart where fast_atof misrounded (AsciiPlyDecimalsAre-
+// CorrectlyRounded and io/decimal_number_test.cpp show which one is right).
+TEST(MeshFile, OwnPlyReaderGivesAssimpsMeshes) {
+  int compared = 0;
+  for (const auto& entry : fs::directory_iterator(kModels + "/PLY")) {
+    const std::string path = entry.path().string();
+    if (entry.path().extension() != ".ply") continue;
+    Mesh own, assimp;
+    bool own_ok = true, assimp_ok = true;
+    try { own = readMeshFile(path); } catch (const MeshFileError&) { own_ok = false; }
+    try { assimp = readMeshFileWithAssimp(path); } catch (const MeshFileError&) { assimp_ok = false; }
+    EXPECT_EQ(own_ok, assimp_ok) << path << ": accepted by one reader only";
+    if (!own_ok || !assimp_ok) continue;
+    ++compared;
+    const bool ascii = readFileHead(path).find("format ascii") != std::string::npos;
+    ASSERT_EQ(own.vertexCount(), assimp.vertexCount()) << path;
+    ASSERT_EQ(own.normals.size(), assimp.normals.size()) << path;
+    EXPECT_EQ(own.indices, assimp.indices) << path;
+    int one_ulp = 0;
+    for (std::size_t v = 0; v < own.vertexCount(); ++v) {
+      for (int k = 0; k < 3; ++k) {
+        const float pairs[2][2] = {{own.positions[v][k], assimp.positions[v][k]},
+                                   {own.normals.empty() ? 0.f : own.normals[v][k], assimp.normals.empty() ? 0.f : assimp.normals[v][k]}};
+        for (const auto& pair : pairs) {
+          if (sameBits(pair[0], pair[1])) continue;
+          ASSERT_TRUE(ascii && sameBits(std::nextafter(pair[0], pair[1]), pair[1])) << path << " vertex " << v;
+          ++one_ulp;
+        }
+      }
+    }
+    std::cout << "[ same     ] " << path << ": " << own.vertexCount() << " vertices, " << own.triangleCount()
+              << " triangles, " << one_ulp << " floats one ulp from Assimp's\n";
+  }
+  EXPECT_GE(compared, 5);
 }
 
 TEST(MeshFile, BinaryPlyIsReadBitForBit) {
@@ -151,7 +287,7 @@ std::vector<BadFile> badFiles() {
       {kModels + "/invalid/empty.ply", "empty"},
       {kModels + "/invalid/empty.obj", ""},
       {kModels + "/invalid/malformed.obj", ""},
-      {kModels + "/PLY/pond.0.ply", ""},
+      {kModels + "/PLY/pond.0.ply", "is the file truncated?"},  // 69 bytes short of its 70051 vertices
       {kModels + "/PLY/points.ply", ""},
       {kModels + "/OBJ/point_cloud.obj", ""},
       {kModels + "/OBJ/testline.obj", "only points or lines"},

@@ -1,0 +1,64 @@
+// libFuzzer target: the mesh file readers (io/mesh_file.h) on arbitrary bytes, every format
+// the tool accepts.
+//
+// Contract: the first input byte chooses the extension (byte % 5: .ply, .obj, .stl, .gltf,
+// .glb), the rest is the file's content, written to a file of that extension in a private
+// temporary directory (readMeshFile dispatches by extension, and Assimp reads glTF and
+// binary STL from a path). For every input readMeshFile either returns a Mesh whose indices
+// all address its vertices, with finite positions and normals, or throws MeshFileError;
+// anything else (another exception, crash, hang, sanitizer report) is a bug. Seeds: the
+// model files of assimp-testmodels, each with its extension's byte in front
+// (.ci/steps/30-fuzz.sh makes them).
+#include <io/mesh_file.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+namespace {
+
+constexpr const char* kExtensions[] = {".ply", ".obj", ".stl", ".gltf", ".glb"};
+constexpr std::uint64_t kMaxBytes = 256ull << 20;  // as a small --max-memory
+
+const std::string& scratchDirectory() {
+  static const std::string directory = [] {
+    char name[] = "/tmp/ffraster_mesh_fuzzer_XXXXXX";
+    if (!::mkdtemp(name)) std::abort();
+    return std::string(name);
+  }();
+  return directory;
+}
+
+void checkMesh(const ffraster::Mesh& mesh) {
+  for (std::uint32_t index : mesh.indices) {
+    if (index >= mesh.vertexCount()) std::abort();
+  }
+  if (mesh.indices.size() % 3 != 0 || mesh.indices.empty()) std::abort();
+  if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size()) std::abort();
+  for (const glm::vec3& p : mesh.positions) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) std::abort();
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return 0;
+  const std::string path = scratchDirectory() + "/input" + kExtensions[data[0] % 5];
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(data + 1), std::streamsize(size - 1));
+  }
+  try {
+    checkMesh(ffraster::readMeshFile(path, kMaxBytes));
+  } catch (const ffraster::MeshFileError&) {
+    // A clean refusal.
+  }
+  return 0;
+}
