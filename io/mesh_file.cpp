@@ -1,8 +1,10 @@
 // Mesh files: see mesh_file.h for the contract.
 #include <io/mesh_file.h>
 
+#include <io/gltf_check.h>
 #include <io/mesh_reader.h>
 #include <io/ply_reader.h>
+#include <io/stl_reader.h>
 
 #include <assimp/cimport.h>
 #include <assimp/postprocess.h>
@@ -290,6 +292,11 @@ const aiScene* importScene(const AssimpLibrary& assimp, const std::string& path,
 Mesh readMeshFile(const std::string& path, std::uint64_t max_bytes) {
   const std::string extension = checkFile(path, max_bytes);
   if (extension == ".ply") return meshFromFile(path, readPlyMesh(path, fileBytes(path), max_bytes), max_bytes);
+  if (extension == ".stl") {
+    const std::string bytes = fileBytes(path);
+    if (!isBinaryStl(bytes)) return meshFromFile(path, readAsciiStlMesh(path, bytes), max_bytes);
+  }
+  if (extension == ".gltf" || extension == ".glb") checkGltfFile(path, extension, fileBytes(path));
   return readMeshFileWithAssimp(path, max_bytes);
 }
 

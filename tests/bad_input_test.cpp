@@ -438,6 +438,42 @@ TEST_F(BadInputTest, MalformedPlyFilesAreRefusedNamingTheFileAndTheReason) {
   }
 }
 
+// ASCII STL (the project's reader) and glTF / GLB (checked before Assimp, which otherwise
+// hands a file its glTF importers decline to whichever importer claims its content: the OFF
+// file of assimp-testmodels' invalid/ makes it allocate until the process is killed).
+TEST_F(BadInputTest, MalformedStlAndGltfFilesAreRefusedNamingTheFileAndTheReason) {
+  const std::string off = readFile("/usr/share/assimp/models/invalid/OutOfMemory.off");
+  ASSERT_FALSE(off.empty());
+  const std::string facet = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
+  std::string short_glb = "glTF";
+  for (std::uint32_t word : {2u, 1000u}) append(short_glb, word);
+  const std::pair<std::string, std::string> files[] = {
+      {"off.gltf", off},
+      {"off.glb", off},
+      {"short.glb", short_glb},
+      {"noposition.gltf", R"({"asset": {"version": "2.0"}, "accessors": [{"count": 5, "type": "VEC3", "componentType": 5126}],
+        "meshes": [{"primitives": [{"attributes": {"POsITION": 0}, "mode": 3}]}], "nodes": [{"mesh": 0}]})"},
+      {"text.stl", "hello\n"},
+      {"empty_solid.stl", "solid a\n" + facet + "endsolid a\nsolid b\nendsolid b\n"},
+      {"word.stl", "solid a\nfacet normal 0 0 one\nendfacet\nendsolid a\n"},
+      {"two.stl", "solid a\nfacet normal 0 0 1\nvertex 0 0 0\nvertex 1 0 0\nendfacet\nendsolid a\n"},
+  };
+  const std::string expected[] = {
+      "off.gltf: not a glTF file (not a JSON object)",
+      "off.glb: not a GLB file (it does not start with \"glTF\")",
+      "short.glb: the GLB header says 1000 bytes, the file has 12",
+      "noposition.gltf: meshes[0].primitives[0]: no POSITION attribute naming one of the file's accessors",
+      "text.stl: not an STL file: neither binary",
+      "empty_solid.stl: solid 1: no vertices",
+      "word.stl: solid 0: 'one' is not a number",
+      "two.stl: solid 0: 2 vertices, not three a facet",
+  };
+  for (std::size_t i = 0; i < std::size(files); ++i) {
+    write(files[i].first, files[i].second);
+    expectSceneRefused(R"({"objects": [{"shape": "mesh", "file": ")" + files[i].first + R"("}]})", expected[i]);
+  }
+}
+
 // Byte-mutated copies of assimp-testmodels' cube_binary.ply (a mangled end_header among
 // others) on which Assimp 5.2.5's PLY loader crashed the process with SIGSEGV; the mutations
 // are applied here, each (offset, byte).

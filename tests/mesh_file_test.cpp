@@ -4,6 +4,7 @@
 // setup.sh installs it) and files written here.
 #include <io/mesh_file.h>
 #include <io/ply_file.h>
+#include <io/stl_reader.h>
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -98,9 +100,10 @@ TEST(MeshFile, ObjQuadsAreTriangulatedInFileOrderWithTheFilesFloats) {
   }
 }
 
-// The decimals Assimp's fast_atof rounds one ulp away from strtof: the project's PLY reader
-// gives strtof's float; OBJ and ASCII STL, still read by Assimp, give fast_atof's (should
-// Assimp start rounding correctly, the OBJ half fails and the documentation can say so).
+// The decimals Assimp's fast_atof rounds one ulp away from strtof: the project's PLY and
+// ASCII STL readers give strtof's float; OBJ, still read by Assimp, gives fast_atof's
+// (should Assimp start rounding correctly, the OBJ test fails and the documentation can say
+// so).
 const char* const kAssimpMisrounds[] = {"-2.75e-3", "3.4028235e38", "1.17549435e-38"};
 
 TEST(MeshFile, AsciiPlyDecimalsAreCorrectlyRounded) {
@@ -204,17 +207,32 @@ TEST(MeshFile, AsciiAndBigEndianPlyRoundTrip) {
   expectSameMesh(readMeshFile(writeFile("random_big.ply", big)), mesh, "big endian");
 }
 
-// The project's own reader against Assimp's import (what every PLY file went through before)
-// on every PLY file of assimp-testmodels both accept: the same vertices in the same order,
-// the same triangles (Assimp's triangulation of quads and polygons, with its NGON encoding's
-// rotations), the same normals; floats bit for bit in binary files, and in ASCII files
-// either the same or one ulp apart where fast_atof misrounded (AsciiPlyDecimalsAre-
-// CorrectlyRounded and io/decimal_number_test.cpp show which one is right).
-TEST(MeshFile, OwnPlyReaderGivesAssimpsMeshes) {
+bool isAsciiFile(const std::string& path) {
+  const std::string head = readFileHead(path);
+  if (head.rfind("ply", 0) == 0) return head.find("format ascii") != std::string::npos;
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return !isBinaryStl(bytes);
+}
+
+// The project's own readers against Assimp's import (what every PLY and STL file went
+// through before) on every PLY and STL file of assimp-testmodels both accept: the same
+// vertices in the same order, the same triangles (Assimp's triangulation of quads and
+// polygons, with its NGON encoding's rotations), the same normals; floats bit for bit in
+// binary files, and in ASCII files either the same or one ulp apart where fast_atof
+// misrounded (AsciiPlyDecimalsAreCorrectlyRounded and io/decimal_number_test.cpp show which
+// one is right). Binary STL is read by Assimp either way.
+TEST(MeshFile, OwnReadersGiveAssimpsMeshes) {
   int compared = 0;
-  for (const auto& entry : fs::directory_iterator(kModels + "/PLY")) {
-    const std::string path = entry.path().string();
-    if (entry.path().extension() != ".ply") continue;
+  std::vector<fs::path> files;
+  for (const char* dir : {"/PLY", "/STL"}) {
+    for (const auto& entry : fs::directory_iterator(kModels + dir)) files.push_back(entry.path());
+  }
+  for (const fs::path& file : files) {
+    const std::string path = file.string();
+    std::string extension = file.extension().string();
+    for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (extension != ".ply" && extension != ".stl") continue;
     Mesh own, assimp;
     bool own_ok = true, assimp_ok = true;
     try { own = readMeshFile(path); } catch (const MeshFileError&) { own_ok = false; }
@@ -222,7 +240,7 @@ TEST(MeshFile, OwnPlyReaderGivesAssimpsMeshes) {
     EXPECT_EQ(own_ok, assimp_ok) << path << ": accepted by one reader only";
     if (!own_ok || !assimp_ok) continue;
     ++compared;
-    const bool ascii = readFileHead(path).find("format ascii") != std::string::npos;
+    const bool ascii = isAsciiFile(path);
     ASSERT_EQ(own.vertexCount(), assimp.vertexCount()) << path;
     ASSERT_EQ(own.normals.size(), assimp.normals.size()) << path;
     EXPECT_EQ(own.indices, assimp.indices) << path;
@@ -241,7 +259,23 @@ TEST(MeshFile, OwnPlyReaderGivesAssimpsMeshes) {
     std::cout << "[ same     ] " << path << ": " << own.vertexCount() << " vertices, " << own.triangleCount()
               << " triangles, " << one_ulp << " floats one ulp from Assimp's\n";
   }
-  EXPECT_GE(compared, 5);
+  EXPECT_GE(compared, 12);
+}
+
+TEST(MeshFile, AsciiStlDecimalsAreCorrectlyRounded) {
+  std::string stl = "solid rounding\n";
+  for (const char* value : kAssimpMisrounds) {
+    stl += std::string("facet normal ") + value + " 0 1\nouter loop\n";
+    for (int c = 0; c < 3; ++c) stl += std::string("vertex ") + value + " " + std::to_string(c) + " 0\n";
+    stl += "endloop\nendfacet\n";
+  }
+  stl += "endsolid rounding\n";
+  const Mesh mesh = readMeshFile(writeFile("rounding.stl", stl));
+  ASSERT_EQ(mesh.vertexCount(), 9u);
+  for (int v = 0; v < 9; ++v) {
+    EXPECT_TRUE(sameBits(mesh.positions[v].x, decimal(kAssimpMisrounds[v / 3]))) << v;
+    EXPECT_TRUE(sameBits(mesh.normals[v].x, decimal(kAssimpMisrounds[v / 3]))) << v;
+  }
 }
 
 TEST(MeshFile, BinaryPlyIsReadBitForBit) {

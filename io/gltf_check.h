@@ -1,0 +1,26 @@
+// glTF and GLB files: what is checked before Assimp reads them.
+//
+// Contract: Assimp picks its importer by content when the one the extension names declines
+// the file, so a `.gltf` holding an OFF, PLY or other file would reach that importer (an
+// OFF header claiming 35 billion vertices makes Assimp allocate until the process is
+// killed). checkGltfFile refuses (MeshFileError, "<path>: <what>") a `.gltf` that is not a
+// JSON object with an "asset" object whose "version" (a string, or a number in some glTF
+// 1.0 files) starts with 1 or 2, and a `.glb` whose
+// 12-byte header is not "glTF", version 1 or 2, and the file's length (version 2: whose
+// first chunk is not JSON that passes as a `.gltf`); Assimp's glTF importers accept what
+// passes, so no other importer sees it. In a glTF 2.0 file every mesh primitive must name
+// an existing POSITION accessor: Assimp 5.2.5 makes 2^32 - 1 lines of a line strip without
+// one and allocates 64 GiB for them.
+#ifndef FFRASTER_IO_GLTF_CHECK_H
+#define FFRASTER_IO_GLTF_CHECK_H
+
+#include <string>
+#include <string_view>
+
+namespace ffraster {
+
+void checkGltfFile(const std::string& path, std::string_view extension, std::string_view bytes);
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_IO_GLTF_CHECK_H
