@@ -110,7 +110,7 @@ class HeaderParser {
     if (offset_ >= bytes_.size()) refuseMeshFile(path_, "bad PLY header: it ends without end_header");
     const std::size_t end = std::min(bytes_.find('\n', offset_), bytes_.size());
     const std::string_view line = bytes_.substr(offset_, end - offset_);
-    offset_ = end + 1;
+    offset_ = std::min(end + 1, bytes_.size());  // the last line may have no '\n'
     ++line_number_;
     return words(line);
   }

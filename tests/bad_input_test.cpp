@@ -438,10 +438,10 @@ TEST_F(BadInputTest, MalformedPlyFilesAreRefusedNamingTheFileAndTheReason) {
   }
 }
 
-// ASCII STL (the project's reader) and glTF / GLB (checked before Assimp, which otherwise
+// ASCII STL and OBJ (the project's readers) and glTF / GLB (checked before Assimp, which otherwise
 // hands a file its glTF importers decline to whichever importer claims its content: the OFF
 // file of assimp-testmodels' invalid/ makes it allocate until the process is killed).
-TEST_F(BadInputTest, MalformedStlAndGltfFilesAreRefusedNamingTheFileAndTheReason) {
+TEST_F(BadInputTest, MalformedStlObjAndGltfFilesAreRefusedNamingTheFileAndTheReason) {
   const std::string off = readFile("/usr/share/assimp/models/invalid/OutOfMemory.off");
   ASSERT_FALSE(off.empty());
   const std::string facet = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
@@ -457,6 +457,10 @@ TEST_F(BadInputTest, MalformedStlAndGltfFilesAreRefusedNamingTheFileAndTheReason
       {"empty_solid.stl", "solid a\n" + facet + "endsolid a\nsolid b\nendsolid b\n"},
       {"word.stl", "solid a\nfacet normal 0 0 one\nendfacet\nendsolid a\n"},
       {"two.stl", "solid a\nfacet normal 0 0 1\nvertex 0 0 0\nvertex 1 0 0\nendfacet\nendsolid a\n"},
+      {"zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"},
+      {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
+      {"word.obj", "v 0 0 0\nv 1 -one 0\nv 0 1 0\nf 1 2 3\n"},
+      {"w.obj", "v 0 0 0 1\nv 1 0 0 0\nv 0 1 0 1\nf 1 2 3\n"},
   };
   const std::string expected[] = {
       "off.gltf: not a glTF file (not a JSON object)",
@@ -467,6 +471,10 @@ TEST_F(BadInputTest, MalformedStlAndGltfFilesAreRefusedNamingTheFileAndTheReason
       "empty_solid.stl: solid 1: no vertices",
       "word.stl: solid 0: 'one' is not a number",
       "two.stl: solid 0: 2 vertices, not three a facet",
+      "zero.obj: line 4: a face index must be a non-zero whole number",
+      "range.obj: vertex index 4 of a face is out of range (3 vertices)",
+      "word.obj: line 2: '-one' is not a number",
+      "w.obj: line 2: a homogeneous vertex with w = 0",
   };
   for (std::size_t i = 0; i < std::size(files); ++i) {
     write(files[i].first, files[i].second);

@@ -42,8 +42,7 @@ std::string readFileHead(const std::string& path) {
 }
 
 // Decimal values that are not exact in binary, a negative zero and values written with an
-// exponent. Assimp's ASCII number reader (fast_atof) is not correctly rounded for every
-// decimal (AsciiNumbersAssimpRoundsDifferently pins known cases), so the OBJ tests avoid them.
+// exponent.
 const char* const kValues[] = {"0.1", "-0.3333333", "1e-3", "123456.789", "-0", "0.7071068",
                                "1e10", "-0.375", "2.5e-5", "0.30000001", "7", "-1.5"};
 
@@ -100,10 +99,8 @@ TEST(MeshFile, ObjQuadsAreTriangulatedInFileOrderWithTheFilesFloats) {
   }
 }
 
-// The decimals Assimp's fast_atof rounds one ulp away from strtof: the project's PLY and
-// ASCII STL readers give strtof's float; OBJ, still read by Assimp, gives fast_atof's
-// (should Assimp start rounding correctly, the OBJ test fails and the documentation can say
-// so).
+// Decimals Assimp's fast_atof rounds one ulp away from strtof: the project's PLY, OBJ and
+// ASCII STL readers give strtof's float.
 const char* const kAssimpMisrounds[] = {"-2.75e-3", "3.4028235e38", "1.17549435e-38"};
 
 TEST(MeshFile, AsciiPlyDecimalsAreCorrectlyRounded) {
@@ -116,16 +113,15 @@ TEST(MeshFile, AsciiPlyDecimalsAreCorrectlyRounded) {
   for (int v = 0; v < 3; ++v) EXPECT_TRUE(sameBits(mesh.positions[v].x, decimal(kAssimpMisrounds[v]))) << kAssimpMisrounds[v];
 }
 
-TEST(MeshFile, AsciiObjNumbersAssimpRoundsDifferently) {
+TEST(MeshFile, AsciiObjDecimalsAreCorrectlyRounded) {
   std::string obj;
-  for (const char* value : kAssimpMisrounds) obj += std::string("v ") + value + " 0 0\n";
-  obj += "f 1 2 3\n";
+  for (const char* value : kAssimpMisrounds) obj += std::string("v ") + value + " 0 0\nvn 0 " + value + " 1\n";
+  obj += "f 1//1 2//2 3//3\n";
   const Mesh mesh = readMeshFile(writeFile("rounding.obj", obj));
   ASSERT_EQ(mesh.triangleCount(), 1u);
   for (int c = 0; c < 3; ++c) {
-    const float read = mesh.positions[mesh.indices[c]].x, exact = decimal(kAssimpMisrounds[c]);
-    EXPECT_FALSE(sameBits(read, exact)) << kAssimpMisrounds[c];
-    EXPECT_TRUE(sameBits(std::nextafter(exact, read), read)) << kAssimpMisrounds[c] << ": more than one ulp";
+    EXPECT_TRUE(sameBits(mesh.positions[mesh.indices[c]].x, decimal(kAssimpMisrounds[c]))) << kAssimpMisrounds[c];
+    EXPECT_TRUE(sameBits(mesh.normals[mesh.indices[c]].y, decimal(kAssimpMisrounds[c]))) << kAssimpMisrounds[c];
   }
 }
 
@@ -208,6 +204,7 @@ TEST(MeshFile, AsciiAndBigEndianPlyRoundTrip) {
 }
 
 bool isAsciiFile(const std::string& path) {
+  if (fs::path(path).extension() == ".obj") return true;
   const std::string head = readFileHead(path);
   if (head.rfind("ply", 0) == 0) return head.find("format ascii") != std::string::npos;
   std::ifstream in(path, std::ios::binary);
@@ -215,8 +212,8 @@ bool isAsciiFile(const std::string& path) {
   return !isBinaryStl(bytes);
 }
 
-// The project's own readers against Assimp's import (what every PLY and STL file went
-// through before) on every PLY and STL file of assimp-testmodels both accept: the same
+// The project's own readers against Assimp's import (what every PLY, OBJ and STL file went
+// through before) on every such file of assimp-testmodels both accept: the same
 // vertices in the same order, the same triangles (Assimp's triangulation of quads and
 // polygons, with its NGON encoding's rotations), the same normals; floats bit for bit in
 // binary files, and in ASCII files either the same or one ulp apart where fast_atof
@@ -225,14 +222,14 @@ bool isAsciiFile(const std::string& path) {
 TEST(MeshFile, OwnReadersGiveAssimpsMeshes) {
   int compared = 0;
   std::vector<fs::path> files;
-  for (const char* dir : {"/PLY", "/STL"}) {
+  for (const char* dir : {"/PLY", "/OBJ", "/STL"}) {
     for (const auto& entry : fs::directory_iterator(kModels + dir)) files.push_back(entry.path());
   }
   for (const fs::path& file : files) {
     const std::string path = file.string();
     std::string extension = file.extension().string();
     for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (extension != ".ply" && extension != ".stl") continue;
+    if (extension != ".ply" && extension != ".obj" && extension != ".stl") continue;
     Mesh own, assimp;
     bool own_ok = true, assimp_ok = true;
     try { own = readMeshFile(path); } catch (const MeshFileError&) { own_ok = false; }
@@ -259,7 +256,7 @@ TEST(MeshFile, OwnReadersGiveAssimpsMeshes) {
     std::cout << "[ same     ] " << path << ": " << own.vertexCount() << " vertices, " << own.triangleCount()
               << " triangles, " << one_ulp << " floats one ulp from Assimp's\n";
   }
-  EXPECT_GE(compared, 12);
+  EXPECT_GE(compared, 30);
 }
 
 TEST(MeshFile, AsciiStlDecimalsAreCorrectlyRounded) {
@@ -336,6 +333,8 @@ std::vector<BadFile> badFiles() {
       {writeFile("range.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                               "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
                               "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"), ""},
+      // The fuzzer's first find in the PLY reader: a header ending the file, no '\n' after it.
+      {writeFile("header_only.ply", "ply\nformat ascii 1.0\nelement vertex 0\nend_header"), "has no faces"},
       {writeFile("nofaces.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                                 "property float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n"), ""},
   };

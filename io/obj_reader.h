@@ -1,0 +1,36 @@
+// OBJ mesh files, read by the project itself with Assimp 5.2.5's layout.
+//
+// Contract: readObjMesh reads the file as Assimp's OBJ importer does, so that a scene draws
+// the triangles it drew through Assimp, now with correctly rounded numbers (std::from_chars
+// on each number's longest prefix, which Assimp also reads alone: `3.1+e2` is 3.1):
+// - lines are taken by their first character: `v` (3 numbers: a position; 4: x/w, y/w, z/w;
+//   6: a position and a colour; other counts: no vertex), `vn`, `vt` (counted), `f`, `l`,
+//   `p`, `g`, `o`, `usemtl`, `cstype ... end` (skipped); lines starting otherwise, with a
+//   space among them, are skipped; a backslash at a line's end joins the next line;
+// - meshes are made where Assimp makes them: a new one for each `o` of a new name and each
+//   `g` that changes the group (a new object), and at a `usemtl` naming another material
+//   once the current mesh has faces; they come out object by object, in creation order;
+// - each corner of a face (each point, each end of each line segment) is a vertex of its
+//   own, in file order; a mesh has normals when one of its faces gave a normal index (a
+//   corner without one gets (0, 0, 0)), and none if any of its normal indices is out of
+//   range; FileMesh::normals is kept only when every mesh has them;
+// - face indices: 1-based, negative ones counted back from the vertices read so far, a `/`
+//   moving on to the texture and then the normal index (straight to the normal when the file
+//   has given no `vt` before the face).
+// Refused with MeshFileError: a face index 0 or not a number, a vertex index beyond the
+// file's vertices, a word where a number must be, `vt` without 2 or 3 numbers, w = 0.
+#ifndef FFRASTER_IO_OBJ_READER_H
+#define FFRASTER_IO_OBJ_READER_H
+
+#include <io/mesh_reader.h>
+
+#include <string>
+#include <string_view>
+
+namespace ffraster {
+
+FileMesh readObjMesh(const std::string& path, std::string_view bytes);
+
+}  // namespace ffraster
+
+#endif  // FFRASTER_IO_OBJ_READER_H
