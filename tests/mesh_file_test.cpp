@@ -334,7 +334,8 @@ std::vector<BadFile> badFiles() {
                               "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
                               "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"), ""},
       // The fuzzer's first find in the PLY reader: a header ending the file, no '\n' after it.
-      {writeFile("header_only.ply", "ply\nformat ascii 1.0\nelement vertex 0\nend_header"), "has no faces"},
+      {writeFile("header_only.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+                                    "property float z\nend_header"), "has no faces"},
       {writeFile("nofaces.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                                 "property float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n"), ""},
   };
