@@ -1,27 +1,33 @@
 // Mesh files: a scene's `"shape": "mesh"` object read from a PLY (ASCII or binary), OBJ,
-// glTF (.gltf / .glb) or STL file through Assimp, with the file's own floats.
+// glTF (.gltf / .glb) or STL file, with the file's own floats.
 //
-// Contract: readMeshFile imports with only the post-processing steps that leave the data
-// alone: triangulation of polygons (aiProcess_Triangulate) and Assimp's read-only
-// validation (aiProcess_ValidateDataStructure); no vertex joining, no cache optimisation,
-// no generated normals, no pre-transformed vertices. The file's meshes become one Mesh in
-// the order of a depth-first walk of the node tree (children in order; for PLY, OBJ and
-// STL that is the file's order), each instance under its node's accumulated transform
-// (glTF node matrices). Where that transform is the identity (always for PLY, OBJ, STL)
-// positions and normals are the importer's floats, copied bit for bit; otherwise positions
-// are M * p and normals normalise(inverse-transpose(M) * n), computed in double from the
-// float matrix and rounded to float once. Triangle faces are kept in file order, their
-// indices offset by the vertices of the meshes before; point and line primitives are
+// Contract: readMeshFile dispatches by extension (lower-cased): .ply, .obj and ASCII .stl
+// go to the project's own readers (ply_reader.h, obj_reader.h, stl_reader.h), which give
+// the mesh Assimp 5.2.5 gave (same vertices in the same order, same triangles, see
+// polygon_triangulation.h) with correctly rounded decimals; .gltf and .glb (after
+// gltf_check.h) and binary .stl go to Assimp, imported with only the post-processing steps
+// that leave the data alone: triangulation of polygons (aiProcess_Triangulate) and
+// Assimp's read-only validation (aiProcess_ValidateDataStructure); no vertex joining, no
+// cache optimisation, no generated normals, no pre-transformed vertices. The file's meshes
+// become one Mesh in the order of a depth-first walk of the node tree (children in order;
+// for PLY, OBJ and STL that is the file's order), each instance under its node's
+// accumulated transform (glTF node matrices). Where that transform is the identity (always
+// for PLY, OBJ, STL) positions and normals are the file's floats, bit for bit; otherwise
+// positions are M * p and normals normalise(inverse-transpose(M) * n), computed in double
+// from the float matrix and rounded to float once. Triangle faces are kept in file order,
+// their indices offset by the vertices of the meshes before; point and line primitives are
 // dropped (a file with nothing else is refused). normals are filled only when every mesh
-// has them; uvs stay empty.
+// has them; uvs stay empty. What the own readers find and the tool does not draw gets one
+// warning on stderr ("ffraster: warning: <path>: not drawn ...") when the file is drawn.
 //
 // Refused with MeshFileError, whose message starts with the path: a missing, empty,
-// unreadable or directory path; an extension other than .ply .obj .gltf .glb .stl; a file
-// Assimp cannot import or imports incompletely; no meshes; only points or lines; no
-// triangles; a non-finite position or normal; an index out of range; more than 2^32 - 1
-// vertices; and arrays (positions, normals, indices) larger than `max_bytes`, checked
-// before they are allocated (and the file itself larger than max_bytes before importing).
-// Assimp's own copy of the file is freed before readMeshFile returns.
+// unreadable or directory path; an extension other than .ply .obj .gltf .glb .stl; what
+// the readers refuse (their headers) or Assimp cannot import or imports incompletely; no
+// meshes; only points or lines; no triangles; a non-finite position or normal; an index out
+// of range; more than 2^32 - 1 vertices; and arrays (positions, normals, indices) larger
+// than `max_bytes`, checked before they are allocated (and the file itself larger than
+// max_bytes before it is read). Assimp's own copy of the file is freed before readMeshFile
+// returns.
 #ifndef FFRASTER_IO_MESH_FILE_H
 #define FFRASTER_IO_MESH_FILE_H
 
