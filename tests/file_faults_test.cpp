@@ -243,21 +243,36 @@ TEST(FileFaults, OpenImageIoIsLoadedOnlyForItsFormats) {
   EXPECT_FALSE(hasTemporary(directory));
 }
 
-TEST(FileFaults, AssimpIsLoadedOnlyWhenAModelFileIsRead) {
-  // The same kind of process maps it once a scene reads a model: the check above is not vacuous.
+// Whether a render of `model` (a file in `directory`) maps libassimp while it runs.
+bool renderMapsAssimp(const fs::path& directory, const std::string& model) {
+  std::ofstream(directory / "model.json")
+      << R"({"version": 1, "image": {"width": 320, "height": 240}, "camera": {"eye": [0, -3, 1]},
+            "objects": [{"shape": "mesh", "file": ")" << (directory / model).string() << R"("}]})";
+  const Child child = startTool(directory, {"render", "model.json", "-q", "--frames", "1-400", "-o", model + ".####.png"});
+  EXPECT_TRUE(waitForFile(directory / (model + ".0002.png"), std::chrono::seconds(120))) << model;
+  const bool mapped = contains(mapsOf(child.pid), "libassimp");
+  ::kill(child.pid, SIGTERM);
+  EXPECT_EQ(waitFor(child).status, 128 + SIGTERM);
+  return mapped;
+}
+
+TEST(FileFaults, AssimpIsLoadedOnlyWhenAFileItReadsIsRead) {
+  // The same kind of process maps it once a scene reads a binary STL (or glTF): the check
+  // above is not vacuous. PLY, OBJ and ASCII STL have readers of their own.
   const fs::path directory = freshDirectory("model");
   std::ofstream(directory / "triangle.ply") << "ply\nformat ascii 1.0\nelement vertex 3\n"
                                                "property float x\nproperty float y\nproperty float z\n"
                                                "element face 1\nproperty list uchar int vertex_indices\n"
                                                "end_header\n-1 -1 0\n1 -1 0\n0 1 0\n3 0 1 2\n";
-  std::ofstream(directory / "model.json")
-      << R"({"version": 1, "image": {"width": 320, "height": 240}, "camera": {"eye": [0, -3, 1]},
-            "objects": [{"shape": "mesh", "file": ")" << (directory / "triangle.ply").string() << R"("}]})";
-  const Child child = startTool(directory, {"render", "model.json", "-q", "--frames", "1-400", "-o", "f.####.png"});
-  ASSERT_TRUE(waitForFile(directory / "f.0002.png", std::chrono::seconds(120)));
-  EXPECT_TRUE(contains(mapsOf(child.pid), "libassimp"));
-  ::kill(child.pid, SIGTERM);
-  EXPECT_EQ(waitFor(child).status, 128 + SIGTERM);
+  std::string stl(80, ' ');
+  const std::uint32_t triangles = 1;
+  stl.append(reinterpret_cast<const char*>(&triangles), 4);
+  const float facet[12] = {0, 0, 1, -1, -1, 0, 1, -1, 0, 0, 1, 0};
+  stl.append(reinterpret_cast<const char*>(facet), sizeof facet);
+  stl.append(2, '\0');
+  std::ofstream(directory / "triangle.stl", std::ios::binary) << stl;
+  EXPECT_TRUE(renderMapsAssimp(directory, "triangle.stl"));
+  EXPECT_FALSE(renderMapsAssimp(directory, "triangle.ply"));
 }
 
 }  // namespace
