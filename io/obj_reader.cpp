@@ -4,8 +4,8 @@
 
 #include <io/decimal_number.h>
 
+#include <cctype>
 #include <cstdlib>
-#include <cstring>
 #include <map>
 #include <optional>
 
