@@ -293,7 +293,7 @@ const aiScene* importScene(const AssimpLibrary& assimp, const std::string& path,
 Mesh readMeshFile(const std::string& path, std::uint64_t max_bytes) {
   const std::string extension = checkFile(path, max_bytes);
   if (extension == ".ply") return meshFromFile(path, readPlyMesh(path, fileBytes(path), max_bytes), max_bytes);
-  if (extension == ".obj") return meshFromFile(path, readObjMesh(path, fileBytes(path)), max_bytes);
+  if (extension == ".obj") return meshFromFile(path, readObjMesh(path, fileBytes(path), max_bytes), max_bytes);
   if (extension == ".stl") {
     const std::string bytes = fileBytes(path);
     if (!isBinaryStl(bytes)) return meshFromFile(path, readAsciiStlMesh(path, bytes), max_bytes);

@@ -79,7 +79,7 @@ class ObjParser {
     }
   }
 
-  FileMesh mesh() const;
+  FileMesh mesh(std::uint64_t max_bytes) const;
 
  private:
   [[noreturn]] void refuse(const std::string& what) const {
@@ -264,8 +264,27 @@ void ObjParser::face(const char* p, FaceType type) {
   part.has_normals = part.has_normals || has_normal;
 }
 
-FileMesh ObjParser::mesh() const {
+// The vertices Assimp's layout gives: one a corner, a line's inner ones twice.
+std::uint64_t outputVertices(const std::vector<std::vector<std::size_t>>& objects, const std::vector<ObjMeshPart>& parts) {
+  std::uint64_t count = 0;
+  for (const std::vector<std::size_t>& object : objects) {
+    for (std::size_t id : object) {
+      for (const ObjFace& face : parts[id].faces) count += face.type == FaceType::line ? 2 * (face.vertices - 1) : face.vertices;
+    }
+  }
+  return count;
+}
+
+FileMesh ObjParser::mesh(std::uint64_t max_bytes) const {
+  const std::uint64_t vertices = outputVertices(objects_, parts_);
+  const std::uint64_t bytes = meshArrayBytes(vertices, !normals_.empty(), 0);
+  if (bytes > max_bytes || vertices > 0xffffffffu) {
+    refuseMeshFile(path_, std::to_string(vertices) + " vertices (one a face corner) need " + std::to_string(bytes) +
+                              " bytes, more than the memory limit of " + std::to_string(max_bytes) +
+                              " bytes (or 32-bit indices); raise it with --max-memory");
+  }
   FileMesh file;
+  file.positions.reserve(vertices);
   bool every_mesh_has_normals = true;
   std::size_t points_and_lines = 0;
   for (const std::vector<std::size_t>& object : objects_) {
@@ -330,7 +349,7 @@ FileMesh ObjParser::mesh() const {
 
 }  // namespace
 
-FileMesh readObjMesh(const std::string& path, std::string_view bytes) {
+FileMesh readObjMesh(const std::string& path, std::string_view bytes, std::uint64_t max_bytes) {
   ObjParser parser(path);
   std::string line;
   int number = 1;
@@ -352,7 +371,7 @@ FileMesh readObjMesh(const std::string& path, std::string_view bytes) {
     line.push_back('\n');
     parser.line(line, first);
   }
-  return parser.mesh();
+  return parser.mesh(max_bytes);
 }
 
 }  // namespace ffraster

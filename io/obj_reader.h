@@ -18,18 +18,20 @@
 //   moving on to the texture and then the normal index (straight to the normal when the file
 //   has given no `vt` before the face).
 // Refused with MeshFileError: a face index 0 or not a number, a vertex index beyond the
-// file's vertices, a word where a number must be, `vt` without 2 or 3 numbers, w = 0.
+// file's vertices, a word where a number must be, `vt` without 2 or 3 numbers, w = 0, and
+// output vertex arrays larger than `max_bytes` (checked before they are allocated).
 #ifndef FFRASTER_IO_OBJ_READER_H
 #define FFRASTER_IO_OBJ_READER_H
 
 #include <io/mesh_reader.h>
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
 namespace ffraster {
 
-FileMesh readObjMesh(const std::string& path, std::string_view bytes);
+FileMesh readObjMesh(const std::string& path, std::string_view bytes, std::uint64_t max_bytes);
 
 }  // namespace ffraster
 

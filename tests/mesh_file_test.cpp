@@ -369,6 +369,20 @@ TEST(MeshFile, ArraysOverTheMemoryLimitAreRefusedBeforeAllocating) {
   }
 }
 
+// An OBJ's arrays hold a vertex a face corner: 100000 corners in 200 kB of points need 1.2 MB.
+TEST(MeshFile, ObjCornersOverTheMemoryLimitAreRefusedBeforeAllocating) {
+  std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\np";
+  for (int i = 0; i < 100000; ++i) obj += " 1";
+  const std::string path = writeFile("corners.obj", obj + "\n");
+  EXPECT_EQ(readMeshFile(path, 2000000).vertexCount(), 100003u);
+  try {
+    readMeshFile(path, 1000000);
+    ADD_FAILURE() << "read within a too small limit";
+  } catch (const MeshFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("100003 vertices (one a face corner) need 1200036 bytes"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MeshFile, MoreThanTheMemoryLimitIsRefusedBeforeAllocating) {
   const std::string path = kModels + "/PLY/Wuson.ply";
   const Mesh mesh = readMeshFile(path);
