@@ -18,26 +18,33 @@ std::uint32_t littleEndian32(const char* bytes) {
   return value;
 }
 
-// glTF 2.0 meshes: every primitive names a POSITION accessor that exists (Assimp 5.2.5
-// takes a primitive without one for 0 vertices, and a line strip or loop of those for
-// 2^32 - 1 lines, whose faces it allocates: 64 GiB).
-void checkPrimitives(const std::string& path, const nlohmann::json& json) {
+// Every mesh primitive names a POSITION accessor that exists: glTF 2.0 by index into the
+// accessors array, glTF 1.0 by name in the accessors object. Assimp 5.2.5 takes a primitive
+// without one for 0 vertices: its glTF 2.0 importer then makes 2^32 - 1 lines of a line
+// strip and allocates 64 GiB for them, its glTF 1.0 importer finds the indices out of range
+// and aborts the process (an ai_assert Debian's build keeps).
+bool namesAccessor(const nlohmann::json& position, const nlohmann::json& accessors, bool version1) {
+  if (version1) return position.is_string() && accessors.is_object() && accessors.contains(position.get<std::string>());
+  return position.is_number_unsigned() && accessors.is_array() && position.get<std::uint64_t>() < accessors.size();
+}
+
+void checkPrimitives(const std::string& path, const nlohmann::json& json, bool version1) {
+  static const nlohmann::json kNone;
   const auto accessors = json.find("accessors");
-  const std::size_t accessor_count = accessors != json.end() && accessors->is_array() ? accessors->size() : 0;
   const auto meshes = json.find("meshes");
-  if (meshes == json.end() || !meshes->is_array()) return;
-  for (std::size_t m = 0; m < meshes->size(); ++m) {
-    const nlohmann::json& mesh = (*meshes)[m];
+  if (meshes == json.end() || !(meshes->is_array() || meshes->is_object())) return;
+  for (const auto& [mesh_name, mesh] : meshes->items()) {
     if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
     const nlohmann::json& primitives = mesh["primitives"];
     for (std::size_t p = 0; p < primitives.size(); ++p) {
       const nlohmann::json& primitive = primitives[p];
-      const std::string where = "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "]";
       const nlohmann::json* attributes = primitive.is_object() && primitive.contains("attributes") ? &primitive["attributes"] : nullptr;
       const bool has_position = attributes && attributes->is_object() && attributes->contains("POSITION") &&
-                                (*attributes)["POSITION"].is_number_unsigned() &&
-                                (*attributes)["POSITION"].get<std::uint64_t>() < accessor_count;
-      if (!has_position) refuseMeshFile(path, where + ": no POSITION attribute naming one of the file's accessors");
+                                namesAccessor((*attributes)["POSITION"], accessors == json.end() ? kNone : *accessors, version1);
+      if (!has_position) {
+        refuseMeshFile(path, "meshes[" + (meshes->is_array() ? mesh_name : "\"" + mesh_name + "\"") + "].primitives[" +
+                                 std::to_string(p) + "]: no POSITION attribute naming one of the file's accessors");
+      }
     }
   }
 }
@@ -56,7 +63,7 @@ void checkGltfJson(const std::string& path, std::string_view bytes) {
   if (version.rfind("1", 0) != 0 && version.rfind("2", 0) != 0) {
     refuseMeshFile(path, "not a glTF 1.x or 2.x file (no \"asset\" object with a \"version\" 1.x or 2.x)");
   }
-  if (version[0] == '2') checkPrimitives(path, json);
+  checkPrimitives(path, json, version[0] == '1');
 }
 
 void checkGlbHeader(const std::string& path, std::string_view bytes) {

@@ -8,9 +8,11 @@
 // 1.0 files) starts with 1 or 2, and a `.glb` whose
 // 12-byte header is not "glTF", version 1 or 2, and the file's length (version 2: whose
 // first chunk is not JSON that passes as a `.gltf`); Assimp's glTF importers accept what
-// passes, so no other importer sees it. In a glTF 2.0 file every mesh primitive must name
-// an existing POSITION accessor: Assimp 5.2.5 makes 2^32 - 1 lines of a line strip without
-// one and allocates 64 GiB for them.
+// passes, so no other importer sees it. Every mesh primitive must name an existing POSITION
+// accessor: without one Assimp 5.2.5 makes 2^32 - 1 lines of a glTF 2.0 line strip and
+// allocates 64 GiB for them, and aborts the process on a glTF 1.0 file (an ai_assert).
+// Not checked (it needs the buffers decoded): a glTF 1.0 index beyond its POSITION count,
+// on which Assimp aborts the same way.
 #ifndef FFRASTER_IO_GLTF_CHECK_H
 #define FFRASTER_IO_GLTF_CHECK_H
 

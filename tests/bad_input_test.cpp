@@ -445,6 +445,12 @@ TEST_F(BadInputTest, MalformedStlObjAndGltfFilesAreRefusedNamingTheFileAndTheRea
   const std::string off = readFile("/usr/share/assimp/models/invalid/OutOfMemory.off");
   ASSERT_FALSE(off.empty());
   const std::string facet = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
+  // glTF 1.0 (assimp-testmodels' BoxTextured, embedded) with "attributes" misspelt: Assimp
+  // aborted the process on it (the fuzzer's find).
+  std::string no_attributes = readFile("/usr/share/assimp/models/glTF/BoxTextured-glTF-Embedded/BoxTextured.gltf");
+  const std::size_t attributes = no_attributes.find("\"attributes\"");
+  ASSERT_NE(attributes, std::string::npos);
+  no_attributes.replace(attributes, 12, "\"attribuEes\"");
   std::string short_glb = "glTF";
   for (std::uint32_t word : {2u, 1000u}) append(short_glb, word);
   const std::pair<std::string, std::string> files[] = {
@@ -453,6 +459,7 @@ TEST_F(BadInputTest, MalformedStlObjAndGltfFilesAreRefusedNamingTheFileAndTheRea
       {"short.glb", short_glb},
       {"noposition.gltf", R"({"asset": {"version": "2.0"}, "accessors": [{"count": 5, "type": "VEC3", "componentType": 5126}],
         "meshes": [{"primitives": [{"attributes": {"POsITION": 0}, "mode": 3}]}], "nodes": [{"mesh": 0}]})"},
+      {"no_attributes.gltf", no_attributes},
       {"text.stl", "hello\n"},
       {"empty_solid.stl", "solid a\n" + facet + "endsolid a\nsolid b\nendsolid b\n"},
       {"word.stl", "solid a\nfacet normal 0 0 one\nendfacet\nendsolid a\n"},
@@ -467,6 +474,7 @@ TEST_F(BadInputTest, MalformedStlObjAndGltfFilesAreRefusedNamingTheFileAndTheRea
       "off.glb: not a GLB file (it does not start with \"glTF\")",
       "short.glb: the GLB header says 1000 bytes, the file has 12",
       "noposition.gltf: meshes[0].primitives[0]: no POSITION attribute naming one of the file's accessors",
+      "no_attributes.gltf: meshes[\"Geometry-mesh002\"].primitives[0]: no POSITION attribute naming one of the file's accessors",
       "text.stl: not an STL file: neither binary",
       "empty_solid.stl: solid 1: no vertices",
       "word.stl: solid 0: 'one' is not a number",
