@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <mutex>
 #include <pthread.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <system_error>
 #include <thread>
@@ -104,7 +105,7 @@ std::string systemErrorMessage(const std::string& path, int error_number) {
 }
 
 AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
-  removeStaleTemporaries(target_);
+  removeStaleTemporariesOnce(target_);
   for (unsigned attempt = 0;; ++attempt) {
     temporary_ = uniqueTemporaryName(target_, attempt);
     int error = 0;
@@ -114,7 +115,12 @@ AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
       const std::lock_guard<std::mutex> creating(g_creation);
       slot_ = registerTemporary(temporary_);
       fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-      if (fd_ >= 0) return;
+      if (fd_ >= 0) {
+        // Held until the rename (commit keeps a duplicate of the descriptor across it): a
+        // later run removes this temporary only once nobody holds the lock (temporary_names.h).
+        ::flock(fd_, LOCK_EX | LOCK_NB);
+        return;
+      }
       error = errno;
       releaseTemporary(slot_);
       slot_ = -1;
@@ -201,9 +207,20 @@ void AtomicFile::commit() {
   if (fd_ < 0) throw IoError(target_ + ": commit after the file was closed");
   finishFlush();
   if (::fsync(fd_) != 0) fail("syncing", errno);
+  // The temporary's lock lives on in the duplicate until the file is renamed.
+  const int lock_fd = ::dup(fd_);
   const int result = ::close(fd_);
   fd_ = -1;
-  if (result != 0) fail("closing", errno);
+  if (result != 0) {
+    if (lock_fd >= 0) ::close(lock_fd);
+    fail("closing", errno);
+  }
+  struct LockRelease {
+    int fd;
+    ~LockRelease() {
+      if (fd >= 0) ::close(fd);
+    }
+  } release_lock{lock_fd};
   {
     // The signal cleanup takes this lock and never gives it back: it either unlinks the
     // temporary first (this thread then waits here until the process exits with the

@@ -3,10 +3,15 @@
 
 #include <cerrno>
 #include <climits>
+#include <fcntl.h>
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <vector>
 
 namespace ffraster {
 
@@ -63,6 +68,26 @@ bool writerIsGone(const Writer& writer, const fs::path& temporary) {
   return age > kForeignTemporaryStaleAfter;
 }
 
+// Proof that no process still writes `temporary`: its writer holds an exclusive flock on
+// it from creation to rename (AtomicFile), which the kernel releases when the writer dies,
+// however it dies. A file that cannot be opened or locked is not proven stale.
+bool nobodyHoldsItsLock(const fs::path& temporary) {
+  const int fd = ::open(temporary.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
+  if (fd < 0) return false;
+  const bool free = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+  ::close(fd);
+  return free;
+}
+
+// Unlinks `temporary` if it is a temporary of `target` whose writer is gone.
+bool removeIfStale(const fs::path& temporary, const fs::path& target) {
+  const Writer writer = writerOf(temporary.filename().string(), target);
+  if (writer.pid <= 0 || !writerIsGone(writer, temporary) || !nobodyHoldsItsLock(temporary)) return false;
+  return ::unlink(temporary.c_str()) == 0;
+}
+
+bool looksLikeATemporary(const std::string& name) { return !name.empty() && name[0] == '.' && name.find(".tmp-") != std::string::npos; }
+
 }  // namespace
 
 std::string temporaryName(const std::string& target, unsigned n) {
@@ -78,10 +103,39 @@ void removeStaleTemporaries(const std::string& target) noexcept {
     const fs::path directory = path.parent_path().empty() ? fs::path(".") : path.parent_path();
     std::error_code error;
     for (fs::directory_iterator entry(directory, error), end; !error && entry != end; entry.increment(error)) {
-      const Writer writer = writerOf(entry->path().filename().string(), path);
-      if (writer.pid > 0 && writerIsGone(writer, entry->path())) ::unlink(entry->path().c_str());
+      removeIfStale(entry->path(), path);
     }
   } catch (...) {  // a name that cannot be converted, no memory: the temporary only stays
+  }
+}
+
+// The directory is listed once per process (a long sequence writes thousands of files
+// into one directory, perhaps over NFS): the temporaries it held then are kept in a list,
+// and each write looks only at those of its own target.
+void removeStaleTemporariesOnce(const std::string& target) noexcept {
+  static std::mutex listing_mutex;
+  static std::map<std::string, std::vector<fs::path>> temporaries_by_directory;
+  try {
+    const fs::path path(target);
+    const fs::path directory = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+    const std::lock_guard<std::mutex> lock(listing_mutex);
+    auto [listed, first_time] = temporaries_by_directory.try_emplace(fs::absolute(directory).lexically_normal().string());
+    if (first_time) {
+      std::error_code error;
+      for (fs::directory_iterator entry(directory, error), end; !error && entry != end; entry.increment(error)) {
+        if (looksLikeATemporary(entry->path().filename().string())) listed->second.push_back(entry->path());
+      }
+    }
+    std::vector<fs::path>& candidates = listed->second;
+    for (std::size_t i = 0; i < candidates.size();) {
+      if (removeIfStale(candidates[i], path)) {
+        candidates[i] = candidates.back();
+        candidates.pop_back();
+      } else {
+        ++i;
+      }
+    }
+  } catch (...) {  // as removeStaleTemporaries
   }
 }
 

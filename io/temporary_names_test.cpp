@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -111,6 +112,44 @@ TEST(TemporaryNames, OnlyTheTargetsTemporariesOfGoneWritersAreRemoved) {
   removeStaleTemporaries((directory / "f.png").string());  // the sleeper is gone now
   EXPECT_EQ(namesIn(directory).count(live), 0u);
   EXPECT_EQ(namesIn(directory).count(own), 1u);
+  fs::remove_all(directory);
+}
+
+// A name can lie (a process id reused, or seen from another PID namespace, a host of the
+// same name): the lock its writer holds is what keeps a temporary.
+TEST(TemporaryNames, ALockedTemporaryIsKeptWhateverItsNameSays) {
+  const fs::path directory = scratchDirectory("locked");
+  const pid_t gone = ::fork();
+  ASSERT_GE(gone, 0);
+  if (gone == 0) ::_exit(0);
+  ASSERT_EQ(::waitpid(gone, nullptr, 0), gone);
+  const fs::path temporary = directory / (".f.tmp-" + thisHost() + "-" + std::to_string(gone) + "-0.png");
+  touch(temporary);
+  const int holder = ::open(temporary.c_str(), O_RDONLY);
+  ASSERT_GE(holder, 0);
+  ASSERT_EQ(::flock(holder, LOCK_EX | LOCK_NB), 0);
+  removeStaleTemporaries((directory / "f.png").string());
+  EXPECT_TRUE(fs::exists(temporary));
+  ::close(holder);
+  removeStaleTemporaries((directory / "f.png").string());
+  EXPECT_FALSE(fs::exists(temporary));
+  fs::remove_all(directory);
+}
+
+// The file writer lists a directory once per process: a stale temporary found then goes
+// with its target's next write, and files written later are not listed again.
+TEST(TemporaryNames, TheWriterListsADirectoryOnce) {
+  const fs::path directory = scratchDirectory("once");
+  const pid_t gone = ::fork();
+  ASSERT_GE(gone, 0);
+  if (gone == 0) ::_exit(0);
+  ASSERT_EQ(::waitpid(gone, nullptr, 0), gone);
+  const std::string stale = ".a.tmp-" + thisHost() + "-" + std::to_string(gone) + "-0.png";
+  touch(directory / stale);
+  writeFileAtomically((directory / "b.png").string(), std::string("b"));  // lists the directory
+  EXPECT_EQ(namesIn(directory), (std::set<std::string>{stale, "b.png"}));
+  writeFileAtomically((directory / "a.png").string(), std::string("a"));
+  EXPECT_EQ(namesIn(directory), (std::set<std::string>{"a.png", "b.png"}));
   fs::remove_all(directory);
 }
 
