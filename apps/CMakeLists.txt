@@ -5,6 +5,7 @@ add_library(ffraster_cli STATIC frame_sequence.cpp progress.cpp render_budget.cp
   render_plan.cpp frame_stamp.cpp frame_pipeline.cpp option_text.cpp version_text.cpp)
 target_include_directories(ffraster_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(ffraster_cli PUBLIC ffraster_io ffraster_scene CLI11::CLI11 PRIVATE PkgConfig::NETTLE)
+ffraster_use_raster_targets(ffraster_cli)  # version_text.cpp reports the library's pick of SIMD target
 # --version prints the project version.
 set_source_files_properties(version_text.cpp PROPERTIES COMPILE_DEFINITIONS "FFRASTER_VERSION=\"${PROJECT_VERSION}\"")
 

@@ -245,6 +245,29 @@ void checkFinite(const std::string& path, const std::vector<glm::vec3>& values, 
 }
 
 // A file read by the project's own readers (ply_reader.h, ...) as the Mesh Assimp made of it.
+
+// Ear cutting takes time that grows with the cube of a polygon's corners (Assimp's
+// algorithm, kept for its triangles): a face of a million corners, a few megabytes of file,
+// would run for days. Faces of up to kMaxPolygonCorners, and a total work of at most
+// kMaxPolygonWork corner^3, take a few seconds at most.
+void checkPolygonSizes(const std::string& path, const std::vector<PolygonFaces>& meshes) {
+  constexpr std::uint32_t kMaxPolygonCorners = 1024;
+  constexpr std::uint64_t kMaxPolygonWork = std::uint64_t(1) << 32;
+  std::uint64_t work = 0;
+  for (const PolygonFaces& faces : meshes) {
+    for (std::size_t f = 0; f < faces.sizes.size(); ++f) {
+      const std::uint64_t n = faces.sizes[f];
+      if (n <= 4) continue;
+      if (n > kMaxPolygonCorners) {
+        refuse(path, "face " + std::to_string(f) + " has " + std::to_string(n) + " corners; polygons of more than " +
+                         std::to_string(kMaxPolygonCorners) + " corners are refused (their triangulation would take too long)");
+      }
+      work += n * n * n;
+      if (work > kMaxPolygonWork) refuse(path, "its polygons are too many and too large to triangulate in reasonable time");
+    }
+  }
+}
+
 Mesh meshFromFile(const std::string& path, FileMesh file, std::uint64_t max_bytes) {
   checkFinite(path, file.positions, "a coordinate");
   checkFinite(path, file.normals, "a normal");
@@ -264,6 +287,7 @@ Mesh meshFromFile(const std::string& path, FileMesh file, std::uint64_t max_byte
                      std::to_string(bytes) + " bytes, more than the memory limit of " + std::to_string(max_bytes) +
                      " bytes; raise it with --max-memory");
   }
+  checkPolygonSizes(path, file.meshes);
   Mesh mesh;
   mesh.indices.reserve(triangles * 3);
   for (const PolygonFaces& faces : file.meshes) triangulate(file.positions, faces, mesh.indices);

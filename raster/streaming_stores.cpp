@@ -1,7 +1,7 @@
 // Streaming stores, written once with Highway: see streaming_stores.h for the contract.
 //
-// On Highway's native targets (AVX2, AVX-512, NEON, SVE) hn::Stream is the CPU's streaming
-// store (NEON and SVE have none: a plain store). Highway's emulated targets (EMU128 and
+// On Highway's native targets hn::Stream is the CPU's streaming store (AVX2 and AVX-512
+// movnt, SVE's stnt1; NEON has none and stores plainly). Highway's emulated targets (EMU128 and
 // SCALAR: an x86 CPU without AVX2, or the portable build) implement Stream as a plain
 // store, so there the 16-byte SSE2 streaming store is used where the compiler targets it:
 // this file is the one place in raster/ that names an intrinsic.

@@ -167,8 +167,7 @@ void expectSameSetup(const TriangleSetup& a, const TriangleSetup& b, int lane) {
   for (int k = 0; k < kAovPlanes; ++k) EXPECT_TRUE(samePlane(a.extras->aov[k], b.extras->aov[k])) << lane << " aov " << k;
 }
 
-// Every interpolation layout: each flag alone, all together, and the pairs set-up treats
-// together (two-sided with separate specular, flat with AOVs).
+// Every interpolation layout: all 16 combinations of the four flags.
 std::vector<InterpolationLayout> everyLayout() {
   std::vector<InterpolationLayout> layouts;
   for (int bits = 0; bits < 16; ++bits) {

@@ -383,6 +383,29 @@ TEST(MeshFile, ObjCornersOverTheMemoryLimitAreRefusedBeforeAllocating) {
   }
 }
 
+// Ear cutting grows with the cube of a polygon's corners: a face of 2000 corners is refused
+// at once, one of 1000 (a circle) is triangulated.
+TEST(MeshFile, PolygonsTooLargeToTriangulateAreRefused) {
+  auto circle = [](int corners) {
+    std::string obj;
+    for (int i = 0; i < corners; ++i) {
+      const double a = 6.283185307179586 * i / corners;
+      obj += "v " + std::to_string(std::cos(a)) + " " + std::to_string(std::sin(a)) + " 0\n";
+    }
+    obj += "f";
+    for (int i = 1; i <= corners; ++i) obj += " " + std::to_string(i);
+    return obj + "\n";
+  };
+  EXPECT_EQ(readMeshFile(writeFile("circle1000.obj", circle(1000))).triangleCount(), 998u);
+  try {
+    readMeshFile(writeFile("circle2000.obj", circle(2000)));
+    ADD_FAILURE() << "a 2000-corner polygon was triangulated";
+  } catch (const MeshFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("face 0 has 2000 corners; polygons of more than 1024 corners are refused"),
+              std::string::npos) << e.what();
+  }
+}
+
 TEST(MeshFile, MoreThanTheMemoryLimitIsRefusedBeforeAllocating) {
   const std::string path = kModels + "/PLY/Wuson.ply";
   const Mesh mesh = readMeshFile(path);
