@@ -320,7 +320,7 @@ Mesh readMeshFile(const std::string& path, std::uint64_t max_bytes) {
   if (extension == ".obj") return meshFromFile(path, readObjMesh(path, fileBytes(path), max_bytes), max_bytes);
   if (extension == ".stl") {
     const std::string bytes = fileBytes(path);
-    if (!isBinaryStl(bytes)) return meshFromFile(path, readAsciiStlMesh(path, bytes), max_bytes);
+    if (!isBinaryStl(bytes)) return meshFromFile(path, readAsciiStlMesh(path, bytes, max_bytes), max_bytes);
   }
   if (extension == ".gltf" || extension == ".glb") checkGltfFile(path, extension, fileBytes(path));
   return readMeshFileWithAssimp(path, max_bytes);

@@ -18,6 +18,7 @@ bool isSpaceOrNewLine(char c) { return isSpace(c) || isLineEnd(c); }
 class StlText {
  public:
   StlText(const std::string& path, std::string_view bytes) : path_(path), bytes_(bytes) {}
+  const std::string& path() const { return path_; }
 
   char at(std::size_t offset = 0) const { return pos_ + offset < bytes_.size() ? bytes_[pos_ + offset] : '\0'; }
   bool startsWith(const char* word) const { return bytes_.compare(pos_, std::strlen(word), word) == 0; }
@@ -71,7 +72,18 @@ class StlText {
 };
 
 // One `solid ... endsolid` block, as Assimp's LoadASCIIFile reads it.
-void readSolid(StlText& text, std::size_t solid, FileMesh& mesh) {
+// The arrays an ASCII STL fills hold about twice its text (28 bytes a vertex from some 13
+// bytes of "vertex x y z"): checked as they grow, before they pass `max_bytes`.
+void checkGrowth(const std::string& path, const FileMesh& mesh, std::uint64_t max_bytes) {
+  const std::uint64_t bytes = (std::uint64_t(mesh.positions.size()) + mesh.normals.size()) * sizeof(glm::vec3) +
+                              std::uint64_t(mesh.positions.size()) * sizeof(std::uint32_t);
+  if (bytes > max_bytes) {
+    refuseMeshFile(path, "its vertices need more than the memory limit of " + std::to_string(max_bytes) +
+                             " bytes; raise it with --max-memory");
+  }
+}
+
+void readSolid(StlText& text, std::size_t solid, FileMesh& mesh, std::uint64_t max_bytes) {
   const std::size_t first_vertex = mesh.positions.size();
   text.skipSpaces();
   text.skip(5);  // "solid"
@@ -88,6 +100,7 @@ void readSolid(StlText& text, std::size_t solid, FileMesh& mesh) {
       text.skip(7);
       const glm::vec3 normal = text.vector(solid);
       mesh.normals.insert(mesh.normals.end(), 3, normal);
+      checkGrowth(text.path(), mesh, max_bytes);
     } else if (text.startsWith("vertex") && isSpaceOrNewLine(text.at(6))) {
       if (facet_vertices >= 3) {  // a facet's fourth vertex: Assimp skips it
         text.skip(1);
@@ -96,6 +109,7 @@ void readSolid(StlText& text, std::size_t solid, FileMesh& mesh) {
       if (text.at(6) == '\0') text.refuse(solid, "the file ends inside a vertex line");
       text.skip(7);
       mesh.positions.push_back(text.vector(solid));
+      checkGrowth(text.path(), mesh, max_bytes);
       ++facet_vertices;
     } else if (text.startsWith("endsolid")) {
       do text.skip(1); while (!isLineEnd(text.at()));
@@ -124,7 +138,7 @@ bool isBinaryStl(std::string_view bytes) {
   return std::uint64_t(triangles) * 50 + 84 == bytes.size();
 }
 
-FileMesh readAsciiStlMesh(const std::string& path, std::string_view bytes) {
+FileMesh readAsciiStlMesh(const std::string& path, std::string_view bytes, std::uint64_t max_bytes) {
   StlText text(path, bytes);
   if (!text.solidFollows()) {
     refuseMeshFile(path, "not an STL file: neither binary (84 + 50 bytes a triangle, the count at byte 80) "
@@ -133,7 +147,7 @@ FileMesh readAsciiStlMesh(const std::string& path, std::string_view bytes) {
   FileMesh mesh;
   for (std::size_t solid = 0; !text.atEnd() && text.solidFollows(); ++solid) {
     if (mesh.positions.size() > 0xffffffffu) refuseMeshFile(path, "more vertices than 32-bit indices address");
-    readSolid(text, solid, mesh);
+    readSolid(text, solid, mesh, max_bytes);
   }
   return mesh;
 }

@@ -16,13 +16,14 @@
 
 #include <io/mesh_reader.h>
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
 namespace ffraster {
 
 bool isBinaryStl(std::string_view bytes);
-FileMesh readAsciiStlMesh(const std::string& path, std::string_view bytes);
+FileMesh readAsciiStlMesh(const std::string& path, std::string_view bytes, std::uint64_t max_bytes);
 
 }  // namespace ffraster
 

@@ -406,6 +406,24 @@ TEST(MeshFile, PolygonsTooLargeToTriangulateAreRefused) {
   }
 }
 
+// An ASCII STL's arrays hold about twice its text: checked as they grow.
+TEST(MeshFile, AsciiStlOverTheMemoryLimitIsRefusedWhileItIsRead) {
+  std::string stl = "solid s\n";
+  for (int i = 0; i < 2000; ++i) {
+    stl += "facet normal 0 0 1 vertex 0 0 0 vertex 1 0 0 vertex 0 1 0 endfacet\n";
+  }
+  const std::string path = writeFile("many.stl", stl + "endsolid s\n");
+  ASSERT_LT(stl.size(), 150000u);
+  EXPECT_EQ(readMeshFile(path, 1000000).vertexCount(), 6000u);
+  try {
+    readMeshFile(path, 150000);  // the file fits; its 6000 vertices need 168 kB
+    ADD_FAILURE() << "read within a too small limit";
+  } catch (const MeshFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("its vertices need more than the memory limit of 150000 bytes"),
+              std::string::npos) << e.what();
+  }
+}
+
 TEST(MeshFile, MoreThanTheMemoryLimitIsRefusedBeforeAllocating) {
   const std::string path = kModels + "/PLY/Wuson.ply";
   const Mesh mesh = readMeshFile(path);
