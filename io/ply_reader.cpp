@@ -94,7 +94,7 @@ class HeaderParser {
       } else if (w[0] == "property") {
         property(w);
       } else {
-        ignored_lines_.push_back(line_number_);  // as Assimp does (Blender writes such lines)
+        if (ignored_lines_++ == 0) first_ignored_line_ = line_number_;  // as Assimp does (Blender writes such lines)
       }
     }
     if (!format_seen) refuseMeshFile(path_, "bad PLY header: no format line");
@@ -103,7 +103,10 @@ class HeaderParser {
   }
 
   // Header lines that start with no PLY keyword.
-  const std::vector<int>& ignoredLines() const { return ignored_lines_; }
+  // How many header lines had no PLY keyword, and the first of them (counted, not listed:
+  // a header of junk lines must not cost memory or a warning as long as itself).
+  std::uint64_t ignoredLines() const { return ignored_lines_; }
+  int firstIgnoredLine() const { return first_ignored_line_; }
 
  private:
   std::vector<std::string_view> nextLine() {
@@ -167,7 +170,8 @@ class HeaderParser {
   std::size_t offset_ = 0;
   int line_number_ = 0;
   PlyHeader header_;
-  std::vector<int> ignored_lines_;
+  std::uint64_t ignored_lines_ = 0;
+  int first_ignored_line_ = 0;
 };
 
 // The fewest bytes one instance of an element takes in the body (lists may be empty).
@@ -436,7 +440,12 @@ FileMesh readPlyMesh(const std::string& path, std::string_view bytes, std::uint6
                              " bytes; raise it with --max-memory");
   }
   FileMesh mesh;
-  for (int line : parser.ignoredLines()) mesh.not_drawn.push_back("header line " + std::to_string(line) + " (no PLY keyword)");
+  if (const std::uint64_t ignored = parser.ignoredLines(); ignored == 1) {
+    mesh.not_drawn.push_back("header line " + std::to_string(parser.firstIgnoredLine()) + " (no PLY keyword)");
+  } else if (ignored > 1) {
+    mesh.not_drawn.push_back(std::to_string(ignored) + " header lines with no PLY keyword (the first is line " +
+                             std::to_string(parser.firstIgnoredLine()) + ")");
+  }
   listNotDrawn(header, targets, mesh);
   mesh.positions.reserve(vertices);
   if (targets.layout.normals()) mesh.normals.reserve(vertices);
@@ -450,6 +459,11 @@ FileMesh readPlyMesh(const std::string& path, std::string_view bytes, std::uint6
         readVertex(body, element, targets.layout, mesh);
       } else {
         readFace(body, element, &element == targets.face ? targets.face_list : -1, vertices, faces);
+        // A face's corners take 4 bytes each, whatever the file's index type: checked as they grow.
+        if (array_bytes + 4 * (std::uint64_t(faces.corners.size()) + faces.sizes.size()) > max_bytes) {
+          refuseMeshFile(path, "its faces need more than the memory limit of " + std::to_string(max_bytes) +
+                                   " bytes; raise it with --max-memory");
+        }
       }
     }
   }

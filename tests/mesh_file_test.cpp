@@ -424,6 +424,25 @@ TEST(MeshFile, AsciiStlOverTheMemoryLimitIsRefusedWhileItIsRead) {
   }
 }
 
+// A PLY face's corners take 4 bytes each however few the file spends on them: checked as
+// they are read. A header of many junk lines makes one warning line, not one a line.
+TEST(MeshFile, PlyFacesOverTheMemoryLimitAreRefusedWhileTheyAreRead) {
+  std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 2000\nproperty list uchar int vertex_indices\nend_header\n"
+                    "0 0 0\n1 0 0\n0 1 0\n";
+  for (int i = 0; i < 2000; ++i) ply += "3 0 1 2\n";
+  const std::string path = writeFile("faces.ply", ply);
+  ASSERT_LT(ply.size(), 20000u);
+  EXPECT_EQ(readMeshFile(path, 1000000).triangleCount(), 2000u);
+  try {
+    readMeshFile(path, 20000);  // the file fits; its 6000 corners and 2000 sizes need 32 kB
+    ADD_FAILURE() << "read within a too small limit";
+  } catch (const MeshFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("its faces need more than the memory limit of 20000 bytes"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(MeshFile, MoreThanTheMemoryLimitIsRefusedBeforeAllocating) {
   const std::string path = kModels + "/PLY/Wuson.ply";
   const Mesh mesh = readMeshFile(path);
