@@ -11,7 +11,7 @@ into a fresh scratch directory, so no run reads a file an earlier one cached in 
 process, and starts after a sync(), so none waits for the write-back of an earlier run's
 files. The outputs of the two tools are compared pixel for pixel with `ffraster diff`
 (the pixels must not change). Runs in a row, not alternating run by run: that is what a
-user rendering one scene after another waits for (the issue's "median of 5 runs"). On this
+user rendering one scene after another waits for ("median of 5 runs"). On this
 class of VM, memory another process has just freed costs a host-side fault at its next
 first touch, so a run right after the other tool's (which frees 200-400 MB) is slower; the
 first run of each block is that case, and one slow run does not move a median of 5.
@@ -52,9 +52,9 @@ COMMANDS = [
      ["render", "-o", "{d}/torus.png", "-q"]),
     ("`ffraster render bench/hd_262k.json -o hd.png`", "≤ 150 ms",
      ["render", HD, "-o", "{d}/hd.png", "-q"]),
-    ("the same with `--aovs hd.exr`, the 14 float channels of the issue (R G B A N Z depth.window P uv; ZIP)",
+    ("the same with `--aovs hd.exr`, 14 float channels (R G B A N Z depth.window P uv; ZIP)",
      "≤ 500 ms", ["render", HD, "-o", "{d}/hd.png", "--aovs", "{d}/hd.exr", "-q"], AOVS_BEFORE),
-    ("the same, every AOV the tool writes now (20 channels: + id, CryptoObject; before: the 14)", "",
+    ("the same, every AOV (20 channels: + id, CryptoObject)", "",
      ["render", HD, "-o", "{d}/hd.png", "--aovs", "{d}/hd.exr", "-q"]),
     ("a 24-frame HD turntable to PNG", "≤ 3 s",
      ["render", HD, "-o", "{d}/turn.####.png", "--frames", "1-24", "--orbit", "360", "-q"]),
