@@ -5,8 +5,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 namespace ffraster {
 
@@ -49,6 +51,72 @@ void checkPrimitives(const std::string& path, const nlohmann::json& json, bool v
   }
 }
 
+// Bytes of one element of an accessor: its components times the component's size; 0 for a
+// type or component type glTF does not define (Assimp refuses those itself).
+std::uint64_t elementBytes(const nlohmann::json& accessor) {
+  static const std::pair<const char*, int> kComponents[] = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4},
+                                                            {"MAT2", 4},   {"MAT3", 9}, {"MAT4", 16}};
+  const auto type = accessor.find("type");
+  const auto component = accessor.find("componentType");
+  if (type == accessor.end() || !type->is_string() || component == accessor.end() || !component->is_number_unsigned()) return 0;
+  int components = 0;
+  for (const auto& [name, count] : kComponents) {
+    if (*type == name) components = count;
+  }
+  const std::uint64_t c = component->get<std::uint64_t>();
+  const int size = c == 5120 || c == 5121 ? 1 : c == 5122 || c == 5123 ? 2 : c == 5125 || c == 5126 ? 4 : 0;
+  return std::uint64_t(components) * std::uint64_t(size);
+}
+
+std::uint64_t unsignedOr(const nlohmann::json& object, const char* key, std::uint64_t otherwise) {
+  const auto value = object.find(key);
+  return value != object.end() && value->is_number_unsigned() ? value->get<std::uint64_t>() : otherwise;
+}
+
+// glTF 2.0: every accessor's elements lie inside its buffer view, and every buffer view
+// inside its buffer's declared length. Assimp 5.2.5 copies an accessor's elements without
+// looking: an accessor one element longer than its view made it read past the buffer (the
+// mesh fuzzer, from assimp-testmodels' simple_skin.gltf). Sparse accessors and a buffer's
+// real length against its declared one are Assimp's own checks.
+void checkAccessorBounds(const std::string& path, const nlohmann::json& json) {
+  const auto accessors = json.find("accessors"), views = json.find("bufferViews"), buffers = json.find("buffers");
+  if (views != json.end() && views->is_array()) {
+    for (std::size_t v = 0; v < views->size(); ++v) {
+      const nlohmann::json& view = (*views)[v];
+      if (!view.is_object()) continue;
+      const std::uint64_t buffer = unsignedOr(view, "buffer", ~0ull);
+      if (buffers == json.end() || !buffers->is_array() || buffer >= buffers->size() || !(*buffers)[buffer].is_object()) {
+        refuseMeshFile(path, "bufferViews[" + std::to_string(v) + "]: no such buffer");
+      }
+      const std::uint64_t end = unsignedOr(view, "byteOffset", 0) + unsignedOr(view, "byteLength", 0);
+      if (end > unsignedOr((*buffers)[buffer], "byteLength", 0)) {
+        refuseMeshFile(path, "bufferViews[" + std::to_string(v) + "] reaches past the end of its buffer");
+      }
+    }
+  }
+  if (accessors == json.end() || !accessors->is_array()) return;
+  for (std::size_t a = 0; a < accessors->size(); ++a) {
+    const nlohmann::json& accessor = (*accessors)[a];
+    if (!accessor.is_object() || !accessor.contains("bufferView")) continue;  // all zeros, or sparse only
+    const std::uint64_t view_index = unsignedOr(accessor, "bufferView", ~0ull);
+    if (views == json.end() || !views->is_array() || view_index >= views->size() || !(*views)[view_index].is_object()) {
+      refuseMeshFile(path, "accessors[" + std::to_string(a) + "]: no such bufferView");
+    }
+    const nlohmann::json& view = (*views)[view_index];
+    const std::uint64_t element = elementBytes(accessor), count = unsignedOr(accessor, "count", 0);
+    if (element == 0 || count == 0) continue;
+    const std::uint64_t stride = unsignedOr(view, "byteStride", element);
+    const std::uint64_t offset = unsignedOr(accessor, "byteOffset", 0), length = unsignedOr(view, "byteLength", 0);
+    // offset + (count - 1) * stride + element <= length, without overflow.
+    const bool inside = offset <= length && element <= length - offset &&
+                        (count - 1) <= (length - offset - element) / std::max<std::uint64_t>(stride, 1);
+    if (!inside) {
+      refuseMeshFile(path, "accessors[" + std::to_string(a) + "]: " + std::to_string(count) +
+                               " elements reach past the end of bufferViews[" + std::to_string(view_index) + "]");
+    }
+  }
+}
+
 void checkGltfJson(const std::string& path, std::string_view bytes) {
   if (bytes.substr(0, 3) == "\xEF\xBB\xBF") bytes.remove_prefix(3);  // a UTF-8 byte order mark
   const nlohmann::json json = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
@@ -64,6 +132,7 @@ void checkGltfJson(const std::string& path, std::string_view bytes) {
     refuseMeshFile(path, "not a glTF 1.x or 2.x file (no \"asset\" object with a \"version\" 1.x or 2.x)");
   }
   checkPrimitives(path, json, version[0] == '1');
+  if (version[0] == '2') checkAccessorBounds(path, json);
 }
 
 void checkGlbHeader(const std::string& path, std::string_view bytes) {

@@ -443,6 +443,27 @@ TEST(MeshFile, PlyFacesOverTheMemoryLimitAreRefusedWhileTheyAreRead) {
   }
 }
 
+// Assimp copies a glTF accessor's elements without looking at its buffer view: one element
+// more than the view holds made it read past the buffer (found by the mesh fuzzer from this
+// very file). Refused before Assimp sees the file.
+TEST(MeshFile, GltfAccessorsPastTheirBufferViewAreRefused) {
+  std::ifstream in("/usr/share/assimp/models/glTF2/simple_skin/simple_skin.gltf");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(text.empty());
+  const std::string path = writeFile("skin.gltf", text);
+  EXPECT_NO_THROW(readMeshFile(path));
+  const std::size_t at = text.find("\"count\" : 12", text.find("\"count\" : 12") + 1);  // accessor 5's
+  ASSERT_NE(at, std::string::npos);
+  std::string longer = text;
+  longer.replace(at, 12, "\"count\" : 13");
+  try {
+    readMeshFile(writeFile("longer.gltf", longer));
+    ADD_FAILURE() << "an accessor past its buffer view was read";
+  } catch (const MeshFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("13 elements reach past the end of bufferViews[4]"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MeshFile, MoreThanTheMemoryLimitIsRefusedBeforeAllocating) {
   const std::string path = kModels + "/PLY/Wuson.ply";
   const Mesh mesh = readMeshFile(path);
