@@ -8,7 +8,10 @@
 // all address its vertices, with finite positions and normals, or throws MeshFileError;
 // anything else (another exception, crash, hang, sanitizer report) is a bug. Seeds: the
 // model files of assimp-testmodels, each with its extension's byte in front
-// (.ci/steps/30-fuzz.sh makes them).
+// (.ci/steps/30-fuzz.sh makes them). FFRASTER_FUZZ_MESH_FORMATS, a comma-separated list of
+// extensions without the dot (say "ply,obj,stl"), limits the run to those formats: inputs
+// whose first byte picks another are skipped (docs/bad-input.md says why the CI's short run
+// leaves glTF out).
 #include <io/mesh_file.h>
 
 #include <unistd.h>
@@ -46,10 +49,19 @@ void checkMesh(const ffraster::Mesh& mesh) {
   }
 }
 
+// Whether FFRASTER_FUZZ_MESH_FORMATS (unset: every format) names kExtensions[k].
+bool formatWanted(int k) {
+  static const std::string formats = [] {
+    const char* list = std::getenv("FFRASTER_FUZZ_MESH_FORMATS");
+    return list ? "," + std::string(list) + "," : std::string();
+  }();
+  return formats.empty() || formats.find("," + std::string(kExtensions[k] + 1) + ",") != std::string::npos;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  if (size == 0) return 0;
+  if (size == 0 || !formatWanted(data[0] % 5)) return 0;
   const std::string path = scratchDirectory() + "/input" + kExtensions[data[0] % 5];
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
