@@ -49,6 +49,14 @@ void touch(const fs::path& path, int hours_ago = 0) {
   ASSERT_EQ(::utimensat(AT_FDCWD, path.c_str(), times, 0), 0);
 }
 
+// A process id that exists no more: a child that exited and was reaped (-1 on failure).
+pid_t goneProcessId() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  if (child < 0 || ::waitpid(child, nullptr, 0) != child) return -1;
+  return child;
+}
+
 TEST(TemporaryNames, NameTheTargetHostAndProcess) {
   const std::string name = fs::path(temporaryName("/out/beauty.0001.png", 7)).filename().string();
   EXPECT_EQ(name, ".beauty.0001.tmp-" + thisHost() + "-" + std::to_string(::getpid()) + "-7.png");
@@ -87,10 +95,8 @@ TEST(TemporaryNames, OnlyTheTargetsTemporariesOfGoneWritersAreRemoved) {
     ::pause();
     ::_exit(0);
   }
-  const pid_t gone = ::fork();  // a process id that exists no more once reaped
-  ASSERT_GE(gone, 0);
-  if (gone == 0) ::_exit(0);
-  ASSERT_EQ(::waitpid(gone, nullptr, 0), gone);
+  const pid_t gone = goneProcessId();
+  ASSERT_GT(gone, 0);
   const std::string host = thisHost();
   const std::string live = ".f.tmp-" + host + "-" + std::to_string(sleeper) + "-0.png";
   const std::string own = ".f.tmp-" + host + "-" + std::to_string(::getpid()) + "-0.png";
@@ -119,10 +125,8 @@ TEST(TemporaryNames, OnlyTheTargetsTemporariesOfGoneWritersAreRemoved) {
 // same name): the lock its writer holds is what keeps a temporary.
 TEST(TemporaryNames, ALockedTemporaryIsKeptWhateverItsNameSays) {
   const fs::path directory = scratchDirectory("locked");
-  const pid_t gone = ::fork();
-  ASSERT_GE(gone, 0);
-  if (gone == 0) ::_exit(0);
-  ASSERT_EQ(::waitpid(gone, nullptr, 0), gone);
+  const pid_t gone = goneProcessId();
+  ASSERT_GT(gone, 0);
   const fs::path temporary = directory / (".f.tmp-" + thisHost() + "-" + std::to_string(gone) + "-0.png");
   touch(temporary);
   const int holder = ::open(temporary.c_str(), O_RDONLY);
@@ -140,10 +144,8 @@ TEST(TemporaryNames, ALockedTemporaryIsKeptWhateverItsNameSays) {
 // with its target's next write, and files written later are not listed again.
 TEST(TemporaryNames, TheWriterListsADirectoryOnce) {
   const fs::path directory = scratchDirectory("once");
-  const pid_t gone = ::fork();
-  ASSERT_GE(gone, 0);
-  if (gone == 0) ::_exit(0);
-  ASSERT_EQ(::waitpid(gone, nullptr, 0), gone);
+  const pid_t gone = goneProcessId();
+  ASSERT_GT(gone, 0);
   const std::string stale = ".a.tmp-" + thisHost() + "-" + std::to_string(gone) + "-0.png";
   touch(directory / stale);
   writeFileAtomically((directory / "b.png").string(), std::string("b"));  // lists the directory
