@@ -39,6 +39,11 @@
 //      col0 = MAD(diffuse, diffuse_product, col0);
 //      specular goes by MAD(specular, specular_product, .) into col1 with
 //      GL_SEPARATE_SPECULAR_COLOR (col1 starts at 0), else into col0.
+// Colour material (2.14.3), as Mesa's program reads it: a tracked material colour is the
+// vertex colour; a light product of a tracked colour is formed per vertex (light colour *
+// vertex colour, the same single rounding as the CPU's product); where the face's emission,
+// ambient or diffuse is tracked, the scene colour is formed per vertex as
+// MAD(light-model ambient, ambient, emission), alpha = the diffuse alpha.
 // Then col0 and col1 are clamped to [0,1] (NaN -> 0) as llvmpipe's draw module clamps
 // vertex colours. Back face: the same with the back material and -N (negating N negates
 // both dot products exactly, which is what Mesa's back-face code does).
@@ -105,6 +110,19 @@ glm::vec3 lightModelSceneColour(const Material& material, const LightModel& mode
   return ambient + rgb(material.emission);
 }
 
+// The TrackedColour bits (lighting.h) glColorMaterial's mode gives a face it applies to.
+unsigned trackedBits(ColorMaterialMode mode) {
+  using L = VertexLighting;
+  switch (mode) {
+    case ColorMaterialMode::kEmission: return L::kTracksEmission;
+    case ColorMaterialMode::kAmbient: return L::kTracksAmbient;
+    case ColorMaterialMode::kDiffuse: return L::kTracksDiffuse;
+    case ColorMaterialMode::kSpecular: return L::kTracksSpecular;
+    case ColorMaterialMode::kAmbientAndDiffuse: return L::kTracksAmbient | L::kTracksDiffuse;
+  }
+  return 0;
+}
+
 bool hasDistanceAttenuation(const Light& light) {
   return light.constant_attenuation != 1.0f || light.linear_attenuation != 0.0f ||
          light.quadratic_attenuation != 0.0f;
@@ -158,6 +176,14 @@ VertexLighting::VertexLighting(const LightingState& state)
       two_sided_(state.model.two_side),
       separate_specular_(state.model.color_control == ColorControl::kSeparateSpecularColor) {
   const std::array<const Material*, 2> materials{&state.front_material, &state.back_material};
+  materials_ = {state.front_material, state.back_material};
+  model_ambient_ = rgb(state.model.ambient);
+  const ColorMaterial& tracking = state.color_material;
+  if (tracking.enabled) {
+    const unsigned bits = trackedBits(tracking.mode);
+    if (tracking.face != MaterialFace::kBack) tracked_[0] = bits;
+    if (tracking.face != MaterialFace::kFront) tracked_[1] = bits;
+  }
   for (int face = 0; face < 2; ++face) {
     const Material& material = *materials[face];
     scene_color_[face] =
@@ -192,6 +218,7 @@ VertexLighting::VertexLighting(const LightingState& state)
       prepared.diffuse_product[face] = rgb(light.diffuse) * rgb(material.diffuse);
       prepared.specular_product[face] = rgb(light.specular) * rgb(material.specular);
     }
+    prepared.colour = {rgb(light.ambient), rgb(light.diffuse), rgb(light.specular)};
   }
 }
 
@@ -239,9 +266,23 @@ VertexLighting::VertexLighting(const LightingState& state)
 // instructions, the default clone calls libm's correctly rounded fmaf: same bits, and
 // the dispatch is by CPU at load time (as in rasterizer.cpp).
 FFRASTER_FMA_CLONES
-FaceColors VertexLighting::lightFace(int face, const glm::vec3& eye_position,
-                                     const glm::vec3& normal) const {
-  glm::vec3 col0 = rgb(scene_color_[face]);
+glm::vec4 VertexLighting::trackedSceneColour(int face, const glm::vec4& vertex_color) const {
+  const unsigned tracked = tracked_[face];
+  const Material& material = materials_[face];
+  const glm::vec3 ambient = tracked & kTracksAmbient ? rgb(vertex_color) : rgb(material.ambient);
+  const glm::vec3 emission = tracked & kTracksEmission ? rgb(vertex_color) : rgb(material.emission);
+  const float alpha = tracked & kTracksDiffuse ? vertex_color.w : material.diffuse.w;
+  return {std::fma(model_ambient_.x, ambient.x, emission.x), std::fma(model_ambient_.y, ambient.y, emission.y),
+          std::fma(model_ambient_.z, ambient.z, emission.z), alpha};
+}
+
+FFRASTER_FMA_CLONES
+FaceColors VertexLighting::lightFace(int face, const glm::vec3& eye_position, const glm::vec3& normal,
+                                     const glm::vec4& vertex_color) const {
+  const unsigned tracked = tracked_[face];
+  const glm::vec4 scene =
+      tracked & kSceneColourBits ? trackedSceneColour(face, vertex_color) : scene_color_[face];
+  glm::vec3 col0 = rgb(scene);
   glm::vec3 col1{0.0f};
   const bool needs_half = !shininess_is_zero_;
   const glm::vec3 eye_direction =
@@ -249,6 +290,12 @@ FaceColors VertexLighting::lightFace(int face, const glm::vec3& eye_position,
 
   for (int i = 0; i < light_count_; ++i) {
     const PreparedLight& light = lights_[i];
+    const glm::vec3 ambient_product =
+        tracked & kTracksAmbient ? light.colour[0] * rgb(vertex_color) : light.ambient_product[face];
+    const glm::vec3 diffuse_product =
+        tracked & kTracksDiffuse ? light.colour[1] * rgb(vertex_color) : light.diffuse_product[face];
+    const glm::vec3 specular_product =
+        tracked & kTracksSpecular ? light.colour[2] * rgb(vertex_color) : light.specular_product[face];
     const LightVector vp = lightVector(light, eye_position);
     float att = 1.0f;
     const bool attenuated = attenuation(light, vp, &att);
@@ -260,35 +307,35 @@ FaceColors VertexLighting::lightFace(int face, const glm::vec3& eye_position,
       // With no shininess in use Mesa's dots register holds n_dot_l in every channel.
       const float exponent = shininess_is_zero_ ? n_dot_l : shininess_[face];
       weights = attenuate(lit(n_dot_l, n_dot_h, exponent), att);
-      col0 = mad(weights.ambient, light.ambient_product[face], col0);
+      col0 = mad(weights.ambient, ambient_product, col0);
     } else {
       weights = shininess_is_zero_ ? degenerateLit(n_dot_l)
                                    : lit(n_dot_l, n_dot_h, shininess_[face]);
-      col0 = light.ambient_product[face] + col0;
+      col0 = ambient_product + col0;
     }
-    col0 = mad(weights.diffuse, light.diffuse_product[face], col0);
+    col0 = mad(weights.diffuse, diffuse_product, col0);
     if (separate_specular_) {
-      col1 = mad(weights.specular, light.specular_product[face], col1);
+      col1 = mad(weights.specular, specular_product, col1);
     } else {
-      col0 = mad(weights.specular, light.specular_product[face], col0);
+      col0 = mad(weights.specular, specular_product, col0);
     }
   }
 
   FaceColors colors;
-  colors.primary = clampUnit(glm::vec4(col0, scene_color_[face].w));
+  colors.primary = clampUnit(glm::vec4(col0, scene.w));
   if (separate_specular_) colors.secondary = clampUnit(glm::vec4(col1, 0.0f));
   return colors;
 }
 
 // Defined after lightFace: a multiversioned function must be declared so before its first use.
-FaceColors VertexLighting::front(const glm::vec3& eye_position,
-                                 const glm::vec3& eye_normal) const {
-  return lightFace(0, eye_position, eye_normal);
+FaceColors VertexLighting::front(const glm::vec3& eye_position, const glm::vec3& eye_normal,
+                                 const glm::vec4& vertex_color) const {
+  return lightFace(0, eye_position, eye_normal, vertex_color);
 }
 
-FaceColors VertexLighting::back(const glm::vec3& eye_position,
-                                const glm::vec3& eye_normal) const {
-  return lightFace(1, eye_position, -eye_normal);
+FaceColors VertexLighting::back(const glm::vec3& eye_position, const glm::vec3& eye_normal,
+                                const glm::vec4& vertex_color) const {
+  return lightFace(1, eye_position, -eye_normal, vertex_color);
 }
 
 }  // namespace ffraster

@@ -35,6 +35,9 @@ struct LightingLanesAccess {
   static bool shininessIsZero(const VertexLighting& l) { return l.shininess_is_zero_; }
   static bool localViewer(const VertexLighting& l) { return l.local_viewer_; }
   static bool separateSpecular(const VertexLighting& l) { return l.separate_specular_; }
+  static unsigned tracked(const VertexLighting& l, int face) { return l.tracked_[face]; }
+  static const Material& material(const VertexLighting& l, int face) { return l.materials_[face]; }
+  static const glm::vec3& modelAmbient(const VertexLighting& l) { return l.model_ambient_; }
 };
 }  // namespace ffraster
 #endif
@@ -90,11 +93,39 @@ HWY_INLINE VF clampExponent(VF e) {
   const VF low = hn::IfThenElse(hn::Lt(e, splat(kMaxLitExponent)), e, splat(kMaxLitExponent));
   return hn::IfThenElse(hn::Gt(low, splat(-kMaxLitExponent)), low, splat(-kMaxLitExponent));
 }
-// c = a * b + c per component (lighting.cpp's mad with a per-draw vector b).
-HWY_INLINE void mad(VF a, const glm::vec3& b, VF& c0, VF& c1, VF& c2) {
-  c0 = hn::MulAdd(a, splat(b.x), c0);
-  c1 = hn::MulAdd(a, splat(b.y), c1);
-  c2 = hn::MulAdd(a, splat(b.z), c2);
+// An rgb value per lane.
+struct Rgb {
+  VF r, g, b;
+};
+HWY_INLINE Rgb splat(const glm::vec3& v) { return {splat(v.x), splat(v.y), splat(v.z)}; }
+HWY_INLINE Rgb loadRgb(const LaneBlock<4>& block, std::size_t o) {
+  return {load(block.c[0] + o), load(block.c[1] + o), load(block.c[2] + o)};
+}
+// c = a * b + c per component (lighting.cpp's mad).
+HWY_INLINE void mad(VF a, const Rgb& b, VF& c0, VF& c1, VF& c2) {
+  c0 = hn::MulAdd(a, b.r, c0);
+  c1 = hn::MulAdd(a, b.g, c1);
+  c2 = hn::MulAdd(a, b.b, c2);
+}
+// A light product (which: 0 ambient, 1 diffuse, 2 specular): the per-draw one, or with
+// colour material the light's colour times the vertex colour.
+HWY_INLINE Rgb lightProduct(const PreparedLight& light, int which, const glm::vec3& per_draw, bool tracked,
+                            const VertexLanes& in, std::size_t o) {
+  if (!tracked) return splat(per_draw);
+  const glm::vec3& c = light.colour[which];
+  return {hn::Mul(splat(c.x), load(in.color.c[0] + o)), hn::Mul(splat(c.y), load(in.color.c[1] + o)),
+          hn::Mul(splat(c.z), load(in.color.c[2] + o))};
+}
+// trackedSceneColour's rgb: MAD(light-model ambient, ambient, emission) per lane.
+HWY_INLINE Rgb trackedSceneColour(const VertexLighting& lighting, int face, const VertexLanes& in, std::size_t o) {
+  const unsigned tracked = Access::tracked(lighting, face);
+  const Material& material = Access::material(lighting, face);
+  const Rgb colour = loadRgb(in.color, o);
+  const Rgb ambient = tracked & VertexLighting::kTracksAmbient ? colour : splat(glm::vec3(material.ambient));
+  const Rgb emission = tracked & VertexLighting::kTracksEmission ? colour : splat(glm::vec3(material.emission));
+  const glm::vec3& model = Access::modelAmbient(lighting);
+  return {hn::MulAdd(splat(model.x), ambient.r, emission.r), hn::MulAdd(splat(model.y), ambient.g, emission.g),
+          hn::MulAdd(splat(model.z), ambient.b, emission.b)};
 }
 
 // Per-group values one light's passes hand to each other.
@@ -169,8 +200,9 @@ HWY_INLINE void geometryLanes(const VertexLighting& lighting, const PreparedLigh
 
 // Pass 3 for the lanes at offset o of group g: the attenuation factor, LIT's weights and
 // the colour sums (lightFace's loop body).
-HWY_INLINE void accumulateLanes(const VertexLighting& lighting, const PreparedLight& light, int face, int g,
-                                std::size_t o, Scratch& s) {
+HWY_INLINE void accumulateLanes(const VertexLighting& lighting, const PreparedLight& light, int face,
+                                const VertexLanes& in, int g, std::size_t o, Scratch& s) {
+  const unsigned tracked = Access::tracked(lighting, face);
   const bool attenuated = light.spot || light.distance_attenuated;
   const bool degenerate = Access::shininessIsZero(lighting) && !attenuated;
   const VF n_dot_l = load(s.n_dot_l[g].c[0] + o);
@@ -190,23 +222,29 @@ HWY_INLINE void accumulateLanes(const VertexLighting& lighting, const PreparedLi
     ambient = hn::Mul(ambient, att);
     diffuse = hn::Mul(diffuse, att);
     specular = hn::Mul(specular, att);
-    mad(ambient, light.ambient_product[face], r0, g0, b0);
-  } else {
-    const glm::vec3& a = light.ambient_product[face];
-    r0 = hn::Add(splat(a.x), r0);
-    g0 = hn::Add(splat(a.y), g0);
-    b0 = hn::Add(splat(a.z), b0);
   }
-  mad(diffuse, light.diffuse_product[face], r0, g0, b0);
+  const Rgb ambient_product = lightProduct(light, 0, light.ambient_product[face],
+                                           tracked & VertexLighting::kTracksAmbient, in, o);
+  if (attenuated) {
+    mad(ambient, ambient_product, r0, g0, b0);
+  } else {
+    r0 = hn::Add(ambient_product.r, r0);
+    g0 = hn::Add(ambient_product.g, g0);
+    b0 = hn::Add(ambient_product.b, b0);
+  }
+  mad(diffuse, lightProduct(light, 1, light.diffuse_product[face], tracked & VertexLighting::kTracksDiffuse, in, o),
+      r0, g0, b0);
+  const Rgb specular_product =
+      lightProduct(light, 2, light.specular_product[face], tracked & VertexLighting::kTracksSpecular, in, o);
   if (Access::separateSpecular(lighting)) {
     LaneBlock<3>& sum1 = s.col1[g];
     VF r1 = load(sum1.c[0] + o), g1 = load(sum1.c[1] + o), b1 = load(sum1.c[2] + o);
-    mad(specular, light.specular_product[face], r1, g1, b1);
+    mad(specular, specular_product, r1, g1, b1);
     store(r1, sum1.c[0] + o);
     store(g1, sum1.c[1] + o);
     store(b1, sum1.c[2] + o);
   } else {
-    mad(specular, light.specular_product[face], r0, g0, b0);
+    mad(specular, specular_product, r0, g0, b0);
   }
   store(r0, sum0.c[0] + o);
   store(g0, sum0.c[1] + o);
@@ -214,9 +252,9 @@ HWY_INLINE void accumulateLanes(const VertexLighting& lighting, const PreparedLi
 }
 
 // clampUnit of rgb and alpha into one rgba block.
-HWY_INLINE void storeColour(const LaneBlock<3>& rgb, float alpha, std::size_t o, LaneBlock<4>& out) {
+HWY_INLINE void storeColour(const LaneBlock<3>& rgb, VF alpha, std::size_t o, LaneBlock<4>& out) {
   for (int c = 0; c < 3; ++c) store(clampUnit(load(rgb.c[c] + o)), out.c[c] + o);
-  store(clampUnit(splat(alpha)), out.c[3] + o);
+  store(clampUnit(alpha), out.c[3] + o);
 }
 
 }  // namespace lighting_lanes
@@ -234,12 +272,15 @@ void LightLanesSimd(const VertexLighting& lighting, int face, const VertexLanes*
   const glm::vec4& scene = Access::sceneColor(lighting, face);
   const float shininess =
       std::fmax(std::fmin(Access::shininess(lighting, face), kMaxLitExponent), -kMaxLitExponent);
+  const unsigned tracked = Access::tracked(lighting, face);
   for (int g = 0; g < groups; ++g) {
     for (std::size_t o = 0; o < kVertexLanes; o += lanes) {
-      for (int c = 0; c < 3; ++c) {
-        store(splat(scene[c]), s.col0[g].c[c] + o);
-        store(hn::Zero(DF()), s.col1[g].c[c] + o);
-      }
+      const Rgb col0 = tracked & VertexLighting::kSceneColourBits ? trackedSceneColour(lighting, face, in[g], o)
+                                                                  : splat(glm::vec3(scene));
+      store(col0.r, s.col0[g].c[0] + o);
+      store(col0.g, s.col0[g].c[1] + o);
+      store(col0.b, s.col0[g].c[2] + o);
+      for (int c = 0; c < 3; ++c) store(hn::Zero(DF()), s.col1[g].c[c] + o);
       VF dx = hn::Zero(DF()), dy = dx, dz = dx;
       if (!zero_shininess && Access::localViewer(lighting)) {
         dx = load(in[g].eye_position.c[0] + o), dy = load(in[g].eye_position.c[1] + o);
@@ -268,13 +309,15 @@ void LightLanesSimd(const VertexLighting& lighting, int face, const VertexLanes*
     }
     if (!zero_shininess || attenuated) detPowfLanes(s.base, s.exponent, s.lit, groups, s.power, tables);
     for (int g = 0; g < groups; ++g) {
-      for (std::size_t o = 0; o < kVertexLanes; o += lanes) accumulateLanes(lighting, light, face, g, o, s);
+      for (std::size_t o = 0; o < kVertexLanes; o += lanes) accumulateLanes(lighting, light, face, in[g], g, o, s);
     }
   }
   for (int g = 0; g < groups; ++g) {
     for (std::size_t o = 0; o < kVertexLanes; o += lanes) {
-      storeColour(s.col0[g], scene.w, o, out[g].primary);
-      storeColour(s.col1[g], 0.0f, o, out[g].secondary);  // all zero without separate specular
+      // The diffuse alpha: the vertex colour's where colour material tracks the diffuse.
+      const VF alpha = tracked & VertexLighting::kTracksDiffuse ? load(in[g].color.c[3] + o) : splat(scene.w);
+      storeColour(s.col0[g], alpha, o, out[g].primary);
+      storeColour(s.col1[g], hn::Zero(DF()), o, out[g].secondary);  // all zero without separate specular
     }
   }
 #else

@@ -1,7 +1,8 @@
 // Pipeline state: the fixed-function OpenGL 2.1 state a draw reads, as plain values.
 //
 // Contract: this is what glLight*, glMaterial*, glLightModel*, glShadeModel, glCullFace,
-// glFrontFace, glEnable(GL_DEPTH_TEST/GL_NORMALIZE/GL_RESCALE_NORMAL/GL_LIGHTING) and the
+// glFrontFace, glColorMaterial, glEnable(GL_DEPTH_TEST/GL_NORMALIZE/GL_RESCALE_NORMAL/GL_LIGHTING/
+// GL_COLOR_MATERIAL) and the
 // matrix stacks would hold at draw time. Defaults are OpenGL's (GL 2.1 tables 6.9-6.11).
 // Light positions and spot directions are stored in eye coordinates, as GL stores them
 // after transforming them by the modelview current when glLightfv was called (2.14.1).
@@ -47,8 +48,20 @@ struct LightModel {
   ColorControl color_control = ColorControl::kSingleColor;
 };
 
+// GL_COLOR_MATERIAL (2.14.3): which material colours of which faces the vertex colour
+// stands for (glColorMaterial's face and mode).
+enum class MaterialFace { kFront, kBack, kFrontAndBack };
+enum class ColorMaterialMode { kEmission, kAmbient, kDiffuse, kSpecular, kAmbientAndDiffuse };
+
+struct ColorMaterial {
+  bool enabled = false;
+  MaterialFace face = MaterialFace::kFrontAndBack;
+  ColorMaterialMode mode = ColorMaterialMode::kAmbientAndDiffuse;
+};
+
 struct LightingState {
   bool enabled = true;  // GL_LIGHTING
+  ColorMaterial color_material{};
   std::array<Light, kMaxLights> lights{};
   Material front_material{};
   Material back_material{};
@@ -78,7 +91,9 @@ struct PipelineState {
   TransformState transform{};
   LightingState lighting{};
   RasterState raster{};
-  glm::vec4 current_color{1.0f, 1.0f, 1.0f, 1.0f};  // used when lighting is off
+  // glColor: what an unlit vertex has, and what colour material reads, where the draw has
+  // no colour array.
+  glm::vec4 current_color{1.0f, 1.0f, 1.0f, 1.0f};
 };
 
 }  // namespace ffraster

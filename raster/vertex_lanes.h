@@ -42,6 +42,7 @@ struct VertexLanes {
   LaneBlock<4> clip;
   LaneBlock<3> eye_position;
   LaneBlock<3> eye_normal;  // after normalize / rescale, as lighting uses it
+  LaneBlock<4> color;       // the vertex colour, when colour material reads it (else unset)
 };
 
 // The lit colours of one face for eight vertices (rgba each).

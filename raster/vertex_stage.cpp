@@ -83,20 +83,29 @@ FixedFunctionVertexProcessing::FixedFunctionVertexProcessing(const PipelineState
       lighting_enabled_(state.lighting.enabled),
       current_color_(state.current_color) {}
 
+namespace {
+float clampUnit(float x) {
+  if (!(x > 0.0f)) return 0.0f;  // also NaN
+  return x < 1.0f ? x : 1.0f;
+}
+glm::vec4 clampUnit(const glm::vec4& c) { return {clampUnit(c.x), clampUnit(c.y), clampUnit(c.z), clampUnit(c.w)}; }
+}  // namespace
+
 ShadedVertex FixedFunctionVertexProcessing::process(const glm::vec3& object_position,
-                                                    const glm::vec3& object_normal,
-                                                    const glm::vec2& uv) const {
+                                                    const glm::vec3& object_normal, const glm::vec2& uv,
+                                                    const glm::vec4* color) const {
   ShadedVertex out;
   const glm::vec4 eye = transform_.eyePosition(object_position);
   out.clip = transform_.clipPosition(object_position);
   out.eye_position = glm::vec3(eye);
   out.eye_normal = transform_.eyeNormal(object_normal);
   out.uv = uv;
+  const glm::vec4 vertex_color = color ? *color : current_color_;
   if (lighting_enabled_) {
-    out.front = lighting_.front(out.eye_position, out.eye_normal);
-    out.back = lighting_.twoSided() ? lighting_.back(out.eye_position, out.eye_normal) : out.front;
+    out.front = lighting_.front(out.eye_position, out.eye_normal, vertex_color);
+    out.back = lighting_.twoSided() ? lighting_.back(out.eye_position, out.eye_normal, vertex_color) : out.front;
   } else {
-    out.front.primary = current_color_;
+    out.front.primary = clampUnit(vertex_color);
     out.back = out.front;
   }
   return out;
@@ -110,9 +119,27 @@ namespace {
 
 // The current colour in every lane, no secondary colour (lighting off).
 void splatColor(const glm::vec4& color, FaceColorLanes& out) {
+  const glm::vec4 clamped = clampUnit(color);
   for (int c = 0; c < 4; ++c) {
-    std::fill_n(out.primary.c[c], kVertexLanes, color[c]);
+    std::fill_n(out.primary.c[c], kVertexLanes, clamped[c]);
     std::fill_n(out.secondary.c[c], kVertexLanes, 0.0f);
+  }
+}
+
+// The vertex colours of a group (`real` of them, the rest padded with the run's first).
+void loadColorLanes(const glm::vec4* colors, std::size_t first_of_group, std::size_t first_of_run, int real,
+                    LaneBlock<4>& out) {
+  for (int i = 0; i < kVertexLanes; ++i) {
+    const glm::vec4& c = colors[i < real ? first_of_group + std::size_t(i) : first_of_run];
+    for (int k = 0; k < 4; ++k) out.c[k][i] = c[k];
+  }
+}
+
+// Unlit vertices with a colour array: their clamped colours, no secondary colour.
+void unlitColorLanes(const LaneBlock<4>& colors, FaceColorLanes& out) {
+  for (int k = 0; k < 4; ++k) {
+    for (int i = 0; i < kVertexLanes; ++i) out.primary.c[k][i] = clampUnit(colors.c[k][i]);
+    std::fill_n(out.secondary.c[k], kVertexLanes, 0.0f);
   }
 }
 
@@ -123,12 +150,21 @@ void splatColor(const glm::vec4& color, FaceColorLanes& out) {
 // vertices are stored.
 template <class Store>
 void FixedFunctionVertexProcessing::processLanes(const glm::vec3* positions, const glm::vec3* normals,
-                                                 std::size_t count, Store&& store) const {
+                                                 const glm::vec4* colors, std::size_t count,
+                                                 Store&& store) const {
   constexpr std::size_t kRun = kMaxLaneGroups * kVertexLanes;
   VertexLanes lanes[kMaxLaneGroups];
   FaceColorLanes front[kMaxLaneGroups], back[kMaxLaneGroups];
-  if (!lighting_enabled_) {
-    for (FaceColorLanes& colors : front) splatColor(current_color_, colors);
+  // The vertex colour goes into the lanes where something reads it.
+  const bool lit_reads_color = lighting_enabled_ && lighting_.readsVertexColor();
+  const bool unlit_colors = !lighting_enabled_ && colors;
+  if (!lighting_enabled_ && !colors) {
+    for (FaceColorLanes& group : front) splatColor(current_color_, group);
+  }
+  if (lit_reads_color && !colors) {
+    for (VertexLanes& group : lanes) {
+      for (int k = 0; k < 4; ++k) std::fill_n(group.color.c[k], kVertexLanes, current_color_[k]);
+    }
   }
   const bool two_sided = lighting_enabled_ && lighting_.twoSided();
   for (std::size_t first = 0; first < count; first += kRun) {
@@ -150,6 +186,14 @@ void FixedFunctionVertexProcessing::processLanes(const glm::vec3* positions, con
       }
       transform_.transformLanes(padded_p, padded_n, lanes[full]);
     }
+    if (colors && (lit_reads_color || unlit_colors)) {
+      for (int g = 0; g < groups; ++g) {
+        const std::size_t k = first + std::size_t(g) * kVertexLanes;
+        const int real = static_cast<int>(std::min<std::size_t>(kVertexLanes, n - std::size_t(g) * kVertexLanes));
+        loadColorLanes(colors, k, first, real, lanes[g].color);
+        if (unlit_colors) unlitColorLanes(lanes[g].color, front[g]);
+      }
+    }
     if (lighting_enabled_) {
       lighting_.lightLanes(false, lanes, groups, front);
       if (two_sided) lighting_.lightLanes(true, lanes, groups, back);
@@ -164,10 +208,10 @@ void FixedFunctionVertexProcessing::processLanes(const glm::vec3* positions, con
 }
 
 void FixedFunctionVertexProcessing::processBatch(const glm::vec3* positions, const glm::vec3* normals,
-                                                 const glm::vec2* uvs, std::size_t count,
-                                                 ShadedVertex* out) const {
+                                                 const glm::vec2* uvs, std::size_t count, ShadedVertex* out,
+                                                 const glm::vec4* colors) const {
   if (count >= kShortestLaneRun && vertexLanesAvailable()) {
-    processLanes(positions, normals, count,
+    processLanes(positions, normals, colors, count,
                  [&](std::size_t k, int real, const VertexLanes& lanes, const FaceColorLanes& front,
                      const FaceColorLanes& back) {
                    stage_detail::storeShadedLanes(lanes, front, back, uvs ? uvs + k : nullptr, real, out + k);
@@ -175,7 +219,7 @@ void FixedFunctionVertexProcessing::processBatch(const glm::vec3* positions, con
     return;
   }
   for (std::size_t k = 0; k < count; ++k) {
-    out[k] = process(positions[k], normals[k], uvs ? uvs[k] : glm::vec2(0.0f));
+    out[k] = process(positions[k], normals[k], uvs ? uvs[k] : glm::vec2(0.0f), colors ? &colors[k] : nullptr);
   }
 }
 
@@ -184,9 +228,9 @@ void FixedFunctionVertexProcessing::processBatch(const glm::vec3* positions, con
 void FixedFunctionVertexProcessing::processBatchRaster(const glm::vec3* positions, const glm::vec3* normals,
                                                        const glm::vec2* uvs, std::size_t count,
                                                        const Viewport& viewport, const InterpolationLayout& layout,
-                                                       RasterVertex* out) const {
+                                                       RasterVertex* out, const glm::vec4* colors) const {
   if (count >= kShortestLaneRun && vertexLanesAvailable()) {
-    processLanes(positions, normals, count,
+    processLanes(positions, normals, colors, count,
                  [&](std::size_t k, int real, const VertexLanes& lanes, const FaceColorLanes& front,
                      const FaceColorLanes& back) {
                    stage_detail::storeRasterLanes(lanes, front, back, uvs ? uvs + k : nullptr, real, viewport, layout,
@@ -195,14 +239,16 @@ void FixedFunctionVertexProcessing::processBatchRaster(const glm::vec3* position
     return;
   }
   shadeThroughBuffer(count, viewport, layout, out, [&](std::size_t done, std::size_t n, ShadedVertex* shaded) {
-    processBatch(positions + done, normals + done, uvs ? uvs + done : nullptr, n, shaded);
+    processBatch(positions + done, normals + done, uvs ? uvs + done : nullptr, n, shaded,
+                 colors ? colors + done : nullptr);
   });
 }
 
 void FixedFunctionVertexShader::shade(std::size_t first, std::size_t count,
                                       ShadedVertex* out) const {
   processing_.processBatch(arrays_.positions + first, arrays_.normals + first,
-                           arrays_.uvs ? arrays_.uvs + first : nullptr, count, out);
+                           arrays_.uvs ? arrays_.uvs + first : nullptr, count, out,
+                           arrays_.colors ? arrays_.colors + first : nullptr);
 }
 
 }  // namespace ffraster
@@ -217,7 +263,8 @@ void FixedFunctionVertexShader::positions(std::size_t first, std::size_t count,
 void FixedFunctionVertexShader::shadeRaster(std::size_t first, std::size_t count, const Viewport& viewport,
                                             const InterpolationLayout& layout, RasterVertex* out) const {
   processing_.processBatchRaster(arrays_.positions + first, arrays_.normals + first,
-                                 arrays_.uvs ? arrays_.uvs + first : nullptr, count, viewport, layout, out);
+                                 arrays_.uvs ? arrays_.uvs + first : nullptr, count, viewport, layout, out,
+                                 arrays_.colors ? arrays_.colors + first : nullptr);
 }
 
 }  // namespace ffraster

@@ -66,15 +66,19 @@ void toRasterVertices(const ShadedVertex* shaded, std::size_t count, const Viewp
 class FixedFunctionVertexProcessing {
  public:
   explicit FixedFunctionVertexProcessing(const PipelineState& state);
+  // color: the vertex's colour (a colour array's entry), or null for the current colour.
+  // Unlit, the vertex has that colour; lit, colour material reads it. Vertex colours are
+  // clamped to [0, 1] as lit ones are (2.14.6; llvmpipe clamps every vertex colour).
   ShadedVertex process(const glm::vec3& object_position, const glm::vec3& object_normal,
-                       const glm::vec2& uv) const;
-  // out[k] = process(positions[k], normals[k], uvs ? uvs[k] : (0, 0)) for k < count.
+                       const glm::vec2& uv, const glm::vec4* color = nullptr) const;
+  // out[k] = process(positions[k], normals[k], uvs ? uvs[k] : (0, 0), colors ? &colors[k] :
+  // null) for k < count.
   void processBatch(const glm::vec3* positions, const glm::vec3* normals, const glm::vec2* uvs,
-                    std::size_t count, ShadedVertex* out) const;
-  // toRasterVertices of processBatch(positions, normals, uvs, count).
+                    std::size_t count, ShadedVertex* out, const glm::vec4* colors = nullptr) const;
+  // toRasterVertices of processBatch(positions, normals, uvs, count, colors).
   void processBatchRaster(const glm::vec3* positions, const glm::vec3* normals, const glm::vec2* uvs,
                           std::size_t count, const Viewport& viewport, const InterpolationLayout& layout,
-                          RasterVertex* out) const;
+                          RasterVertex* out, const glm::vec4* colors = nullptr) const;
   // process(p, ...).clip, without lighting.
   glm::vec4 clipPosition(const glm::vec3& object_position) const {
     return transform_.clipPosition(object_position);
@@ -87,8 +91,8 @@ class FixedFunctionVertexProcessing {
   // The lanes of each group of eight (of `count`, from vertex 0) to store(group's first
   // vertex, real vertices in it, transform lanes, front colours, back colours).
   template <class Store>
-  void processLanes(const glm::vec3* positions, const glm::vec3* normals, std::size_t count,
-                    Store&& store) const;
+  void processLanes(const glm::vec3* positions, const glm::vec3* normals, const glm::vec4* colors,
+                    std::size_t count, Store&& store) const;
 
   VertexTransform transform_;
   VertexLighting lighting_;
@@ -102,6 +106,7 @@ struct VertexArrays {
   const glm::vec3* normals = nullptr;
   const glm::vec2* uvs = nullptr;  // optional
   std::size_t count = 0;
+  const glm::vec4* colors = nullptr;  // optional (glColorPointer); else the current colour
 };
 
 // Fixed-function vertex processing of vertex arrays.

@@ -8,7 +8,8 @@
 // directional / positional, spot cones and exponents, attenuation, local viewer,
 // two-sided, separate specular, zero / negative / huge shininess, normalize / rescale,
 // lighting off) and for random and adversarial vertices (zero, huge, tiny, denormal,
-// infinite and NaN coordinates, zero normals, a vertex on a light), every ShadedVertex
+// infinite and NaN coordinates, zero normals, a vertex on a light), with and without
+// colour arrays and colour material (every face and mode), every ShadedVertex
 // and every clip position must have exactly the bytes of the scalar path. Batches of
 // many lengths exercise the padded last group. The random stream is a fixed-seed
 // mt19937 turned into floats by bit arithmetic, the same on every platform.
@@ -131,6 +132,14 @@ PipelineState randomState(Random& random) {
   return state;
 }
 
+// GL_COLOR_MATERIAL on, for a random face and mode.
+void randomColorMaterial(Random& random, PipelineState& state) {
+  ColorMaterial& tracking = state.lighting.color_material;
+  tracking.enabled = true;
+  tracking.face = static_cast<MaterialFace>(random.below(3));
+  tracking.mode = static_cast<ColorMaterialMode>(random.below(5));
+}
+
 // Values that break naive selects: signed zeros, tiny, denormal, huge, infinite, NaN.
 float adversarialFloat(Random& random) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -142,6 +151,7 @@ float adversarialFloat(Random& random) {
 struct Vertices {
   std::vector<glm::vec3> positions, normals;
   std::vector<glm::vec2> uvs;
+  std::vector<glm::vec4> colors;
 };
 
 Vertices randomVertices(Random& random, const PipelineState& state, std::size_t count, bool adversarial) {
@@ -161,12 +171,17 @@ Vertices randomVertices(Random& random, const PipelineState& state, std::size_t 
     v.positions.push_back(p);
     v.normals.push_back(n);
     v.uvs.push_back({random.unit(), random.unit()});
+    glm::vec4 colour = random.colour();
+    if (adversarial && random.chance(0.2f)) colour[random.below(4)] = adversarialFloat(random);
+    v.colors.push_back(colour);
   }
   return v;
 }
 
 // Compares the batch with process() per vertex for batch lengths 1..kMaxLength.
-void expectBatchMatchesScalar(const PipelineState& state, const Vertices& v, bool with_uvs) {
+void expectBatchMatchesScalar(const PipelineState& state, const Vertices& v, bool with_uvs,
+                              bool with_colors = false) {
+  const glm::vec4* colors = with_colors ? v.colors.data() : nullptr;
   const FixedFunctionVertexProcessing processing(state);
   const std::size_t count = v.positions.size();
   std::vector<ShadedVertex> batch(count);
@@ -174,13 +189,13 @@ void expectBatchMatchesScalar(const PipelineState& state, const Vertices& v, boo
   for (std::size_t length = 1; done < count; length = length % 21 + 1) {
     const std::size_t n = std::min(length, count - done);
     processing.processBatch(&v.positions[done], &v.normals[done], with_uvs ? &v.uvs[done] : nullptr, n,
-                            &batch[done]);
+                            &batch[done], colors ? colors + done : nullptr);
     done += n;
   }
   int mismatches = 0;
   for (std::size_t k = 0; k < count; ++k) {
-    const ShadedVertex scalar =
-        processing.process(v.positions[k], v.normals[k], with_uvs ? v.uvs[k] : glm::vec2(0.0f));
+    const ShadedVertex scalar = processing.process(v.positions[k], v.normals[k],
+                                                   with_uvs ? v.uvs[k] : glm::vec2(0.0f), colors ? colors + k : nullptr);
     if (std::memcmp(&scalar, &batch[k], sizeof scalar) != 0 && ++mismatches <= 3) {
       const auto* a = reinterpret_cast<const std::uint32_t*>(&scalar);
       const auto* b = reinterpret_cast<const std::uint32_t*>(&batch[k]);
@@ -201,9 +216,11 @@ void expectBatchMatchesScalar(const PipelineState& state, const Vertices& v, boo
 // batches of lengths 1..21, in one batch of every vertex (runs of 64 and more), and through
 // FixedFunctionVertexShader::shadeRaster from vertex 7 on. Every output starts from the
 // same junk bytes, so the fields a layout leaves alone must be left alone.
-void expectRasterBatchMatchesScalar(const PipelineState& state, const Vertices& v) {
+void expectRasterBatchMatchesScalar(const PipelineState& state, const Vertices& v, bool with_colors = false) {
+  const glm::vec4* colors = with_colors ? v.colors.data() : nullptr;
   const FixedFunctionVertexProcessing processing(state);
-  const FixedFunctionVertexShader shader(state, {v.positions.data(), v.normals.data(), v.uvs.data(), v.positions.size()});
+  const FixedFunctionVertexShader shader(
+      state, {v.positions.data(), v.normals.data(), v.uvs.data(), v.positions.size(), colors});
   const Viewport viewport{1920, 1080};
   const std::size_t count = v.positions.size();
   auto junk = [count] {
@@ -219,17 +236,17 @@ void expectRasterBatchMatchesScalar(const PipelineState& state, const Vertices& 
     SCOPED_TRACE("layout " + std::to_string(bits));
     std::vector<RasterVertex> scalar = junk(), batches = junk(), whole = junk(), shaded = junk();
     for (std::size_t k = 0; k < count; ++k) {
-      const ShadedVertex vertex = processing.process(v.positions[k], v.normals[k], v.uvs[k]);
+      const ShadedVertex vertex = processing.process(v.positions[k], v.normals[k], v.uvs[k], colors ? colors + k : nullptr);
       toRasterVertices(&vertex, 1, viewport, layout, &scalar[k]);
     }
     for (std::size_t done = 0, length = 1; done < count; length = length % 21 + 1) {
       const std::size_t n = std::min(length, count - done);
       processing.processBatchRaster(&v.positions[done], &v.normals[done], &v.uvs[done], n, viewport, layout,
-                                    &batches[done]);
+                                    &batches[done], colors ? colors + done : nullptr);
       done += n;
     }
     processing.processBatchRaster(v.positions.data(), v.normals.data(), v.uvs.data(), count, viewport, layout,
-                                  whole.data());
+                                  whole.data(), colors);
     constexpr std::size_t kFirst = 7;
     std::copy_n(scalar.begin(), kFirst, shaded.begin());
     shader.shadeRaster(kFirst, count - kFirst, viewport, layout, &shaded[kFirst]);
@@ -264,6 +281,27 @@ TEST_P(VertexLanesKernel, ProcessBatchMatchesScalarOnAdversarialVertices) {
     SCOPED_TRACE("state " + std::to_string(s));
     const PipelineState state = randomState(random);
     expectBatchMatchesScalar(state, randomVertices(random, state, 300, true), true);
+  }
+}
+
+TEST_P(VertexLanesKernel, ProcessBatchMatchesScalarWithColorArraysAndColorMaterial) {
+  Random random(31337u);
+  for (int s = 0; s < 400; ++s) {
+    SCOPED_TRACE("state " + std::to_string(s));
+    PipelineState state = randomState(random);
+    if (s % 4 != 3) randomColorMaterial(random, state);
+    // Without a colour array, colour material reads the current colour.
+    expectBatchMatchesScalar(state, randomVertices(random, state, 200, s % 5 == 4), true, s % 6 != 5);
+  }
+}
+
+TEST_P(VertexLanesKernel, ProcessBatchRasterMatchesScalarWithColorMaterial) {
+  Random random(4242u);
+  for (int s = 0; s < 40; ++s) {
+    SCOPED_TRACE("state " + std::to_string(s));
+    PipelineState state = randomState(random);
+    randomColorMaterial(random, state);
+    expectRasterBatchMatchesScalar(state, randomVertices(random, state, 150, s % 3 == 2), s % 4 != 3);
   }
 }
 
