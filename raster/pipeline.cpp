@@ -32,7 +32,7 @@ struct DrawWorkspace {
   TileBuffers tile_buffers;
 };
 
-SetupContext makeSetupContext(const PipelineState& state, const Framebuffer& framebuffer) {
+SetupContext makeSetupContext(const PipelineState& state, const VertexShader& shader, const Framebuffer& framebuffer) {
   SetupContext setup;
   setup.raster = state.raster;
   setup.width = framebuffer.width();
@@ -42,7 +42,8 @@ SetupContext makeSetupContext(const PipelineState& state, const Framebuffer& fra
   layout.separate_specular =
       lighting.enabled && lighting.model.color_control == ColorControl::kSeparateSpecularColor;
   layout.two_sided = lighting.enabled && lighting.model.two_side;
-  layout.flat = state.raster.shade_model == ShadeModel::kFlat || !lighting.enabled;
+  // Unlit vertices of one colour fill a triangle with it: flat set-up gives the same bytes.
+  layout.flat = state.raster.shade_model == ShadeModel::kFlat || (!lighting.enabled && !shader.unlitColorsVary());
   layout.aovs = framebuffer.hasAovs();
   return setup;
 }
@@ -56,7 +57,7 @@ class DrawContext {
   DrawContext(const PipelineState& state, const VertexShader& shader, Framebuffer& framebuffer,
               DrawWorkspace& workspace)
       : framebuffer_(framebuffer), grid_(framebuffer), viewport_{framebuffer.width(), framebuffer.height()},
-        setup_(makeSetupContext(state, framebuffer)),
+        setup_(makeSetupContext(state, shader, framebuffer)),
         fragment_{state.raster.depth_test, setup_.layout},
         vertices_(shader, viewport_, setup_.layout, workspace.vertices), chunk_sets_(workspace.chunk_sets),
         tile_buffers_(workspace.tile_buffers) {}

@@ -51,6 +51,9 @@ class VertexShader {
   // toRasterVertices of shade(first, count): the default shades into a stack buffer.
   virtual void shadeRaster(std::size_t first, std::size_t count, const Viewport& viewport,
                            const InterpolationLayout& layout, RasterVertex* out) const;
+  // Whether vertices may differ in colour with lighting off (a colour array). When not,
+  // an unlit draw's triangles are filled with one colour, as interpolation would give.
+  virtual bool unlitColorsVary() const { return false; }
 };
 
 // The raster vertices of shaded vertices (the window positions the pipeline's position
@@ -118,6 +121,7 @@ class FixedFunctionVertexShader final : public VertexShader {
   void positions(std::size_t first, std::size_t count, glm::vec4* clip) const override;
   void shadeRaster(std::size_t first, std::size_t count, const Viewport& viewport,
                    const InterpolationLayout& layout, RasterVertex* out) const override;
+  bool unlitColorsVary() const override { return arrays_.colors != nullptr; }
 
  private:
   FixedFunctionVertexProcessing processing_;

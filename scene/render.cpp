@@ -11,25 +11,12 @@
 #include <scene/surface.h>
 #include <scene/surface_vertex_shader.h>
 
+#include <iostream>
 #include <utility>
 
 namespace ffraster {
 
 namespace {
-
-// One glDrawElements of `geometry` with `state`: the fixed-function shader over the
-// arrays, or the surface evaluated in the vertex stage over a (u, v) grid.
-DrawStatistics drawObject(const PipelineState& state, const SurfaceObject& object, const Mesh& geometry,
-                          bool vertex_shader, Framebuffer& framebuffer, const DrawOptions& options) {
-  if (vertex_shader) {
-    const SurfaceVertexShader shader(state, object, geometry.uvs.data(), geometry.uvs.size());
-    return drawTriangles(state, shader, geometry.indices.data(), geometry.indices.size(), framebuffer, options);
-  }
-  const VertexArrays arrays{geometry.positions.data(), geometry.normals.data(),
-                            geometry.uvs.empty() ? nullptr : geometry.uvs.data(), geometry.vertexCount()};
-  const FixedFunctionVertexShader shader(state, arrays);
-  return drawTriangles(state, shader, geometry.indices.data(), geometry.indices.size(), framebuffer, options);
-}
 
 void addStatistics(DrawStatistics& sum, const DrawStatistics& draw) {
   sum.vertex_seconds += draw.vertex_seconds;
@@ -37,6 +24,44 @@ void addStatistics(DrawStatistics& sum, const DrawStatistics& draw) {
   sum.raster_seconds += draw.raster_seconds;
   sum.triangles_in += draw.triangles_in;
   sum.triangles_rasterized += draw.triangles_rasterized;
+}
+
+// The glDrawElements calls of `geometry` with `state`: the fixed-function shader over the
+// arrays (colour array included), one draw per run of its draws with that run's materials,
+// or the surface evaluated in the vertex stage over a (u, v) grid.
+DrawStatistics drawObject(const Scene& scene, const SurfaceObject& object, const Mesh& geometry,
+                          bool vertex_shader, Framebuffer& framebuffer, const DrawOptions& options) {
+  PipelineState state = pipelineStateFor(scene, object);
+  if (vertex_shader) {
+    const SurfaceVertexShader shader(state, object, geometry.uvs.data(), geometry.uvs.size());
+    return drawTriangles(state, shader, geometry.indices.data(), geometry.indices.size(), framebuffer, options);
+  }
+  state.lighting.color_material = colorMaterialFor(scene, geometry);
+  const VertexArrays arrays{geometry.positions.data(), geometry.normals.data(),
+                            geometry.uvs.empty() ? nullptr : geometry.uvs.data(), geometry.vertexCount(),
+                            geometry.colors.empty() ? nullptr : geometry.colors.data()};
+  if (geometry.draws.empty()) {
+    const FixedFunctionVertexShader shader(state, arrays);
+    return drawTriangles(state, shader, geometry.indices.data(), geometry.indices.size(), framebuffer, options);
+  }
+  DrawStatistics sum;
+  for (const MeshDraw& draw : geometry.draws) {
+    setDrawMaterials(object, geometry, draw, state.lighting);
+    const FixedFunctionVertexShader shader(state, arrays);
+    addStatistics(sum, drawTriangles(state, shader, geometry.indices.data() + draw.first_index, draw.index_count,
+                                     framebuffer, options));
+  }
+  return sum;
+}
+
+// What a mesh's file defines and this renderer does not draw yet: one warning.
+void warnOfUndrawnTextures(const SurfaceObject& object, const Mesh& mesh) {
+  std::size_t textured = 0;
+  for (const FileMaterial& material : mesh.materials) textured += material.base_color_texture ? 1 : 0;
+  if (textured == 0) return;
+  std::cerr << "ffraster: warning: " << object.file << ": not drawn: " << textured
+            << " base-colour texture" << (textured == 1 ? "" : "s")
+            << " (texturing is not implemented yet; the materials' colours are drawn)\n";
 }
 
 Framebuffer clearedFramebuffer(const Scene& scene, const RenderOptions& options) {
@@ -59,6 +84,14 @@ Mesh meshObjectGeometry(const SurfaceObject& object, const MeshReader& read_mesh
     mesh.normals = areaWeightedNormals(mesh.positions, mesh.indices);
   }
   mesh.uvs.clear();
+  if (object.appearance == Appearance::kScene) {
+    mesh.colors.clear();
+    mesh.texcoords.clear();
+    mesh.materials.clear();
+    mesh.draws.clear();
+  } else {
+    warnOfUndrawnTextures(object, mesh);
+  }
   return mesh;
 }
 
@@ -145,8 +178,8 @@ DrawStatistics PreparedScene::draw(const Camera& camera, Framebuffer& framebuffe
   for (std::size_t i = 0; i < objects_.size(); ++i) {
     const SurfaceObject& object = scene_.objects[i];
     const DrawOptions options{threads, std::uint32_t(i + 1)};
-    addStatistics(sum, drawObject(pipelineStateFor(framed, object), object, objects_[i].geometry,
-                                  objects_[i].vertex_shader, framebuffer, options));
+    addStatistics(sum, drawObject(framed, object, objects_[i].geometry, objects_[i].vertex_shader, framebuffer,
+                                  options));
   }
   return sum;
 }
@@ -164,7 +197,7 @@ Framebuffer renderScene(const Scene& scene, const RenderOptions& options, const 
 Framebuffer renderSceneMesh(const Scene& scene, const Mesh& mesh, const RenderOptions& options) {
   Framebuffer framebuffer = clearedFramebuffer(scene, options);
   const SurfaceObject& object = scene.objects.front();
-  drawObject(pipelineStateFor(scene, object), object, mesh, false, framebuffer, DrawOptions{options.threads, 1});
+  drawObject(scene, object, mesh, false, framebuffer, DrawOptions{options.threads, 1});
   return framebuffer;
 }
 

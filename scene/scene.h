@@ -62,6 +62,10 @@ enum class Evaluation { kMesh, kVertexShader };
 // has normals, else "mesh") and is never written back.
 enum class MeshNormals { kAuto, kFile, kMesh };
 
+// A mesh object's look: kFile draws what its file defines (materials, vertex colours), kScene
+// only the scene's material and the object's colour.
+enum class Appearance { kFile, kScene };
+
 struct Bumps {
   bool present = false;  // false: the object has no bump grid
   int u = 1;
@@ -83,6 +87,7 @@ struct SurfaceObject {
   std::string name = "object0";           // "object<i>" (i: index in objects) unless named
   std::string file;                       // mesh only: the model file
   MeshNormals normals = MeshNormals::kAuto;  // mesh only
+  Appearance appearance = Appearance::kFile;  // mesh only
   float major_radius = 1.0f;
   float minor_radius = 0.4f;
   glm::ivec2 segments{64, 128};  // quads along u and v; the plane's default is {64, 64}
@@ -122,6 +127,9 @@ struct SceneState {
   bool depth_test = true;
   bool normalize = false;
   bool rescale_normal = false;
+  // GL_COLOR_MATERIAL as the file gives it; absent: off, except for a mesh drawn with its
+  // file's vertex colours, which draws with GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE.
+  std::optional<ColorMaterial> color_material;
 };
 
 struct Scene {

@@ -325,6 +325,17 @@ constexpr NameTable<Shape> kShapeNames[] = {
 // kAuto has no name: it is the default and is never written.
 constexpr NameTable<MeshNormals> kMeshNormalsNames[] = {{"file", MeshNormals::kFile},
                                                         {"mesh", MeshNormals::kMesh}};
+constexpr NameTable<Appearance> kAppearanceNames[] = {{"file", Appearance::kFile},
+                                                      {"scene", Appearance::kScene}};
+constexpr NameTable<MaterialFace> kMaterialFaceNames[] = {{"front", MaterialFace::kFront},
+                                                          {"back", MaterialFace::kBack},
+                                                          {"front_and_back", MaterialFace::kFrontAndBack}};
+constexpr NameTable<ColorMaterialMode> kColorMaterialModeNames[] = {
+    {"emission", ColorMaterialMode::kEmission},
+    {"ambient", ColorMaterialMode::kAmbient},
+    {"diffuse", ColorMaterialMode::kDiffuse},
+    {"specular", ColorMaterialMode::kSpecular},
+    {"ambient_and_diffuse", ColorMaterialMode::kAmbientAndDiffuse}};
 constexpr NameTable<BumpNormals> kBumpNormalsNames[] = {{"base", BumpNormals::kBase},
                                                         {"tbn", BumpNormals::kTbn},
                                                         {"analytic", BumpNormals::kAnalytic},
@@ -641,7 +652,7 @@ void checkMinorRadius(const SurfaceObject& object, const ObjectFields& fields) {
 // Fields of a torus or plane that a mesh does not have, and those only a mesh has.
 constexpr const char* kSurfaceOnlyKeys[] = {"major_radius", "minor_radius", "segments", "bumps",
                                             "evaluate"};
-constexpr const char* kMeshOnlyKeys[] = {"file", "normals"};
+constexpr const char* kMeshOnlyKeys[] = {"file", "normals", "appearance"};
 
 void checkShapeKeys(const SurfaceObject& object, const ObjectFields& fields) {
   const bool mesh = object.shape == Shape::kMesh;
@@ -686,6 +697,7 @@ void readMeshFields(SurfaceObject& object, const ObjectFields& fields, const std
   if (!fields.find("file")) fail(path, "a mesh needs \"file\", the path of its model file");
   fields.read("file", object.file, readNonEmptyString);
   fields.read("normals", object.normals, enumOf(kMeshNormalsNames));
+  fields.read("appearance", object.appearance, enumOf(kAppearanceNames));
 }
 
 Material parseMaterial(const Json& value, const std::string& path, Material material);
@@ -701,7 +713,7 @@ SurfaceObject parseObject(const Json& value, const std::string& path, std::size_
   const ObjectFields fields(value, path,
                             {"shape", "name", "file", "normals", "major_radius", "minor_radius",
                              "segments", "bumps", "evaluate", "transform", "color", "material",
-                             "back_material"});
+                             "back_material", "appearance"});
   fields.read("shape", object.shape, enumOf(kShapeNames));
   checkShapeKeys(object, fields);
   if (!with_materials) {
@@ -811,11 +823,27 @@ LightModel parseLightModel(const Json& value, const std::string& path) {
   return model;
 }
 
+// state.color_material: a bool (true: GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE) or
+// {"face", "mode"}, each defaulting as GL's glColorMaterial state does.
+ColorMaterial parseColorMaterial(const Json& value, const std::string& path) {
+  ColorMaterial tracking;
+  if (value.is_boolean()) {
+    tracking.enabled = value.get<bool>();
+    return tracking;
+  }
+  if (!value.is_object()) fail(path, "expected true, false or an object with \"face\" and \"mode\", got " + describe(value));
+  tracking.enabled = true;
+  const ObjectFields fields(value, path, {"face", "mode"});
+  fields.read("face", tracking.face, enumOf(kMaterialFaceNames));
+  fields.read("mode", tracking.mode, enumOf(kColorMaterialModeNames));
+  return tracking;
+}
+
 SceneState parseState(const Json& value, const std::string& path) {
   SceneState state;
   const ObjectFields fields(value, path,
                             {"lighting", "shade_model", "cull_face", "front_face", "depth_test",
-                             "normalize", "rescale_normal"});
+                             "normalize", "rescale_normal", "color_material"});
   fields.read("lighting", state.lighting, readBool);
   fields.read("shade_model", state.shade_model, enumOf(kShadeModelNames));
   fields.read("cull_face", state.cull_face, enumOf(kCullModeNames));
@@ -823,6 +851,11 @@ SceneState parseState(const Json& value, const std::string& path) {
   fields.read("depth_test", state.depth_test, readBool);
   fields.read("normalize", state.normalize, readBool);
   fields.read("rescale_normal", state.rescale_normal, readBool);
+  if (fields.find("color_material")) {
+    ColorMaterial tracking;
+    fields.read("color_material", tracking, parseColorMaterial);
+    state.color_material = tracking;
+  }
   return state;
 }
 
@@ -964,6 +997,7 @@ Json objectJson(const SurfaceObject& object) {
   if (object.shape == Shape::kMesh) {
     json["file"] = object.file;
     if (object.normals != MeshNormals::kAuto) json["normals"] = nameOf(object.normals, kMeshNormalsNames);
+    if (object.appearance != Appearance::kFile) json["appearance"] = nameOf(object.appearance, kAppearanceNames);
   } else {
     json["major_radius"] = floatJson(object.major_radius);
     json["minor_radius"] = floatJson(object.minor_radius);
@@ -1023,6 +1057,14 @@ Json stateJson(const SceneState& state) {
   json["depth_test"] = state.depth_test;
   json["normalize"] = state.normalize;
   json["rescale_normal"] = state.rescale_normal;
+  if (const std::optional<ColorMaterial>& tracking = state.color_material) {
+    if (tracking->enabled) {
+      json["color_material"] = {{"face", nameOf(tracking->face, kMaterialFaceNames)},
+                                {"mode", nameOf(tracking->mode, kColorMaterialModeNames)}};
+    } else {
+      json["color_material"] = false;
+    }
+  }
   return json;
 }
 

@@ -155,6 +155,7 @@ PipelineState pipelineStateFor(const Scene& scene, const SurfaceObject& object) 
   lighting.front_material = object.material;
   lighting.back_material = object.back_material;
   lighting.model = scene.light_model;
+  lighting.color_material = scene.state.color_material.value_or(ColorMaterial{});
   for (std::size_t i = 0; i < scene.lights.size() && i < std::size_t(kMaxLights); ++i) {
     lighting.lights[i] = lightFor(scene.lights[i], glm::mat4(view));
   }
@@ -168,5 +169,22 @@ PipelineState pipelineStateFor(const Scene& scene, const SurfaceObject& object) 
 }
 
 PipelineState pipelineStateFor(const Scene& scene) { return pipelineStateFor(scene, scene.objects.front()); }
+
+ColorMaterial colorMaterialFor(const Scene& scene, const Mesh& geometry) {
+  if (scene.state.color_material) return *scene.state.color_material;
+  ColorMaterial tracking;
+  tracking.enabled = !geometry.colors.empty();
+  return tracking;
+}
+
+void setDrawMaterials(const SurfaceObject& object, const Mesh& geometry, const MeshDraw& draw,
+                      LightingState& lighting) {
+  if (draw.material < 0) {
+    lighting.front_material = object.material;
+    lighting.back_material = object.back_material;
+    return;
+  }
+  lighting.front_material = lighting.back_material = geometry.materials.at(std::size_t(draw.material)).material;
+}
 
 }  // namespace ffraster

@@ -10,6 +10,7 @@
 #define FFRASTER_SCENE_SCENE_SETUP_H
 
 #include <raster/pipeline_state.h>
+#include <scene/mesh.h>
 #include <scene/scene.h>
 
 #include <glm/glm.hpp>
@@ -29,6 +30,16 @@ glm::dmat4 viewMatrix(const Camera& camera);
 PipelineState pipelineStateFor(const Scene& scene, const SurfaceObject& object);
 // The first object's (a one-object scene's) state.
 PipelineState pipelineStateFor(const Scene& scene);
+
+// GL_COLOR_MATERIAL for drawing `geometry`: the scene's state.color_material, or where the
+// scene gives none, on (GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE) when the geometry has
+// vertex colours (a mesh drawn with its file's appearance), else off.
+ColorMaterial colorMaterialFor(const Scene& scene, const Mesh& geometry);
+
+// The materials of one of a mesh's draws: its file material on both faces (as
+// glMaterial(GL_FRONT_AND_BACK) sets it), or the object's where the draw has none.
+void setDrawMaterials(const SurfaceObject& object, const Mesh& geometry, const MeshDraw& draw,
+                      LightingState& lighting);
 
 }  // namespace ffraster
 

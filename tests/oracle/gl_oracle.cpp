@@ -157,7 +157,54 @@ void setRasterState(const SceneState& s) {
   glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
 }
 
-void drawMesh(const Mesh& mesh) {
+GLenum glFace(MaterialFace face) {
+  switch (face) {
+    case MaterialFace::kFront: return GL_FRONT;
+    case MaterialFace::kBack: return GL_BACK;
+    case MaterialFace::kFrontAndBack: break;
+  }
+  return GL_FRONT_AND_BACK;
+}
+
+GLenum glColorMaterialMode(ColorMaterialMode mode) {
+  switch (mode) {
+    case ColorMaterialMode::kEmission: return GL_EMISSION;
+    case ColorMaterialMode::kAmbient: return GL_AMBIENT;
+    case ColorMaterialMode::kDiffuse: return GL_DIFFUSE;
+    case ColorMaterialMode::kSpecular: return GL_SPECULAR;
+    case ColorMaterialMode::kAmbientAndDiffuse: break;
+  }
+  return GL_AMBIENT_AND_DIFFUSE;
+}
+
+// glColorMaterial, enabled after the materials are set (it then overrides the tracked ones).
+void setColorMaterial(const ColorMaterial& tracking) {
+  glColorMaterial(glFace(tracking.face), glColorMaterialMode(tracking.mode));
+  setEnabled(GL_COLOR_MATERIAL, tracking.enabled);
+}
+
+// The format's rule, restated here: the scene's state.color_material, else on with GL's
+// defaults when the mesh has vertex colours.
+ColorMaterial colorMaterialOf(const Scene& scene, const Mesh& mesh) {
+  if (scene.state.color_material) return *scene.state.color_material;
+  ColorMaterial tracking;
+  tracking.enabled = !mesh.colors.empty();
+  return tracking;
+}
+
+// A draw's file material on both faces, or the object's own materials.
+void setDrawMaterial(const SurfaceObject& object, const Mesh& mesh, const MeshDraw& draw) {
+  if (draw.material < 0) {
+    setMaterial(GL_FRONT, object.material);
+    setMaterial(GL_BACK, object.back_material);
+  } else {
+    setMaterial(GL_FRONT_AND_BACK, mesh.materials.at(std::size_t(draw.material)).material);
+  }
+}
+
+// One glDrawElements per draw of the mesh (one for all its triangles when it has none),
+// each after its materials; the colour array where the mesh has vertex colours.
+void drawMesh(const Scene& scene, const SurfaceObject& object, const Mesh& mesh) {
   if (mesh.indices.empty()) return;
   if (mesh.normals.size() != mesh.positions.size()) {
     throw std::runtime_error("renderWithOpenGL: mesh needs one normal per position");
@@ -166,8 +213,21 @@ void drawMesh(const Mesh& mesh) {
   glEnableClientState(GL_NORMAL_ARRAY);
   glVertexPointer(3, GL_FLOAT, sizeof(glm::vec3), mesh.positions.data());
   glNormalPointer(GL_FLOAT, sizeof(glm::vec3), mesh.normals.data());
-  glDrawElements(GL_TRIANGLES, GLsizei(mesh.indices.size()), GL_UNSIGNED_INT,
-                 mesh.indices.data());
+  if (!mesh.colors.empty()) {
+    glEnableClientState(GL_COLOR_ARRAY);
+    glColorPointer(4, GL_FLOAT, sizeof(glm::vec4), mesh.colors.data());
+  }
+  std::vector<MeshDraw> draws = mesh.draws;
+  if (draws.empty()) draws.push_back(MeshDraw{0, mesh.indices.size(), -1});
+  for (const MeshDraw& draw : draws) {
+    glDisable(GL_COLOR_MATERIAL);
+    setDrawMaterial(object, mesh, draw);
+    glColor4fv(&object.color.x);
+    setColorMaterial(colorMaterialOf(scene, mesh));
+    glDrawElements(GL_TRIANGLES, GLsizei(draw.index_count), GL_UNSIGNED_INT, mesh.indices.data() + draw.first_index);
+  }
+  glDisable(GL_COLOR_MATERIAL);
+  glDisableClientState(GL_COLOR_ARRAY);
   glDisableClientState(GL_NORMAL_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
 }
@@ -214,8 +274,7 @@ OracleImage renderObjectsWithOpenGL(const Scene& scene, const std::vector<const 
   for (std::size_t i = 0; i < meshes.size(); ++i) {
     glPushMatrix();  // the view
     applyModelTransform(scene.objects[i].transform);
-    setObjectMaterial(scene.objects[i]);
-    drawMesh(*meshes[i]);
+    drawMesh(scene, scene.objects[i], *meshes[i]);
     glPopMatrix();
     throwOnGlError("glDrawElements");
   }
