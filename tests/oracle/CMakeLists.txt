@@ -36,3 +36,10 @@ gtest_discover_tests(ffraster_conformance_tests WORKING_DIRECTORY ${PROJECT_BINA
 add_executable(ffraster_conformance_report report_main.cpp)
 target_link_libraries(ffraster_conformance_report PRIVATE ffraster_conformance_suite)
 target_compile_definitions(ffraster_conformance_report PRIVATE ${FFRASTER_CONFORMANCE_DEFINITIONS})
+
+# ffraster's texture sampler and texture environment against llvmpipe's, pixel for pixel.
+add_executable(ffraster_texture_oracle_tests texture_sampler_oracle_test.cpp)
+target_link_libraries(ffraster_texture_oracle_tests PRIVATE ffraster_gl_oracle ffraster_raster
+  PkgConfig::OSMESA ffraster_fp_flags GTest::gtest GTest::gtest_main)
+gtest_discover_tests(ffraster_texture_oracle_tests WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
+  DISCOVERY_TIMEOUT 60)

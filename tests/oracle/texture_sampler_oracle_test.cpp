@@ -1,0 +1,312 @@
+// Texture sampler against llvmpipe: ffraster's sampler (raster/texture_sampling.h) and
+// texture environment (raster/texture_environment.h) must give llvmpipe's bytes exactly.
+//
+// Contract: every case draws one screen-aligned quad over a 64 x 64 window in an exact
+// ortho mapping, texture coordinates affine in the window position with dyadic
+// coefficients, so that llvmpipe's interpolated (s, t) at each pixel centre is the exact
+// binary fraction computed here. Every mip level is uploaded from ffraster's own chain.
+// LP_PERF=no_rast_linear keeps llvmpipe off its linear rasterizer. Each pixel is then
+// compared with sampleQuad() on the pixel's 2 x 2 quad (rows paired from the image's top
+// row, see docs/llvmpipe-numerics.md); the match counts are printed.
+#include <raster/fragment_output.h>
+#include <raster/texture_environment.h>
+#include <raster/texture_object.h>
+#include <raster/texture_sampling.h>
+#include <tests/oracle/gl_context.h>
+
+#include <GL/gl.h>
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace ffraster::oracle {
+namespace {
+
+constexpr int kWindow = 64;
+
+// s (or t) = base + dx * X + dy * Y at GL window position (X, Y).
+struct AffineCoord {
+  double base, dx, dy;
+  float at(double x, double y) const { return float(base + dx * x + dy * y); }
+};
+
+struct Mapping {
+  const char* name;
+  AffineCoord s, t;
+};
+
+// Dyadic gradients: magnification, isotropic and anisotropic minification with fractional
+// LODs, rotated coordinates, an exact LOD tie (rho^2 = 2 on a 16 x 16 texture) and
+// minification past the last level. Offsets make coordinates negative and beyond 1.
+const std::vector<Mapping>& mappings() {
+  static const std::vector<Mapping> list = {
+      {"magnify", {-0.3125, 1.0 / 256, 0}, {-0.1875, 0, 3.0 / 512}},
+      {"lod_0.28", {-1.3125, 5.0 / 64, 0}, {-0.59375, 0, 5.0 / 64}},
+      {"aniso", {-0.5, 11.0 / 64, 0}, {0.25, 0, 3.0 / 64}},
+      {"rotated", {-0.75, 3.0 / 64, 3.0 / 64}, {1.5, -3.0 / 64, 5.0 / 128}},
+      {"lod_tie", {0.125, 1.0 / 16, 1.0 / 16}, {-0.375, 1.0 / 16, -1.0 / 16}},
+      {"lod_1.7", {-2.0625, 13.0 / 64, 0}, {0.03125, 1.0 / 128, 29.0 / 128}},
+      {"lod_2.5", {0.5, 23.0 / 64, 1.0 / 64}, {-0.25, 0, 3.0 / 8}},
+      {"past_last", {-3.0, 2.0, 0}, {1.0, 0, 1.5}},
+  };
+  return list;
+}
+
+std::vector<std::uint8_t> noiseTexture(int width, int height, std::uint32_t seed) {
+  std::vector<std::uint8_t> rgba(std::size_t(width) * height * 4);
+  std::uint32_t state = seed * 2654435761u + 12345u;
+  for (auto& v : rgba) {
+    state = state * 1664525u + 1013904223u;
+    v = std::uint8_t(state >> 24);
+  }
+  return rgba;
+}
+
+GLint glFilter(MinFilter f) {
+  switch (f) {
+    case MinFilter::Nearest: return GL_NEAREST;
+    case MinFilter::Linear: return GL_LINEAR;
+    case MinFilter::NearestMipmapNearest: return GL_NEAREST_MIPMAP_NEAREST;
+    case MinFilter::LinearMipmapNearest: return GL_LINEAR_MIPMAP_NEAREST;
+    case MinFilter::NearestMipmapLinear: return GL_NEAREST_MIPMAP_LINEAR;
+    case MinFilter::LinearMipmapLinear: return GL_LINEAR_MIPMAP_LINEAR;
+  }
+  return GL_NEAREST;
+}
+
+GLint glWrap(TextureWrap w) {
+  switch (w) {
+    case TextureWrap::Repeat: return GL_REPEAT;
+    case TextureWrap::ClampToEdge: return GL_CLAMP_TO_EDGE;
+    case TextureWrap::MirroredRepeat: return 0x8370;  // GL_MIRRORED_REPEAT
+  }
+  return GL_REPEAT;
+}
+
+GLint glEnvMode(TextureEnvMode m) {
+  switch (m) {
+    case TextureEnvMode::Modulate: return GL_MODULATE;
+    case TextureEnvMode::Replace: return GL_REPLACE;
+    case TextureEnvMode::Decal: return GL_DECAL;
+  }
+  return GL_REPLACE;
+}
+
+// One OSMesa context for the whole file; LP_PERF must be set before it is made.
+GlContext& context() {
+  static std::unique_ptr<GlContext> ctx = [] {
+    setenv("LP_PERF", "no_rast_linear", 1);
+    return std::make_unique<GlContext>(kWindow, kWindow);
+  }();
+  return *ctx;
+}
+
+void uploadTexture(const TextureObject& tex, const SamplerState& st, TextureEnvMode env) {
+  glEnable(GL_TEXTURE_2D);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  for (int k = 0; k < tex.levelCount(); ++k) {
+    const TextureLevel& l = tex.level(k);
+    glTexImage2D(GL_TEXTURE_2D, k, GL_RGBA8, l.width, l.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 tex.texel(k, 0, 0));
+  }
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, tex.levelCount() - 1);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, glFilter(st.min_filter));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER,
+                  st.mag_filter == MagFilter::Linear ? GL_LINEAR : GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(st.wrap_s));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(st.wrap_t));
+  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, glEnvMode(env));
+}
+
+// Draws the window-filling quad and returns llvmpipe's pixels, top row first.
+std::vector<std::uint8_t> drawWithOpenGL(const Mapping& m, const float color[4]) {
+  glViewport(0, 0, kWindow, kWindow);
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glOrtho(0, kWindow, 0, kWindow, -1, 1);
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_LIGHTING);
+  glClearColor(0, 0, 0, 0);
+  glClear(GL_COLOR_BUFFER_BIT);
+  glColor4fv(color);
+  const double corners[4][2] = {{0, 0}, {kWindow, 0}, {kWindow, kWindow}, {0, kWindow}};
+  glBegin(GL_QUADS);
+  for (const auto& c : corners) {
+    glTexCoord2f(m.s.at(c[0], c[1]), m.t.at(c[0], c[1]));
+    glVertex2d(c[0], c[1]);
+  }
+  glEnd();
+  return context().readPixels();
+}
+
+// ffraster's pixels, top row first: quads pair image rows (0, 1), (2, 3), ...
+std::vector<std::uint8_t> drawWithSampler(const TextureObject& tex, const SamplerState& st,
+                                          TextureEnvMode env, const Mapping& m,
+                                          const float color[4]) {
+  std::vector<std::uint8_t> rgba(std::size_t(kWindow) * kWindow * 4);
+  for (int row = 0; row < kWindow; row += 2) {
+    for (int x = 0; x < kWindow; x += 2) {
+      QuadTexCoords q;
+      for (int f = 0; f < 4; ++f) {
+        const double gx = x + (f & 1) + 0.5;
+        const double gy = kWindow - 1 - (row + (f >> 1)) + 0.5;  // GL's y is up
+        q.s[f] = m.s.at(gx, gy);
+        q.t[f] = m.t.at(gx, gy);
+      }
+      QuadTexels texels;
+      sampleQuad(tex, st, q, texels);
+      for (int f = 0; f < 4; ++f) {
+        float out[4] = {};
+        applyTextureEnvironment(env, color, texels.rgba[f], out);
+        std::uint8_t* px = rgba.data() + ((std::size_t(row) + (f >> 1)) * kWindow + x + (f & 1)) * 4;
+        for (int c = 0; c < 4; ++c) px[c] = colorToUnorm8(out[c]);
+      }
+    }
+  }
+  return rgba;
+}
+
+struct Tally {
+  long pixels = 0, matching = 0, within1 = 0;
+  std::string first_mismatch;
+  void add(const std::vector<std::uint8_t>& gl, const std::vector<std::uint8_t>& ours,
+           const std::string& what) {
+    for (std::size_t p = 0; p < gl.size(); p += 4) {
+      int worst = 0;
+      for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(int(gl[p + c]) - int(ours[p + c])));
+      ++pixels;
+      matching += worst == 0;
+      within1 += worst <= 1;
+      if (worst != 0 && first_mismatch.empty()) {
+        std::ostringstream o;
+        const std::size_t i = p / 4;
+        o << what << " pixel (" << i % kWindow << ", row " << i / kWindow << "): GL "
+          << int(gl[p]) << "," << int(gl[p + 1]) << "," << int(gl[p + 2]) << "," << int(gl[p + 3])
+          << " ffraster " << int(ours[p]) << "," << int(ours[p + 1]) << "," << int(ours[p + 2])
+          << "," << int(ours[p + 3]);
+        first_mismatch = o.str();
+      }
+    }
+  }
+};
+
+const char* minName(MinFilter f) {
+  static const char* names[] = {"nearest", "linear", "nearest_mipmap_nearest",
+                                "linear_mipmap_nearest", "nearest_mipmap_linear",
+                                "linear_mipmap_linear"};
+  return names[int(f)];
+}
+
+const char* wrapName(TextureWrap w) {
+  static const char* names[] = {"repeat", "clamp_to_edge", "mirrored_repeat"};
+  return names[int(w)];
+}
+
+struct TextureCase {
+  int width, height;
+};
+
+// Every min filter x both mag filters x every mapping, on one texture and one wrap pair.
+Tally runSamplerMatrix(const TextureCase& tc, TextureWrap wrap_s, TextureWrap wrap_t) {
+  const std::vector<std::uint8_t> level0 = noiseTexture(tc.width, tc.height, tc.width * 131 + tc.height);
+  const TextureObject tex(tc.width, tc.height, level0.data());
+  const float white[4] = {1, 1, 1, 1};
+  Tally tally;
+  for (int mf = 0; mf < 6; ++mf) {
+    for (MagFilter mag : {MagFilter::Nearest, MagFilter::Linear}) {
+      SamplerState st;
+      st.min_filter = MinFilter(mf);
+      st.mag_filter = mag;
+      st.wrap_s = wrap_s;
+      st.wrap_t = wrap_t;
+      uploadTexture(tex, st, TextureEnvMode::Replace);
+      for (const Mapping& m : mappings()) {
+        const std::string what = std::to_string(tc.width) + "x" + std::to_string(tc.height) +
+                                 " " + minName(st.min_filter) + "/" +
+                                 (mag == MagFilter::Linear ? "linear" : "nearest") + " " +
+                                 wrapName(wrap_s) + "," + wrapName(wrap_t) + " " + m.name;
+        tally.add(drawWithOpenGL(m, white), drawWithSampler(tex, st, TextureEnvMode::Replace, m, white), what);
+      }
+    }
+  }
+  return tally;
+}
+
+void expectExact(const Tally& t, const std::string& label) {
+  std::cout << "[ sampler  ] " << label << ": " << t.matching << " / " << t.pixels
+            << " pixels identical, " << t.within1 << " within 1/255\n";
+  EXPECT_EQ(t.matching, t.pixels) << label << "; first mismatch: " << t.first_mismatch;
+}
+
+class SamplerMatrix
+    : public ::testing::TestWithParam<std::tuple<TextureCase, TextureWrap, TextureWrap>> {};
+
+TEST_P(SamplerMatrix, MatchesLlvmpipeExactly) {
+  ASSERT_TRUE(isLlvmpipe(context().rendererString())) << context().rendererString();
+  const auto& [tc, ws, wt] = GetParam();
+  expectExact(runSamplerMatrix(tc, ws, wt), std::to_string(tc.width) + "x" +
+                                                std::to_string(tc.height) + " " + wrapName(ws) +
+                                                "," + wrapName(wt));
+}
+
+const TextureCase kTextures[] = {{16, 16}, {5, 3}, {13, 7}, {1, 8}, {8, 1}, {32, 4}};
+
+std::string caseName(const ::testing::TestParamInfo<SamplerMatrix::ParamType>& info) {
+  const auto& [tc, ws, wt] = info.param;
+  return std::to_string(tc.width) + "x" + std::to_string(tc.height) + "_" + wrapName(ws) + "_" +
+         wrapName(wt);
+}
+
+const std::tuple<TextureWrap, TextureWrap> kWrapPairs[] = {
+    {TextureWrap::Repeat, TextureWrap::Repeat},
+    {TextureWrap::ClampToEdge, TextureWrap::ClampToEdge},
+    {TextureWrap::MirroredRepeat, TextureWrap::MirroredRepeat},
+    {TextureWrap::Repeat, TextureWrap::ClampToEdge},
+    {TextureWrap::ClampToEdge, TextureWrap::MirroredRepeat},
+    {TextureWrap::MirroredRepeat, TextureWrap::Repeat},
+};
+
+std::vector<std::tuple<TextureCase, TextureWrap, TextureWrap>> allCases() {
+  std::vector<std::tuple<TextureCase, TextureWrap, TextureWrap>> cases;
+  for (const TextureCase& tc : kTextures)
+    for (const auto& [ws, wt] : kWrapPairs) cases.emplace_back(tc, ws, wt);
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Textures, SamplerMatrix, ::testing::ValuesIn(allCases()), caseName);
+
+// The texture environment on top of the sampler: MODULATE with a non-white colour,
+// DECAL with the texture's alpha, REPLACE; nearest and trilinear sampling.
+TEST(TextureEnvironment, MatchesLlvmpipeExactly) {
+  ASSERT_TRUE(isLlvmpipe(context().rendererString())) << context().rendererString();
+  const std::vector<std::uint8_t> level0 = noiseTexture(16, 16, 7);
+  const TextureObject tex(16, 16, level0.data());
+  const float colors[][4] = {{0.75f, 0.375f, 0.5625f, 0.8125f}, {0.3f, 0.9f, 0.123f, 0.45f}};
+  Tally tally;
+  for (TextureEnvMode env : {TextureEnvMode::Modulate, TextureEnvMode::Decal, TextureEnvMode::Replace}) {
+    for (MinFilter mf : {MinFilter::Nearest, MinFilter::LinearMipmapLinear}) {
+      SamplerState st;
+      st.min_filter = mf;
+      uploadTexture(tex, st, env);
+      for (const float* color : colors) {
+        for (const Mapping& m : mappings()) {
+          tally.add(drawWithOpenGL(m, color), drawWithSampler(tex, st, env, m, color),
+                    std::string("env ") + std::to_string(int(env)) + " " + minName(mf) + " " + m.name);
+        }
+      }
+    }
+  }
+  expectExact(tally, "texture environment");
+}
+
+}  // namespace
+}  // namespace ffraster::oracle
