@@ -1,7 +1,7 @@
 // Texture sampler against llvmpipe: ffraster's sampler (raster/texture_sampling.h) and
 // texture environment (raster/texture_environment.h) must give llvmpipe's bytes exactly.
 //
-// Contract: every case draws one screen-aligned quad over a 64 x 64 window in an exact
+// Contract: every case draws one screen-aligned quad over a 64 x 63 window in an exact
 // ortho mapping, texture coordinates affine in the window position with dyadic
 // coefficients, so that llvmpipe's interpolated (s, t) at each pixel centre is the exact
 // binary fraction computed here. Every mip level is uploaded from ffraster's own chain.
@@ -17,6 +17,8 @@
 #include <GL/gl.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstdlib>
 #include <iostream>
@@ -28,7 +30,12 @@
 namespace ffraster::oracle {
 namespace {
 
-constexpr int kWindow = 64;
+// An odd height: llvmpipe's quads pair the image's rows from the top, so the bottom row's
+// quad reaches one row below the window. The viewport is 64 x 64 and starts one row below
+// the window, so that the ortho mapping stays exact: object y = GL window y + 1.
+constexpr int kWidth = 64;
+constexpr int kHeight = 63;
+constexpr int kViewport = 64;
 
 // s (or t) = base + dx * X + dy * Y at GL window position (X, Y).
 struct AffineCoord {
@@ -102,7 +109,7 @@ GLint glEnvMode(TextureEnvMode m) {
 GlContext& context() {
   static std::unique_ptr<GlContext> ctx = [] {
     setenv("LP_PERF", "no_rast_linear", 1);
-    return std::make_unique<GlContext>(kWindow, kWindow);
+    return std::make_unique<GlContext>(kWidth, kHeight);
   }();
   return *ctx;
 }
@@ -125,12 +132,14 @@ void uploadTexture(const TextureObject& tex, const SamplerState& st, TextureEnvM
   glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, glEnvMode(env));
 }
 
-// Draws the window-filling quad and returns llvmpipe's pixels, top row first.
-std::vector<std::uint8_t> drawWithOpenGL(const Mapping& m, const float color[4]) {
-  glViewport(0, 0, kWindow, kWindow);
+// Draws the viewport-filling quad (object coordinates = the viewport's pixels), calling
+// texcoord(x, y) before each corner, and returns llvmpipe's pixels, top row first.
+template <typename TexCoord>
+std::vector<std::uint8_t> drawViewportQuad(const float color[4], TexCoord texcoord) {
+  glViewport(0, kHeight - kViewport, kViewport, kViewport);
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
-  glOrtho(0, kWindow, 0, kWindow, -1, 1);
+  glOrtho(0, kViewport, 0, kViewport, -1, 1);
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
   glDisable(GL_DEPTH_TEST);
@@ -138,36 +147,42 @@ std::vector<std::uint8_t> drawWithOpenGL(const Mapping& m, const float color[4])
   glClearColor(0, 0, 0, 0);
   glClear(GL_COLOR_BUFFER_BIT);
   glColor4fv(color);
-  const double corners[4][2] = {{0, 0}, {kWindow, 0}, {kWindow, kWindow}, {0, kWindow}};
+  const double corners[4][2] = {{0, 0}, {kViewport, 0}, {kViewport, kViewport}, {0, kViewport}};
   glBegin(GL_QUADS);
   for (const auto& c : corners) {
-    glTexCoord2f(m.s.at(c[0], c[1]), m.t.at(c[0], c[1]));
+    texcoord(c[0], c[1]);
     glVertex2d(c[0], c[1]);
   }
   glEnd();
   return context().readPixels();
 }
 
+std::vector<std::uint8_t> drawWithOpenGL(const Mapping& m, const float color[4]) {
+  return drawViewportQuad(color, [&m](double x, double y) { glTexCoord2f(m.s.at(x, y), m.t.at(x, y)); });
+}
+
 // ffraster's pixels, top row first: quads pair image rows (0, 1), (2, 3), ...
 std::vector<std::uint8_t> drawWithSampler(const TextureObject& tex, const SamplerState& st,
                                           TextureEnvMode env, const Mapping& m,
                                           const float color[4]) {
-  std::vector<std::uint8_t> rgba(std::size_t(kWindow) * kWindow * 4);
-  for (int row = 0; row < kWindow; row += 2) {
-    for (int x = 0; x < kWindow; x += 2) {
+  std::vector<std::uint8_t> rgba(std::size_t(kWidth) * kHeight * 4);
+  for (int row = 0; row < kHeight; row += 2) {
+    for (int x = 0; x < kWidth; x += 2) {
       QuadTexCoords q;
       for (int f = 0; f < 4; ++f) {
         const double gx = x + (f & 1) + 0.5;
-        const double gy = kWindow - 1 - (row + (f >> 1)) + 0.5;  // GL's y is up
+        const double gy = kViewport - 1 - (row + (f >> 1)) + 0.5;  // object y, up
         q.s[f] = m.s.at(gx, gy);
         q.t[f] = m.t.at(gx, gy);
       }
       QuadTexels texels;
       sampleQuad(tex, st, q, texels);
       for (int f = 0; f < 4; ++f) {
+        if (row + (f >> 1) >= kHeight) continue;  // the helper row below the window
         float out[4] = {};
         applyTextureEnvironment(env, color, texels.rgba[f], out);
-        std::uint8_t* px = rgba.data() + ((std::size_t(row) + (f >> 1)) * kWindow + x + (f & 1)) * 4;
+        const std::size_t pixel = (std::size_t(row) + (f >> 1)) * kWidth + x + (f & 1);
+        std::uint8_t* px = rgba.data() + pixel * 4;
         for (int c = 0; c < 4; ++c) px[c] = colorToUnorm8(out[c]);
       }
     }
@@ -189,7 +204,7 @@ struct Tally {
       if (worst != 0 && first_mismatch.empty()) {
         std::ostringstream o;
         const std::size_t i = p / 4;
-        o << what << " pixel (" << i % kWindow << ", row " << i / kWindow << "): GL "
+        o << what << " pixel (" << i % kWidth << ", row " << i / kWidth << "): GL "
           << int(gl[p]) << "," << int(gl[p + 1]) << "," << int(gl[p + 2]) << "," << int(gl[p + 3])
           << " ffraster " << int(ours[p]) << "," << int(ours[p + 1]) << "," << int(ours[p + 2])
           << "," << int(ours[p + 3]);
@@ -306,6 +321,91 @@ TEST(TextureEnvironment, MatchesLlvmpipeExactly) {
     }
   }
   expectExact(tally, "texture environment");
+}
+
+}  // namespace
+}  // namespace ffraster::oracle
+
+namespace ffraster::oracle {
+namespace {
+
+// Which rows form llvmpipe's quads on an odd-height window. A projective texture
+// coordinate makes the LOD change from row to row; each mip level is one solid colour, so
+// every pixel shows the level its quad chose. The levels predicted with rows paired from
+// the image's top (rows 0-1, 2-3, ...) must match every pixel; pairing from the bottom
+// (the image's rows 1-2, 3-4, ..., GL's rows 0-1, 2-3, ...) must not.
+std::array<std::uint8_t, 4> levelColour(int level) {
+  return {std::uint8_t(20 + 29 * level), std::uint8_t(250 - 23 * level), std::uint8_t(97 * level % 256), 255};
+}
+
+int levelOfPixel(const std::uint8_t* px, int level_count) {
+  for (int k = 0; k < level_count; ++k) {
+    const auto c = levelColour(k);
+    if (std::equal(c.begin(), c.end(), px)) return k;
+  }
+  return -1;
+}
+
+// (s q, t q, q) at object position (x, y): affine, so every pixel's value is exact.
+struct ProjectiveCoords {
+  static double q(double y) { return 1.0 + 7.0 * y / 64.0; }
+  static double sq(double x) { return x / 2.0; }
+  static double tq(double y) { return y / 2.0; }
+};
+
+int countLevelsMatching(const std::vector<std::uint8_t>& gl, const TextureObject& tex,
+                        const SamplerState& st, int first_pair_row) {
+  int matching = 0;
+  for (int row = first_pair_row - 2; row < kHeight; row += 2) {
+    for (int x = 0; x < kWidth; x += 2) {
+      QuadTexCoords q;
+      for (int f = 0; f < 4; ++f) {
+        const double ox = x + (f & 1) + 0.5;
+        const double oy = kViewport - 1 - (row + (f >> 1)) + 0.5;
+        const float w = float(ProjectiveCoords::q(oy));
+        q.s[f] = float(ProjectiveCoords::sq(ox)) / w;
+        q.t[f] = float(ProjectiveCoords::tq(oy)) / w;
+      }
+      const int level = selectQuadLod(tex, st, q).level0;
+      for (int f = 0; f < 4; ++f) {
+        const int r = row + (f >> 1);
+        if (r < 0 || r >= kHeight) continue;
+        matching += levelOfPixel(gl.data() + (std::size_t(r) * kWidth + x + (f & 1)) * 4,
+                                 tex.levelCount()) == level;
+      }
+    }
+  }
+  return matching;
+}
+
+TEST(QuadLayout, RowsPairFromTheImageTopOnAnOddHeight) {
+  ASSERT_TRUE(isLlvmpipe(context().rendererString())) << context().rendererString();
+  const std::vector<std::uint8_t> level0(64 * 64 * 4, 0);
+  const TextureObject tex(64, 64, level0.data());
+  SamplerState st;
+  st.min_filter = MinFilter::NearestMipmapNearest;
+  st.mag_filter = MagFilter::Nearest;
+  uploadTexture(tex, st, TextureEnvMode::Replace);
+  for (int k = 0; k < tex.levelCount(); ++k) {
+    const TextureLevel& l = tex.level(k);
+    const auto c = levelColour(k);
+    std::vector<std::uint8_t> solid;
+    for (int i = 0; i < l.width * l.height; ++i) solid.insert(solid.end(), c.begin(), c.end());
+    glTexImage2D(GL_TEXTURE_2D, k, GL_RGBA8, l.width, l.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 solid.data());
+  }
+  const float white[4] = {1, 1, 1, 1};
+  const std::vector<std::uint8_t> gl = drawViewportQuad(white, [](double x, double y) {
+    glTexCoord4f(float(ProjectiveCoords::sq(x)), float(ProjectiveCoords::tq(y)), 0.0f,
+                 float(ProjectiveCoords::q(y)));
+  });
+  const int pixels = kWidth * kHeight;
+  const int from_top = countLevelsMatching(gl, tex, st, 0);
+  const int from_bottom = countLevelsMatching(gl, tex, st, 1);
+  std::cout << "[ quads    ] levels explained with rows paired from the top: " << from_top << " / "
+            << pixels << ", from the bottom: " << from_bottom << " / " << pixels << "\n";
+  EXPECT_EQ(from_top, pixels);
+  EXPECT_LT(from_bottom, pixels);
 }
 
 }  // namespace
