@@ -60,6 +60,7 @@ const std::vector<Mapping>& mappings() {
       {"lod_tie", {0.125, 1.0 / 16, 1.0 / 16}, {-0.375, 1.0 / 16, -1.0 / 16}},
       {"lod_1.7", {-2.0625, 13.0 / 64, 0}, {0.03125, 1.0 / 128, 29.0 / 128}},
       {"lod_2.5", {0.5, 23.0 / 64, 1.0 / 64}, {-0.25, 0, 3.0 / 8}},
+      {"lod_3.3", {0.1875, 5.0 / 32, 1.0 / 64}, {-0.8125, -1.0 / 32, 11.0 / 64}},
       {"past_last", {-3.0, 2.0, 0}, {1.0, 0, 1.5}},
   };
   return list;
@@ -273,7 +274,7 @@ TEST_P(SamplerMatrix, MatchesLlvmpipeExactly) {
                                                 "," + wrapName(wt));
 }
 
-const TextureCase kTextures[] = {{16, 16}, {5, 3}, {13, 7}, {1, 8}, {8, 1}, {32, 4}};
+const TextureCase kTextures[] = {{16, 16}, {5, 3}, {13, 7}, {1, 8}, {8, 1}, {32, 4}, {64, 64}, {100, 60}};
 
 std::string caseName(const ::testing::TestParamInfo<SamplerMatrix::ParamType>& info) {
   const auto& [tc, ws, wt] = info.param;
