@@ -42,6 +42,10 @@ int toInt32(float integral) {
   return (integral >= -kTwo31 && integral < kTwo31) ? static_cast<int>(integral) : INT32_MIN;
 }
 int roundHalfEven(float x) { return toInt32(std::nearbyint(x)); }
+// The 8-bit path's round(x) - 128 in wrapping 32-bit arithmetic, as the JIT's vector add.
+int roundedMinusHalfTexel(float x) {
+  return static_cast<int>(static_cast<std::uint32_t>(roundHalfEven(x)) - 128u);
+}
 int floorToInt(float x) { return toInt32(std::floor(x)); }
 int truncToInt(float x) { return toInt32(std::trunc(x)); }
 float fract(float x) { return x - std::floor(x); }
@@ -83,9 +87,19 @@ struct Footprint {
   const std::uint8_t* texel[2][2];
 };
 
+// Every texel index ends here, in range. Only coordinates that are NaN, infinite or beyond
+// +-2^31 texels can give an index outside the level (llvmpipe then reads outside the
+// texture); they get an edge texel instead.
+int inLevel(int i, int n) { return std::clamp(i, 0, n - 1); }
+
+const std::uint8_t* texelAt(const TextureObject& tex, int level, int x, int y) {
+  const TextureLevel& l = tex.level(level);
+  return tex.texel(level, inLevel(x, l.width), inLevel(y, l.height));
+}
+
 Footprint footprint(const TextureObject& tex, int level, int x0, int x1, int y0, int y1) {
-  return {{{tex.texel(level, x0, y0), tex.texel(level, x1, y0)},
-           {tex.texel(level, x0, y1), tex.texel(level, x1, y1)}}};
+  return {{{texelAt(tex, level, x0, y0), texelAt(tex, level, x1, y0)},
+           {texelAt(tex, level, x0, y1), texelAt(tex, level, x1, y1)}}};
 }
 
 // ---- The 8-bit fixed-point path (lp_bld_sample_aos.c), repeat and clamp_to_edge ----
@@ -98,7 +112,7 @@ struct FixedAxis {
 FixedAxis fixedLinearAxis(float s, int n, bool pot, TextureWrap wrap) {
   FixedAxis a{};
   if (wrap == TextureWrap::Repeat && !pot) {
-    const int v = roundHalfEven((fract(s) * float(n)) * 256.0f) - 128;
+    const int v = roundedMinusHalfTexel((fract(s) * float(n)) * 256.0f);
     a.weight = v & 255;
     a.i0 = shiftRight8(v);
     if (a.i0 < 0) a.i0 = n - 1;
@@ -106,7 +120,7 @@ FixedAxis fixedLinearAxis(float s, int n, bool pot, TextureWrap wrap) {
     a.i1 = a.i0 != n - 1 ? a.i0 + 1 : 0;
     return a;
   }
-  const int v = roundHalfEven(s * float(n * 256)) - 128;
+  const int v = roundedMinusHalfTexel(s * float(n * 256));
   a.weight = v & 255;
   a.i0 = shiftRight8(v);
   if (wrap == TextureWrap::Repeat) {
@@ -141,7 +155,7 @@ void fixedSample(const TextureObject& tex, int level, ImageFilter filter, const 
   if (filter == ImageFilter::Nearest) {
     const int x = fixedNearestAxis(s, l.width, pot_s, st.wrap_s);
     const int y = fixedNearestAxis(t, l.height, pot_t, st.wrap_t);
-    std::memcpy(out, tex.texel(level, x, y), 4);
+    std::memcpy(out, texelAt(tex, level, x, y), 4);
     return;
   }
   const FixedAxis ax = fixedLinearAxis(s, l.width, pot_s, st.wrap_s);
@@ -223,7 +237,7 @@ void floatSample(const TextureObject& tex, int level, ImageFilter filter, const 
   const bool pot_s = isPowerOfTwo(tex.level(0).width);
   const bool pot_t = isPowerOfTwo(tex.level(0).height);
   if (filter == ImageFilter::Nearest) {
-    const std::uint8_t* v = tex.texel(level, floatNearestAxis(s, l.width, pot_s, st.wrap_s),
+    const std::uint8_t* v = texelAt(tex, level, floatNearestAxis(s, l.width, pot_s, st.wrap_s),
                                       floatNearestAxis(t, l.height, pot_t, st.wrap_t));
     for (int c = 0; c < 4; ++c) out[c] = unorm8ToFloat(v[c]);
     return;

@@ -21,6 +21,8 @@
 //   with weight trunc(fraction * 256). The bytes are then x * float(1/255).
 // - Mirrored repeat on either axis: the float path, texels x * float(1/255), lerps
 //   fma(w, b - a, a), the mip lerp with the float fraction.
+// Coordinates that are NaN, infinite or beyond +-2^31 texels sample some texel of the
+// texture (llvmpipe would read outside it); the result is then not llvmpipe's.
 #ifndef FFRASTER_RASTER_TEXTURE_SAMPLING_H
 #define FFRASTER_RASTER_TEXTURE_SAMPLING_H
 

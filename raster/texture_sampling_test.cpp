@@ -7,8 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
+#include <utility>
 #include <vector>
 
 namespace ffraster {
@@ -100,6 +103,31 @@ TEST(TextureSampling, FastLog2IsPiecewiseLinear) {
   EXPECT_EQ(lod.level0, 1);
   EXPECT_EQ(lod.fraction, 0.5625f);
   EXPECT_EQ(lod.fraction8, 144);
+}
+
+// Every texel read stays inside the texture: the CI sanitizer step runs this under
+// AddressSanitizer, which reports a heap-buffer-overflow here without the index clamp.
+TEST(TextureSampling, HostileCoordinatesStayInsideTheTexture) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const float hostile[] = {std::numeric_limits<float>::quiet_NaN(), inf, -inf, 1e30f, -1e30f,
+                           3e9f, -3e9f, 0.0f};
+  for (const auto& size : {std::pair{16, 16}, std::pair{5, 3}, std::pair{1, 1}}) {
+    const std::vector<std::uint8_t> data = noise(size.first, size.second, 9);
+    const TextureObject tex(size.first, size.second, data.data());
+    for (int mf = 0; mf < 6; ++mf)
+      for (TextureWrap wrap : {TextureWrap::Repeat, TextureWrap::ClampToEdge, TextureWrap::MirroredRepeat})
+        for (float a : hostile)
+          for (float b : hostile) {
+            const SamplerState st{MinFilter(mf), MagFilter::Linear, wrap, wrap};
+            QuadTexels out;
+            sampleQuad(tex, st, gradientQuad(a, b, a, b, b, a), out);
+            // The float path's lerp weights are NaN for NaN coordinates, as llvmpipe's.
+            const bool nan_allowed = wrap == TextureWrap::MirroredRepeat;
+            for (const auto& rgba : out.rgba)
+              for (float v : rgba)
+                EXPECT_TRUE((v >= 0.0f && v <= 1.0f) || (nan_allowed && std::isnan(v))) << v;
+          }
+  }
 }
 
 // FNV-1a over the float bits of every sampled value.
