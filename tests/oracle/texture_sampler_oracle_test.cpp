@@ -43,9 +43,16 @@ struct AffineCoord {
   float at(double x, double y) const { return float(base + dx * x + dy * y); }
 };
 
+// Projective mappings pass (s q, t q, 0, q) with q affine too, so that the LOD changes
+// from quad to quad. llvmpipe's projective divide is a multiplication by the reciprocal,
+// s = (s q) * (1 / q) in float (a true division s q / q misses 126 of 161,280 pixels).
 struct Mapping {
   const char* name;
   AffineCoord s, t;
+  AffineCoord q = {1, 0, 0};
+  bool projective = false;
+  float sAt(double x, double y) const { return projective ? s.at(x, y) * (1.0f / q.at(x, y)) : s.at(x, y); }
+  float tAt(double x, double y) const { return projective ? t.at(x, y) * (1.0f / q.at(x, y)) : t.at(x, y); }
 };
 
 // Dyadic gradients: magnification, isotropic and anisotropic minification with fractional
@@ -159,7 +166,12 @@ std::vector<std::uint8_t> drawViewportQuad(const float color[4], TexCoord texcoo
 }
 
 std::vector<std::uint8_t> drawWithOpenGL(const Mapping& m, const float color[4]) {
-  return drawViewportQuad(color, [&m](double x, double y) { glTexCoord2f(m.s.at(x, y), m.t.at(x, y)); });
+  return drawViewportQuad(color, [&m](double x, double y) {
+    if (m.projective)
+      glTexCoord4f(m.s.at(x, y), m.t.at(x, y), 0.0f, m.q.at(x, y));
+    else
+      glTexCoord2f(m.s.at(x, y), m.t.at(x, y));
+  });
 }
 
 // ffraster's pixels, top row first: quads pair image rows (0, 1), (2, 3), ...
@@ -173,8 +185,8 @@ std::vector<std::uint8_t> drawWithSampler(const TextureObject& tex, const Sample
       for (int f = 0; f < 4; ++f) {
         const double gx = x + (f & 1) + 0.5;
         const double gy = kViewport - 1 - (row + (f >> 1)) + 0.5;  // object y, up
-        q.s[f] = m.s.at(gx, gy);
-        q.t[f] = m.t.at(gx, gy);
+        q.s[f] = m.sAt(gx, gy);
+        q.t[f] = m.tAt(gx, gy);
       }
       QuadTexels texels;
       sampleQuad(tex, st, q, texels);
@@ -322,6 +334,42 @@ TEST(TextureEnvironment, MatchesLlvmpipeExactly) {
     }
   }
   expectExact(tally, "texture environment");
+}
+
+// Projective coordinates: the LOD differs between neighbouring quads and crosses 0 inside
+// the window, so each quad's own magnification / minification decision and mip levels
+// show; min and mag filters differ in every case.
+TEST(ProjectiveCoordinates, MatchLlvmpipeExactlyQuadByQuad) {
+  ASSERT_TRUE(isLlvmpipe(context().rendererString())) << context().rendererString();
+  const Mapping projective[] = {
+      {"q_in_x_and_y", {-0.25, 1.0 / 16, 0}, {0.125, 0, 1.0 / 16}, {0.75, 3.0 / 256, 1.0 / 128}, true},
+      {"q_steep", {0.5, 3.0 / 32, 1.0 / 64}, {-0.5, -1.0 / 64, 5.0 / 64}, {0.5, 1.0 / 32, 1.0 / 64}, true},
+  };
+  const std::pair<MinFilter, MagFilter> filters[] = {
+      {MinFilter::LinearMipmapLinear, MagFilter::Nearest},
+      {MinFilter::NearestMipmapNearest, MagFilter::Linear},
+      {MinFilter::NearestMipmapLinear, MagFilter::Linear},
+      {MinFilter::Linear, MagFilter::Nearest},
+      {MinFilter::LinearMipmapNearest, MagFilter::Nearest},
+  };
+  const float white[4] = {1, 1, 1, 1};
+  Tally tally;
+  for (const TextureCase tc : {TextureCase{16, 16}, TextureCase{13, 7}}) {
+    const std::vector<std::uint8_t> level0 = noiseTexture(tc.width, tc.height, 77);
+    const TextureObject tex(tc.width, tc.height, level0.data());
+    for (const auto& [min, mag] : filters) {
+      for (TextureWrap wrap : {TextureWrap::Repeat, TextureWrap::MirroredRepeat}) {
+        const SamplerState st{min, mag, wrap, wrap};
+        uploadTexture(tex, st, TextureEnvMode::Replace);
+        for (const Mapping& m : projective) {
+          tally.add(drawWithOpenGL(m, white), drawWithSampler(tex, st, TextureEnvMode::Replace, m, white),
+                    std::to_string(tc.width) + "x" + std::to_string(tc.height) + " " + minName(min) +
+                        " " + wrapName(wrap) + " " + m.name);
+        }
+      }
+    }
+  }
+  expectExact(tally, "projective coordinates");
 }
 
 }  // namespace
