@@ -8,6 +8,7 @@
 #include <scene/default_scene.h>
 #include <scene/scene_bounds.h>
 #include <scene/scene_file.h>
+#include <scene/scene_setup.h>
 
 #include <filesystem>
 #include <set>
@@ -185,6 +186,7 @@ void addScene(RenderPlan& plan, const RenderArguments& args, const std::string& 
     job.camera = orbitCamera(scene.scene.camera, orbitAngleDegrees(orbit, args.orbit_degrees, job.frame));
   }
   scene.warnings = eyeInsideWarnings(scene, plan.frames, int(first_frame));
+  for (const std::string& warning : normalScaleWarnings(scene.scene)) scene.warnings.push_back(scene.source + ": " + warning);
   plan.scenes.push_back(std::move(scene));
 }
 

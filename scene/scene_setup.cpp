@@ -188,3 +188,47 @@ void setDrawMaterials(const SurfaceObject& object, const Mesh& geometry, const M
 }
 
 }  // namespace ffraster
+
+namespace ffraster {
+namespace {
+
+// How the model matrix's linear part scales normals: 1 (rotations, mirrors), another uniform
+// factor, or non-uniformly. Decided from M^T M (s^2 I exactly when uniform), with a relative
+// tolerance for the rounding of rotations.
+enum class NormalScale { kNone, kUniform, kNonUniform };
+
+NormalScale normalScaleOf(const std::vector<TransformOp>& transform) {
+  const glm::dmat3 linear(modelMatrix(transform));
+  const glm::dmat3 gram = glm::transpose(linear) * linear;
+  const double mean = (gram[0][0] + gram[1][1] + gram[2][2]) / 3.0;
+  constexpr double kTolerance = 1e-6;
+  for (int c = 0; c < 3; ++c) {
+    for (int r = 0; r < 3; ++r) {
+      const double expected = c == r ? mean : 0.0;
+      if (std::abs(gram[c][r] - expected) > kTolerance * mean) return NormalScale::kNonUniform;
+    }
+  }
+  return std::abs(mean - 1.0) > kTolerance ? NormalScale::kUniform : NormalScale::kNone;
+}
+
+}  // namespace
+
+std::vector<std::string> normalScaleWarnings(const Scene& scene) {
+  std::vector<std::string> warnings;
+  if (!scene.state.lighting || scene.state.normalize) return warnings;
+  for (const SurfaceObject& object : scene.objects) {
+    const NormalScale scale = normalScaleOf(object.transform);
+    if (scale == NormalScale::kNonUniform) {
+      warnings.push_back("object '" + object.name +
+                         "' is scaled non-uniformly, which lights its normals wrongly; set \"state\": "
+                         "{\"normalize\": true}");
+    } else if (scale == NormalScale::kUniform && !scene.state.rescale_normal) {
+      warnings.push_back("object '" + object.name +
+                         "' is scaled, which makes it lit too bright or too dark; set \"state\": "
+                         "{\"rescale_normal\": true} (or \"normalize\": true)");
+    }
+  }
+  return warnings;
+}
+
+}  // namespace ffraster

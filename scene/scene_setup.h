@@ -15,6 +15,9 @@
 
 #include <glm/glm.hpp>
 
+#include <string>
+#include <vector>
+
 namespace ffraster {
 
 glm::dmat4 perspectiveMatrix(double fovy_degrees, double aspect, double near_plane, double far_plane);
@@ -35,6 +38,12 @@ PipelineState pipelineStateFor(const Scene& scene);
 // scene gives none, on (GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE) when the geometry has
 // vertex colours (a mesh drawn with its file's appearance), else off.
 ColorMaterial colorMaterialFor(const Scene& scene, const Mesh& geometry);
+
+// Objects whose model transform scales their normals with lighting on and nothing to undo
+// it: a uniform scale other than 1 without GL_NORMALIZE or GL_RESCALE_NORMAL, a non-uniform
+// one without GL_NORMALIZE (GL lights the scaled normals: too bright or too dark). One
+// message per object, saying what to set.
+std::vector<std::string> normalScaleWarnings(const Scene& scene);
 
 // The materials of one of a mesh's draws: its file material on both faces (as
 // glMaterial(GL_FRONT_AND_BACK) sets it), or the object's where the draw has none.

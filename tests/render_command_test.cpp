@@ -169,6 +169,28 @@ TEST(RenderCommand, WarnsWhenTheEyeIsInsideAnObject) {
   EXPECT_EQ(render(directory, "-o out.png --fit").error_output, "");
 }
 
+TEST(RenderCommand, WarnsWhenAScaledObjectsNormalsAreNotNormalized) {
+  const std::string objects = R"("objects": [{"name": "big", "segments": [8, 16], "transform": [{"scale": [2, 2, 2]}]},
+      {"name": "flat", "segments": [8, 16], "transform": [{"rotate": [30, 0, 0, 1]}, {"scale": [1, 1, 0.5]}]},
+      {"name": "turned", "segments": [8, 16], "transform": [{"rotate": [30, 1, 1, 0]}]}])";
+  const fs::path directory = freshDirectory("scaled", R"({"image": {"width": 16, "height": 12}, )" + objects + "}");
+  const ToolRun run = render(directory, "-o out.png");
+  EXPECT_EQ(run.status, 0);
+  EXPECT_EQ(run.error_output,
+            "ffraster: warning: scene.json: object 'big' is scaled, which makes it lit too bright or too dark; set "
+            "\"state\": {\"rescale_normal\": true} (or \"normalize\": true)\n"
+            "ffraster: warning: scene.json: object 'flat' is scaled non-uniformly, which lights its normals wrongly; "
+            "set \"state\": {\"normalize\": true}\n");
+  const fs::path rescaled = freshDirectory("rescaled", R"({"image": {"width": 16, "height": 12},
+      "state": {"rescale_normal": true}, )" + objects + "}");
+  EXPECT_EQ(render(rescaled, "-o out.png").error_output,
+            "ffraster: warning: scene.json: object 'flat' is scaled non-uniformly, which lights its normals wrongly; "
+            "set \"state\": {\"normalize\": true}\n");
+  const fs::path normalized = freshDirectory("normalized", R"({"image": {"width": 16, "height": 12},
+      "state": {"normalize": true}, )" + objects + "}");
+  EXPECT_EQ(render(normalized, "-o out.png").error_output, "");
+}
+
 TEST(RenderCommand, RefusedFitNamesTheSceneFileAndWritesNothing) {
   const fs::path directory = freshDirectory("fit_refused", R"({"camera": {"frustum": [0.1, 0.3, -0.2, 0.15]},
     "object": {"segments": [8, 16]}})");
