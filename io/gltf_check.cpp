@@ -117,7 +117,34 @@ void checkAccessorBounds(const std::string& path, const nlohmann::json& json) {
   }
 }
 
-void checkGltfJson(const std::string& path, std::string_view bytes) {
+// Every image's bufferView exists (its bounds are the view's, checked above).
+void checkImages(const std::string& path, const nlohmann::json& json) {
+  const auto images = json.find("images"), views = json.find("bufferViews");
+  if (images == json.end() || !images->is_array()) return;
+  for (std::size_t i = 0; i < images->size(); ++i) {
+    const nlohmann::json& image = (*images)[i];
+    if (!image.is_object() || !image.contains("bufferView")) continue;
+    const std::uint64_t view = unsignedOr(image, "bufferView", ~0ull);
+    if (views == json.end() || !views->is_array() || view >= views->size()) {
+      refuseMeshFile(path, "images[" + std::to_string(i) + "]: no such bufferView");
+    }
+  }
+}
+
+GltfFacts factsOf(const nlohmann::json& json) {
+  GltfFacts facts;
+  const auto materials = json.find("materials");
+  if (materials != json.end() && (materials->is_array() || materials->is_object())) facts.materials = materials->size();
+  const auto extensions = json.find("extensionsUsed");
+  if (extensions != json.end() && extensions->is_array()) {
+    for (const nlohmann::json& name : *extensions) {
+      if (name.is_string()) facts.extensions_used.push_back(name.get<std::string>());
+    }
+  }
+  return facts;
+}
+
+nlohmann::json checkGltfJson(const std::string& path, std::string_view bytes) {
   if (bytes.substr(0, 3) == "\xEF\xBB\xBF") bytes.remove_prefix(3);  // a UTF-8 byte order mark
   const nlohmann::json json = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
   if (json.is_discarded() || !json.is_object()) refuseMeshFile(path, "not a glTF file (not a JSON object)");
@@ -132,10 +159,35 @@ void checkGltfJson(const std::string& path, std::string_view bytes) {
     refuseMeshFile(path, "not a glTF 1.x or 2.x file (no \"asset\" object with a \"version\" 1.x or 2.x)");
   }
   checkPrimitives(path, json, version[0] == '1');
-  if (version[0] == '2') checkAccessorBounds(path, json);
+  if (version[0] == '2') {
+    checkAccessorBounds(path, json);
+    checkImages(path, json);
+  }
+  return json;
 }
 
-void checkGlbHeader(const std::string& path, std::string_view bytes) {
+// A GLB's buffer without a uri is its BIN chunk (the chunk after the JSON): that chunk lies
+// inside the file, and the buffer's declared length inside the chunk. Assimp reads the
+// buffer's declared length from the file: a buffer view past the chunk would be read from
+// past the end of the file (an image's bytes are copied without further look).
+void checkBinaryChunk(const std::string& path, std::string_view bytes, std::size_t bin_offset, const nlohmann::json& json) {
+  const auto buffers = json.find("buffers");
+  if (buffers == json.end() || !buffers->is_array() || buffers->empty()) return;
+  const nlohmann::json& buffer = (*buffers)[0];
+  if (!buffer.is_object() || buffer.contains("uri")) return;
+  std::uint64_t chunk = 0;
+  if (bin_offset + 8 <= bytes.size() && bytes.substr(bin_offset + 4, 4) == std::string_view("BIN\0", 4)) {
+    chunk = littleEndian32(bytes.data() + bin_offset);
+    if (chunk > bytes.size() - bin_offset - 8) refuseMeshFile(path, "the GLB file's BIN chunk is longer than the file");
+  }
+  const std::uint64_t declared = unsignedOr(buffer, "byteLength", 0);
+  if (declared > chunk) {
+    refuseMeshFile(path, "buffers[0] is " + std::to_string(declared) + " bytes, the GLB file's BIN chunk " +
+                             std::to_string(chunk) + ": its buffer views would lie outside the file");
+  }
+}
+
+GltfFacts checkGlbHeader(const std::string& path, std::string_view bytes) {
   if (bytes.size() < 12 || bytes.substr(0, 4) != "glTF") refuseMeshFile(path, "not a GLB file (it does not start with \"glTF\")");
   const std::uint32_t version = littleEndian32(bytes.data() + 4);
   if (version != 1 && version != 2) refuseMeshFile(path, "GLB version " + std::to_string(version) + ", not 1 or 2");
@@ -143,19 +195,22 @@ void checkGlbHeader(const std::string& path, std::string_view bytes) {
   if (length != bytes.size()) {
     refuseMeshFile(path, "the GLB header says " + std::to_string(length) + " bytes, the file has " + std::to_string(bytes.size()));
   }
-  if (version == 1) return;
+  if (version == 1) return {};
   // Version 2: the first chunk is the JSON, checked as a .gltf is.
   if (bytes.size() < 20 || bytes.substr(16, 4) != "JSON") refuseMeshFile(path, "the GLB file's first chunk is not its JSON");
   const std::uint32_t json_length = littleEndian32(bytes.data() + 12);
   if (json_length > bytes.size() - 20) refuseMeshFile(path, "the GLB file's JSON chunk is longer than the file");
-  checkGltfJson(path, bytes.substr(20, json_length));
+  const nlohmann::json json = checkGltfJson(path, bytes.substr(20, json_length));
+  // Chunks start on 4-byte boundaries.
+  checkBinaryChunk(path, bytes, 20 + ((std::size_t(json_length) + 3) & ~std::size_t(3)), json);
+  return factsOf(json);
 }
 
 }  // namespace
 
-void checkGltfFile(const std::string& path, std::string_view extension, std::string_view bytes) {
-  if (extension == ".glb") checkGlbHeader(path, bytes);
-  if (extension == ".gltf") checkGltfJson(path, bytes);
+GltfFacts checkGltfFile(const std::string& path, std::string_view extension, std::string_view bytes) {
+  if (extension == ".glb") return checkGlbHeader(path, bytes);
+  return factsOf(checkGltfJson(path, bytes));
 }
 
 }  // namespace ffraster

@@ -11,17 +11,29 @@
 // passes, so no other importer sees it. Every mesh primitive must name an existing POSITION
 // accessor: without one Assimp 5.2.5 makes 2^32 - 1 lines of a glTF 2.0 line strip and
 // allocates 64 GiB for them, and aborts the process on a glTF 1.0 file (an ai_assert).
+// In a glTF 2.0 `.glb`, the buffer without a uri (the file's BIN chunk) must lie inside that
+// chunk, and the chunk inside the file, so that no buffer view (an image's, an accessor's)
+// reaches past the file's end; every image's bufferView must exist.
 // Not checked (it needs the buffers decoded): a glTF 1.0 index beyond its POSITION count,
 // on which Assimp aborts the same way.
+// It returns what the file's JSON says that Assimp does not pass on: how many materials the
+// file defines (Assimp adds a default one after them) and its extensionsUsed.
 #ifndef FFRASTER_IO_GLTF_CHECK_H
 #define FFRASTER_IO_GLTF_CHECK_H
 
+#include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace ffraster {
 
-void checkGltfFile(const std::string& path, std::string_view extension, std::string_view bytes);
+struct GltfFacts {
+  std::size_t materials = 0;
+  std::vector<std::string> extensions_used;
+};
+
+GltfFacts checkGltfFile(const std::string& path, std::string_view extension, std::string_view bytes);
 
 }  // namespace ffraster
 

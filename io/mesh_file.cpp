@@ -2,6 +2,7 @@
 #include <io/mesh_file.h>
 
 #include <io/gltf_check.h>
+#include <io/gltf_materials.h>
 #include <io/mesh_reader.h>
 #include <io/obj_reader.h>
 #include <io/ply_reader.h>
@@ -144,7 +145,9 @@ bool finite(const aiVector3D& v) { return std::isfinite(v.x) && std::isfinite(v.
 
 struct Counts {
   std::uint64_t vertices = 0, triangles = 0, other_faces = 0;
-  bool normals = true;  // every mesh has them
+  bool normals = true;     // every mesh has them
+  bool colors = false;     // some mesh has them (the others' are white)
+  bool texcoords = false;  // some mesh has them (the others' are (0, 0))
 };
 
 // Checks every instance's faces and floats and counts what the Mesh will hold.
@@ -154,11 +157,10 @@ Counts checkAndCount(const std::string& path, const std::vector<MeshInstance>& i
     const aiMesh& mesh = *instances[i].mesh;
     const std::string where = "mesh " + std::to_string(i);
     counts.normals = counts.normals && mesh.mNormals != nullptr;
+    counts.colors = counts.colors || mesh.mColors[0] != nullptr;
+    counts.texcoords = counts.texcoords || mesh.mTextureCoords[0] != nullptr;
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
       if (!finite(mesh.mVertices[v])) refuse(path, where + ", vertex " + std::to_string(v) + ": a coordinate is NaN or infinite");
-      if (mesh.mNormals && !finite(mesh.mNormals[v])) {
-        refuse(path, where + ", vertex " + std::to_string(v) + ": a normal is NaN or infinite");
-      }
     }
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
@@ -191,7 +193,8 @@ glm::dmat4 toDouble(const aiMatrix4x4& m) {
   return out;
 }
 
-void appendInstance(const MeshInstance& instance, bool with_normals, Mesh& out) {
+void appendInstance(const MeshInstance& instance, const Counts& counts, Mesh& out) {
+  const bool with_normals = counts.normals;
   const aiMesh& mesh = *instance.mesh;
   const auto base = std::uint32_t(out.positions.size());
   const bool identity = isExactIdentity(instance.transform);
@@ -214,6 +217,15 @@ void appendInstance(const MeshInstance& instance, bool with_normals, Mesh& out) 
       out.normals.push_back(length > 0.0 ? glm::vec3(turned / length) : glm::vec3(0.0f));
     }
   }
+  for (unsigned v = 0; counts.colors && v < mesh.mNumVertices; ++v) {
+    const aiColor4D c = mesh.mColors[0] ? mesh.mColors[0][v] : aiColor4D(1.0f, 1.0f, 1.0f, 1.0f);
+    out.colors.emplace_back(c.r, c.g, c.b, c.a);
+  }
+  // Assimp's glTF importer already gives t as 1 - t (GL's origin), the flip the Mesh contract asks.
+  for (unsigned v = 0; counts.texcoords && v < mesh.mNumVertices; ++v) {
+    const aiVector3D t = mesh.mTextureCoords[0] ? mesh.mTextureCoords[0][v] : aiVector3D(0.0f);
+    out.texcoords.emplace_back(t.x, t.y);
+  }
   for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
     const aiFace& face = mesh.mFaces[f];
     if (face.mNumIndices != 3) continue;
@@ -233,15 +245,46 @@ void warnNotDrawn(const std::string& path, const std::vector<std::string>& not_d
   if (not_drawn.empty()) return;
   std::string list;
   for (const std::string& item : not_drawn) list += (list.empty() ? "" : "; ") + item;
-  std::cerr << "ffraster: warning: " << path << ": not drawn (the mesh keeps positions, normals and faces): " << list << "\n";
+  std::cerr << "ffraster: warning: " << path << ": not drawn: " << list << "\n";
 }
 
-void checkFinite(const std::string& path, const std::vector<glm::vec3>& values, const char* what) {
-  for (std::size_t v = 0; v < values.size(); ++v) {
-    if (!std::isfinite(values[v].x) || !std::isfinite(values[v].y) || !std::isfinite(values[v].z)) {
-      refuse(path, "vertex " + std::to_string(v) + ": " + what + " is NaN or infinite");
-    }
+template <typename Vector>
+bool isFinite(const Vector& value) {
+  for (int k = 0; k < Vector::length(); ++k) {
+    if (!std::isfinite(value[k])) return false;
   }
+  return true;
+}
+
+template <typename Vector>
+void checkFinite(const std::string& path, const std::vector<Vector>& values, const char* what) {
+  for (std::size_t v = 0; v < values.size(); ++v) {
+    if (!isFinite(values[v])) refuse(path, "vertex " + std::to_string(v) + ": " + what + " is NaN or infinite");
+  }
+}
+
+// A file's normals light the mesh unless one is NaN or infinite or every one is zero (STL
+// exporters that write facet normals (0, 0, 0)): then they are dropped, with one warning,
+// and the renderer computes "mesh" normals from the faces.
+void dropUnusableNormals(const std::string& path, std::vector<glm::vec3>& normals) {
+  if (normals.empty()) return;
+  std::string problem;
+  bool any_nonzero = false;
+  for (std::size_t v = 0; v < normals.size() && problem.empty(); ++v) {
+    if (!isFinite(normals[v])) problem = "the normal of vertex " + std::to_string(v) + " is NaN or infinite";
+    any_nonzero = any_nonzero || normals[v] != glm::vec3(0.0f);
+  }
+  if (problem.empty() && !any_nonzero) problem = "every vertex normal is zero";
+  if (problem.empty()) return;
+  std::cerr << "ffraster: warning: " << path << ": " << problem << "; drawn with normals computed from the faces\n";
+  normals.clear();
+  normals.shrink_to_fit();
+}
+
+std::string arraysTooLarge(std::uint64_t triangles, std::uint64_t vertices, std::uint64_t bytes, std::uint64_t max_bytes) {
+  return std::to_string(triangles) + " triangles and " + std::to_string(vertices) + " vertices need " +
+         std::to_string(bytes) + " bytes, more than the memory limit of " + std::to_string(max_bytes) +
+         " bytes; raise it with --max-memory";
 }
 
 // A file read by the project's own readers (ply_reader.h, ...) as the Mesh Assimp made of it.
@@ -270,7 +313,8 @@ void checkPolygonSizes(const std::string& path, const std::vector<PolygonFaces>&
 
 Mesh meshFromFile(const std::string& path, FileMesh file, std::uint64_t max_bytes) {
   checkFinite(path, file.positions, "a coordinate");
-  checkFinite(path, file.normals, "a normal");
+  checkFinite(path, file.colors, "a colour");
+  checkFinite(path, file.texcoords, "a texture coordinate");
   std::uint64_t triangles = 0, other_faces = 0;
   for (const PolygonFaces& faces : file.meshes) {
     triangles += triangleBound(faces);
@@ -281,28 +325,40 @@ Mesh meshFromFile(const std::string& path, FileMesh file, std::uint64_t max_byte
                                  : "has no faces (a point cloud?), no triangles to draw");
   }
   const std::uint64_t vertices = file.positions.size();
-  const std::uint64_t bytes = meshArrayBytes(vertices, !file.normals.empty(), triangles);
-  if (bytes > max_bytes) {
-    refuse(path, std::to_string(triangles) + " triangles and " + std::to_string(vertices) + " vertices need " +
-                     std::to_string(bytes) + " bytes, more than the memory limit of " + std::to_string(max_bytes) +
-                     " bytes; raise it with --max-memory");
-  }
+  const std::uint64_t bytes =
+      meshArrayBytes(vertices, !file.normals.empty(), triangles, !file.colors.empty(), !file.texcoords.empty());
+  if (bytes > max_bytes) refuse(path, arraysTooLarge(triangles, vertices, bytes, max_bytes));
   checkPolygonSizes(path, file.meshes);
   Mesh mesh;
   mesh.indices.reserve(triangles * 3);
-  for (const PolygonFaces& faces : file.meshes) triangulate(file.positions, faces, mesh.indices);
+  for (std::size_t m = 0; m < file.meshes.size(); ++m) {
+    const std::size_t first = mesh.indices.size();
+    triangulate(file.positions, file.meshes[m], mesh.indices);
+    // One draw a mesh of the file that has triangles, with its material.
+    if (!file.materials.empty() && mesh.indices.size() > first) {
+      mesh.draws.push_back({first, mesh.indices.size() - first, file.mesh_materials[m]});
+    }
+  }
   if (mesh.indices.empty()) refuse(path, "its polygons give no triangles (not one ear found)");
+  dropUnusableNormals(path, file.normals);
   mesh.positions = std::move(file.positions);
   mesh.normals = std::move(file.normals);
+  mesh.colors = std::move(file.colors);
+  mesh.texcoords = std::move(file.texcoords);
+  mesh.materials = std::move(file.materials);
   warnNotDrawn(path, file.not_drawn);  // only for a file that is drawn
   return mesh;
 }
 
 }  // namespace
 
-std::uint64_t meshArrayBytes(std::uint64_t vertices, bool normals, std::uint64_t triangles) {
-  return vertices * sizeof(glm::vec3) * (normals ? 2 : 1) + triangles * 3 * sizeof(std::uint32_t);
+std::uint64_t meshArrayBytes(std::uint64_t vertices, bool normals, std::uint64_t triangles, bool colors, bool texcoords) {
+  const std::uint64_t per_vertex = sizeof(glm::vec3) * (normals ? 2 : 1) + (colors ? sizeof(glm::vec4) : 0) +
+                                   (texcoords ? sizeof(glm::vec2) : 0);
+  return vertices * per_vertex + triangles * 3 * sizeof(std::uint32_t);
 }
+
+namespace {
 
 // Assimp's C API keeps the last error in one string for the whole process, so an import
 // and the reading of its error happen under one lock (threads may read files at once).
@@ -314,21 +370,24 @@ const aiScene* importScene(const AssimpLibrary& assimp, const std::string& path,
   return scene;
 }
 
-Mesh readMeshFile(const std::string& path, std::uint64_t max_bytes) {
-  const std::string extension = checkFile(path, max_bytes);
-  if (extension == ".ply") return meshFromFile(path, readPlyMesh(path, fileBytes(path), max_bytes), max_bytes);
-  if (extension == ".obj") return meshFromFile(path, readObjMesh(path, fileBytes(path), max_bytes), max_bytes);
-  if (extension == ".stl") {
-    const std::string bytes = fileBytes(path);
-    if (!isBinaryStl(bytes)) return meshFromFile(path, readAsciiStlMesh(path, bytes, max_bytes), max_bytes);
+// What a glTF file's meshes hold besides their first colour and UV set.
+void listMeshExtras(const std::vector<MeshInstance>& instances, const Counts& counts, std::vector<std::string>& not_drawn) {
+  bool second_uv = false, second_colors = false;
+  for (const MeshInstance& instance : instances) {
+    second_uv = second_uv || instance.mesh->mTextureCoords[1] != nullptr;
+    second_colors = second_colors || instance.mesh->mColors[1] != nullptr;
   }
-  if (extension == ".gltf" || extension == ".glb") checkGltfFile(path, extension, fileBytes(path));
-  return readMeshFileWithAssimp(path, max_bytes);
+  if (second_uv) not_drawn.push_back("a second UV set (TEXCOORD_1 and on)");
+  if (second_colors) not_drawn.push_back("a second colour set (COLOR_1 and on)");
+  if (counts.other_faces > 0) not_drawn.push_back(std::to_string(counts.other_faces) + " points and line segments");
 }
 
-Mesh readMeshFileWithAssimp(const std::string& path, std::uint64_t max_bytes) {
+// The file through Assimp; `gltf` (for .gltf and .glb files) adds its materials and draws and
+// the warning on what is not drawn.
+Mesh readWithAssimp(const std::string& path, std::uint64_t max_bytes, const GltfFacts* gltf) {
   checkFile(path, max_bytes);
   Mesh mesh;
+  std::vector<std::string> not_drawn;
   {
     const AssimpLibrary& assimp = assimpLibrary(path);
     // Assimp's imported copy, freed at the end of this block.
@@ -342,18 +401,55 @@ Mesh readMeshFileWithAssimp(const std::string& path, std::uint64_t max_bytes) {
     const std::vector<MeshInstance> instances = meshInstances(*scene);
     if (instances.empty()) refuse(path, "no node of the file uses a mesh");
     const Counts counts = checkAndCount(path, instances);
-    const std::uint64_t bytes = meshArrayBytes(counts.vertices, counts.normals, counts.triangles);
-    if (bytes > max_bytes) {
-      refuse(path, std::to_string(counts.triangles) + " triangles and " + std::to_string(counts.vertices) +
-                       " vertices need " + std::to_string(bytes) + " bytes, more than the memory limit of " +
-                       std::to_string(max_bytes) + " bytes; raise it with --max-memory");
-    }
+    const std::uint64_t bytes = meshArrayBytes(counts.vertices, counts.normals, counts.triangles, counts.colors, counts.texcoords) +
+                                (gltf ? embeddedImageBytes(*scene) : 0);
+    if (bytes > max_bytes) refuse(path, arraysTooLarge(counts.triangles, counts.vertices, bytes, max_bytes));
     mesh.positions.reserve(counts.vertices);
     if (counts.normals) mesh.normals.reserve(counts.vertices);
+    if (counts.colors) mesh.colors.reserve(counts.vertices);
+    if (counts.texcoords) mesh.texcoords.reserve(counts.vertices);
     mesh.indices.reserve(counts.triangles * 3);
-    for (const MeshInstance& instance : instances) appendInstance(instance, counts.normals, mesh);
+    if (gltf) {
+      mesh.materials = gltfMaterials(path, *scene, gltf->materials, not_drawn);
+      listMeshExtras(instances, counts, not_drawn);
+    }
+    for (const MeshInstance& instance : instances) {
+      const std::size_t first = mesh.indices.size();
+      appendInstance(instance, counts, mesh);
+      if (mesh.materials.empty() || mesh.indices.size() == first) continue;
+      const unsigned material = instance.mesh->mMaterialIndex;
+      mesh.draws.push_back({first, mesh.indices.size() - first, material < mesh.materials.size() ? int(material) : -1});
+    }
+  }
+  checkFinite(path, mesh.colors, "a colour");
+  checkFinite(path, mesh.texcoords, "a texture coordinate");
+  dropUnusableNormals(path, mesh.normals);
+  if (gltf) {
+    for (const std::string& extension : gltf->extensions_used) not_drawn.push_back("extension " + extension);
+    warnNotDrawn(path, not_drawn);
   }
   return mesh;
+}
+
+}  // namespace
+
+Mesh readMeshFile(const std::string& path, std::uint64_t max_bytes) {
+  const std::string extension = checkFile(path, max_bytes);
+  if (extension == ".ply") return meshFromFile(path, readPlyMesh(path, fileBytes(path), max_bytes), max_bytes);
+  if (extension == ".obj") return meshFromFile(path, readObjMesh(path, fileBytes(path), max_bytes), max_bytes);
+  if (extension == ".stl") {
+    const std::string bytes = fileBytes(path);
+    if (!isBinaryStl(bytes)) return meshFromFile(path, readAsciiStlMesh(path, bytes, max_bytes), max_bytes);
+  }
+  if (extension == ".gltf" || extension == ".glb") {
+    const GltfFacts facts = checkGltfFile(path, extension, fileBytes(path));
+    return readWithAssimp(path, max_bytes, &facts);
+  }
+  return readWithAssimp(path, max_bytes, nullptr);
+}
+
+Mesh readMeshFileWithAssimp(const std::string& path, std::uint64_t max_bytes) {
+  return readWithAssimp(path, max_bytes, nullptr);
 }
 
 Mesh readMeshObject(const SurfaceObject& object, std::uint64_t max_bytes) {

@@ -51,8 +51,10 @@ Mesh readMeshFile(const std::string& path,
 // glTF, GLB and binary STL): the tests compare the project's own readers with it.
 Mesh readMeshFileWithAssimp(const std::string& path,
                             std::uint64_t max_bytes = std::numeric_limits<std::uint64_t>::max());
-// The arrays a mesh takes (what max_bytes is compared with).
-std::uint64_t meshArrayBytes(std::uint64_t vertices, bool normals, std::uint64_t triangles);
+// The arrays a mesh takes (what max_bytes is compared with): positions, normals, colours,
+// texture coordinates and indices.
+std::uint64_t meshArrayBytes(std::uint64_t vertices, bool normals, std::uint64_t triangles, bool colors = false,
+                             bool texcoords = false);
 // readMeshFile(object.file, max_bytes): the scene/render.h MeshReader of the tool.
 Mesh readMeshObject(const SurfaceObject& object,
                     std::uint64_t max_bytes = std::numeric_limits<std::uint64_t>::max());

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <initializer_list>
 #include <optional>
 
 namespace ffraster {
@@ -314,23 +315,56 @@ static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the PLY reader assumes
 struct VertexLayout {
   int position[3] = {-1, -1, -1};
   int normal[3] = {-1, -1, -1};
+  int color[4] = {-1, -1, -1, -1};  // red, green, blue and the optional alpha
+  int texcoord[2] = {-1, -1};
   bool normals() const { return normal[0] >= 0 && normal[1] >= 0 && normal[2] >= 0; }
+  bool colors() const { return color[0] >= 0 && color[1] >= 0 && color[2] >= 0; }
+  bool texcoords() const { return texcoord[0] >= 0 && texcoord[1] >= 0; }
+  bool uses(int p) const {
+    const auto in = [p](const int* first, const int* last) { return std::find(first, last, p) != last; };
+    return in(position, position + 3) || (normals() && in(normal, normal + 3)) || (colors() && in(color, color + 4)) ||
+           (texcoords() && in(texcoord, texcoord + 2));
+  }
 };
+
+// The first of `names` the element has as a scalar property.
+int scalarNamed(const PlyElement& element, std::initializer_list<const char*> names, bool (*usable)(PlyType)) {
+  for (const char* name : names) {
+    for (int p = 0; p < int(element.properties.size()); ++p) {
+      const PlyProperty& property = element.properties[p];
+      if (!property.list_count && property.name == name && usable(property.type)) return p;
+    }
+  }
+  return -1;
+}
+
+// Colour channels: uchar (c / 255) or floating point (as given; GL clamps colours to [0, 1]).
+bool isColorType(PlyType type) { return type == PlyType::uint8 || !isInteger(type); }
+bool anyType(PlyType) { return true; }
 
 VertexLayout vertexLayout(const std::string& path, const PlyElement& vertex) {
   VertexLayout layout;
   static const char* const kPosition[3] = {"x", "y", "z"};
   static const char* const kNormal[3] = {"nx", "ny", "nz"};
-  for (int p = 0; p < int(vertex.properties.size()); ++p) {
-    const PlyProperty& property = vertex.properties[p];
-    for (int k = 0; k < 3; ++k) {
-      if (property.list_count) continue;
-      if (property.name == kPosition[k] && layout.position[k] < 0) layout.position[k] = p;
-      if (property.name == kNormal[k] && layout.normal[k] < 0) layout.normal[k] = p;
-    }
-  }
   for (int k = 0; k < 3; ++k) {
+    layout.position[k] = scalarNamed(vertex, {kPosition[k]}, anyType);
+    layout.normal[k] = scalarNamed(vertex, {kNormal[k]}, anyType);
     if (layout.position[k] < 0) refuseMeshFile(path, std::string("the vertex element has no scalar '") + kPosition[k] + "' property");
+  }
+  layout.color[0] = scalarNamed(vertex, {"red"}, isColorType);
+  layout.color[1] = scalarNamed(vertex, {"green"}, isColorType);
+  layout.color[2] = scalarNamed(vertex, {"blue"}, isColorType);
+  layout.color[3] = scalarNamed(vertex, {"alpha"}, isColorType);
+  // The pair names PLY writers use, one pair taken whole: s t (Blender), texture_u texture_v, u v.
+  static const std::pair<const char*, const char*> kTexcoords[] = {
+      {"s", "t"}, {"texture_u", "texture_v"}, {"texture_s", "texture_t"}, {"u", "v"}};
+  for (const auto& [s, t] : kTexcoords) {
+    const int ps = scalarNamed(vertex, {s}, anyType), pt = scalarNamed(vertex, {t}, anyType);
+    if (ps >= 0 && pt >= 0) {
+      layout.texcoord[0] = ps;
+      layout.texcoord[1] = pt;
+      break;
+    }
   }
   return layout;
 }
@@ -362,11 +396,7 @@ void listNotDrawn(const PlyHeader& header, const PlyTargets& targets, FileMesh& 
     std::vector<std::string> unused;
     for (std::size_t p = 0; p < element.properties.size(); ++p) {
       const int q = int(p);
-      const bool used =
-          (&element == targets.vertex &&
-           (std::count(std::begin(targets.layout.position), std::end(targets.layout.position), q) > 0 ||
-            (targets.layout.normals() && std::count(std::begin(targets.layout.normal), std::end(targets.layout.normal), q) > 0))) ||
-          (&element == targets.face && q == targets.face_list);
+      const bool used = (&element == targets.vertex && targets.layout.uses(q)) || (&element == targets.face && q == targets.face_list);
       if (!used) unused.push_back(element.properties[p].name);
     }
     if (&element != targets.vertex && &element != targets.face) {
@@ -379,6 +409,8 @@ void listNotDrawn(const PlyHeader& header, const PlyTargets& targets, FileMesh& 
 
 void readVertex(BodyReader& body, const PlyElement& element, const VertexLayout& layout, FileMesh& mesh) {
   glm::vec3 position(0.0f), normal(0.0f);
+  glm::vec4 color(1.0f);
+  glm::vec2 texcoord(0.0f);
   for (int p = 0; p < int(element.properties.size()); ++p) {
     const PlyProperty& property = element.properties[p];
     if (property.list_count) {
@@ -386,14 +418,23 @@ void readVertex(BodyReader& body, const PlyElement& element, const VertexLayout&
       for (std::uint64_t i = 0; i < count; ++i) body.value(property.type);
       continue;
     }
-    const float value = float(body.value(property.type));
+    const double read = body.value(property.type);
+    const float value = float(read);
     for (int k = 0; k < 3; ++k) {
       if (layout.position[k] == p) position[k] = value;
       if (layout.normal[k] == p) normal[k] = value;
     }
+    for (int k = 0; k < 4; ++k) {
+      if (layout.color[k] == p) color[k] = property.type == PlyType::uint8 ? float(read) / 255.0f : value;
+    }
+    for (int k = 0; k < 2; ++k) {
+      if (layout.texcoord[k] == p) texcoord[k] = value;
+    }
   }
   mesh.positions.push_back(position);
   if (layout.normals()) mesh.normals.push_back(normal);
+  if (layout.colors()) mesh.colors.push_back(color);
+  if (layout.texcoords()) mesh.texcoords.push_back(texcoord);
 }
 
 void readFace(BodyReader& body, const PlyElement& element, int face_list, std::uint64_t vertices, PolygonFaces& faces) {
@@ -433,7 +474,8 @@ FileMesh readPlyMesh(const std::string& path, std::string_view bytes, std::uint6
   if (targets.face) targets.face_list = faceListProperty(path, *targets.face);
   const std::uint64_t vertices = targets.vertex->count;
   if (vertices > 0xffffffffu) refuseMeshFile(path, std::to_string(vertices) + " vertices are more than 32-bit indices address");
-  const std::uint64_t array_bytes = meshArrayBytes(vertices, targets.layout.normals(), 0);
+  const std::uint64_t array_bytes =
+      meshArrayBytes(vertices, targets.layout.normals(), 0, targets.layout.colors(), targets.layout.texcoords());
   if (array_bytes > max_bytes) {
     refuseMeshFile(path, std::to_string(vertices) + " vertices need " + std::to_string(array_bytes) +
                              " bytes, more than the memory limit of " + std::to_string(max_bytes) +
@@ -449,6 +491,8 @@ FileMesh readPlyMesh(const std::string& path, std::string_view bytes, std::uint6
   listNotDrawn(header, targets, mesh);
   mesh.positions.reserve(vertices);
   if (targets.layout.normals()) mesh.normals.reserve(vertices);
+  if (targets.layout.colors()) mesh.colors.reserve(vertices);
+  if (targets.layout.texcoords()) mesh.texcoords.reserve(vertices);
   PolygonFaces faces;
   if (targets.face) faces.sizes.reserve(targets.face->count);
   BodyReader body(path, body_bytes, header.format);

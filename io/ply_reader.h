@@ -4,7 +4,11 @@
 // `comment`, `obj_info`, `element`, scalar and list `property` lines of the PLY 1.0 types,
 // `end_header`), then every element in header order. Of the first `vertex` element it keeps
 // x, y, z (required) and nx, ny, nz (when all three are there), each value converted to
-// float once (ASCII decimals correctly rounded with std::from_chars); of the first `face`
+// float once (ASCII decimals correctly rounded with std::from_chars), the colour red, green,
+// blue (all three) and alpha (optional, else 1) when uchar (c / 255) or floating point (as
+// given: GL clamps colours to [0, 1] itself), and texture coordinates from the first pair
+// of s t, texture_u texture_v, texture_s texture_t or u v (as given: PLY writers use GL's
+// origin); of the first `face`
 // element the `vertex_indices` or `vertex_index` list, a polygon per face in file order. The
 // vertices are the file's, in file order, none joined or dropped. Everything else (other
 // properties, other elements) is read past and named in FileMesh::not_drawn, and so is a

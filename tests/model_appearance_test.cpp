@@ -1,0 +1,276 @@
+// What model files define for their look (io/mesh_file.h, scene/mesh.h): vertex colours,
+// texture coordinates, materials and their draws, read from assimp-testmodels' files and
+// files written here; unusable normals fall back to the faces' with one warning.
+#include <io/mesh_file.h>
+#include <io/ply_file.h>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+namespace ffraster {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kModels = "/usr/share/assimp/models";
+
+fs::path testDirectory() {
+  const fs::path dir = fs::temp_directory_path() / ("ffraster_appearance_test_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string writeFile(const std::string& name, const std::string& text) {
+  const std::string path = (testDirectory() / name).string();
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+std::string fileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// readMeshFile's stderr (its warnings) while it reads `path`.
+std::string warningsOf(const std::string& path, Mesh* mesh = nullptr) {
+  testing::internal::CaptureStderr();
+  Mesh read = readMeshFile(path);
+  if (mesh) *mesh = std::move(read);
+  return testing::internal::GetCapturedStderr();
+}
+
+// Every index once, in order, in draws of whole triangles.
+void expectDrawsCoverTheIndices(const Mesh& mesh, const std::string& what) {
+  std::size_t next = 0;
+  for (const MeshDraw& draw : mesh.draws) {
+    EXPECT_EQ(draw.first_index, next) << what;
+    EXPECT_EQ(draw.index_count % 3, 0u) << what;
+    EXPECT_GT(draw.index_count, 0u) << what;
+    EXPECT_LT(draw.material, int(mesh.materials.size())) << what;
+    next += draw.index_count;
+  }
+  EXPECT_EQ(next, mesh.indices.size()) << what;
+}
+
+TEST(ModelAppearance, PlyFloatColoursAreTheFiles) {
+  const Mesh mesh = readMeshFile(kModels + "/PLY/float-color.ply");
+  ASSERT_EQ(mesh.colors.size(), 3u);
+  for (const glm::vec4& c : mesh.colors) EXPECT_EQ(c, glm::vec4(0.0f, 0.0f, 1.0f, 1.0f));
+  EXPECT_TRUE(mesh.texcoords.empty());
+  EXPECT_TRUE(mesh.draws.empty());
+}
+
+TEST(ModelAppearance, PlyUcharColoursAreOver255AndTexcoordsAsGiven) {
+  const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                          "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty float s\nproperty float t\n"
+                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                          "0 0 0 255 0 51 0.25 0.75\n1 0 0 0 128 0 1 0\n0 1 0 1 2 3 0 1\n3 0 1 2\n";
+  Mesh mesh;
+  const std::string warnings = warningsOf(writeFile("uchar.ply", ply), &mesh);
+  EXPECT_EQ(warnings, "");  // colours and texture coordinates are the mesh's now
+  ASSERT_EQ(mesh.colors.size(), 3u);
+  EXPECT_EQ(mesh.colors[0], glm::vec4(1.0f, 0.0f, 51.0f / 255.0f, 1.0f));
+  EXPECT_EQ(mesh.colors[1], glm::vec4(0.0f, 128.0f / 255.0f, 0.0f, 1.0f));
+  ASSERT_EQ(mesh.texcoords.size(), 3u);
+  EXPECT_EQ(mesh.texcoords[0], glm::vec2(0.25f, 0.75f));
+}
+
+TEST(ModelAppearance, PlyNonFiniteColoursAreRefused) {
+  const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                          "property float red\nproperty float green\nproperty float blue\n"
+                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                          "0 0 0 1 1 1\n1 0 0 nan 0 0\n0 1 0 1 2 3\n3 0 1 2\n";
+  const std::string path = writeFile("nan_colour.ply", ply);
+  try {
+    readMeshFile(path);
+    ADD_FAILURE() << "a NaN colour was read";
+  } catch (const MeshFileError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": vertex 1: a colour is NaN or infinite");
+  }
+}
+
+TEST(ModelAppearance, ObjVertexColoursFollowEachCorner) {
+  const Mesh mesh = readMeshFile(kModels + "/OBJ/cube_with_vertexcolors.obj");
+  ASSERT_EQ(mesh.colors.size(), mesh.vertexCount());
+  EXPECT_EQ(mesh.colors[0], glm::vec4(0.48627f, 0.43137f, 0.47059f, 1.0f));  // f 1//2 7//2 5//2
+  EXPECT_EQ(mesh.colors[1], glm::vec4(0.30588f, 0.03922f, 0.19608f, 1.0f));
+  EXPECT_TRUE(mesh.draws.empty());
+}
+
+TEST(ModelAppearance, SpiderHasItsMtlMaterialsTexturesAndDraws) {
+  Mesh mesh;
+  const std::string path = kModels + "/OBJ/spider.obj";
+  const std::string warnings = warningsOf(path, &mesh);
+  EXPECT_EQ(warnings, "");
+  ASSERT_EQ(mesh.texcoords.size(), mesh.vertexCount());
+  ASSERT_EQ(mesh.materials.size(), 5u);
+  // The same vertices as Assimp's, in the same order, with its texture coordinates (one ulp
+  // apart at most: Assimp's fast_atof misrounds some decimals).
+  const Mesh assimp = readMeshFileWithAssimp(path);
+  ASSERT_EQ(assimp.vertexCount(), mesh.vertexCount());
+  ASSERT_EQ(assimp.texcoords.size(), mesh.texcoords.size());
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    for (int k = 0; k < 2; ++k) {
+      const float own = mesh.texcoords[v][k], theirs = assimp.texcoords[v][k];
+      ASSERT_TRUE(own == theirs || std::nextafter(own, theirs) == theirs) << "vertex " << v;
+    }
+  }
+  // Materials in the order spider.mtl defines them (Brusttex is used by no face).
+  const char* const names[] = {"Skin", "Brusttex", "HLeibTex", "BeinTex", "Augentex"};
+  const char* const maps[] = {"wal67ar_small.jpg", "wal69ar_small.jpg", "SpiderTex.jpg", "drkwood2.jpg", "engineflare1.jpg"};
+  for (std::size_t m = 0; m < 5; ++m) {
+    EXPECT_EQ(mesh.materials[m].name, names[m]);
+    ASSERT_TRUE(mesh.materials[m].base_color_texture) << names[m];
+    EXPECT_EQ(mesh.materials[m].base_color_texture->path, kModels + "/OBJ/" + maps[m]);
+    EXPECT_TRUE(fs::exists(mesh.materials[m].base_color_texture->path));
+  }
+  const Material& skin = mesh.materials[0].material;
+  EXPECT_EQ(skin.ambient, glm::vec4(0.2f, 0.2f, 0.2f, 1.0f));
+  EXPECT_EQ(skin.diffuse, glm::vec4(0.827451f, 0.792157f, 0.772549f, 1.0f));
+  EXPECT_EQ(skin.specular, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  EXPECT_EQ(skin.shininess, 0.0f);
+  EXPECT_EQ(mesh.materials[2].material.diffuse, glm::vec4(0.690196f, 0.639216f, 0.615686f, 1.0f));
+  expectDrawsCoverTheIndices(mesh, path);
+  EXPECT_EQ(mesh.draws.size(), 19u);  // a mesh each usemtl, as Assimp split the file
+  EXPECT_EQ(mesh.draws.front().material, 2);  // usemtl HLeibTex
+  // The vt of the first corner (f 1/1/1): vt 1.
+  const std::string text = fileText(path);
+  const std::size_t vt = text.find("\nvt ");
+  ASSERT_NE(vt, std::string::npos);
+  float s = 0, t = 0;
+  ASSERT_EQ(std::sscanf(text.c_str() + vt, "\nvt %f %f", &s, &t), 2);
+  EXPECT_EQ(mesh.texcoords[0], glm::vec2(s, t));
+}
+
+TEST(ModelAppearance, MtlColoursOpacityShininessAndMapOptions) {
+  writeFile("look.mtl",
+            "# a library\nnewmtl shiny\nKa 0.1 0.2 0.3\nKd 0.5\nKs 1 1 1\nKe 0 0.25 0\nNs 900\nTr 0.25\n"
+            "map_Kd -s 2 2 1 -clamp on sub\\dir\\my image.png\nmap_Bump bump.png\n"
+            "newmtl clear\nd 0.5\nTr 0.9\nillum 2\n");
+  const std::string obj = "mtllib look.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0 0\nvt 0 1\n"
+                          "usemtl shiny\nf 1/1 2/2 3/3\nusemtl clear\nf 2/2 4/1 3/3\nusemtl nowhere\nf 1 2 4\n";
+  Mesh mesh;
+  const std::string path = writeFile("look.obj", obj);
+  const std::string warnings = warningsOf(path, &mesh);
+  ASSERT_EQ(mesh.materials.size(), 2u);
+  const Material& shiny = mesh.materials[0].material;
+  EXPECT_EQ(shiny.ambient, glm::vec4(0.1f, 0.2f, 0.3f, 1.0f));
+  EXPECT_EQ(shiny.diffuse, glm::vec4(0.5f, 0.5f, 0.5f, 0.75f));  // 1 - Tr without d
+  EXPECT_EQ(shiny.specular, glm::vec4(1.0f));
+  EXPECT_EQ(shiny.emission, glm::vec4(0.0f, 0.25f, 0.0f, 1.0f));
+  EXPECT_EQ(shiny.shininess, 128.0f);  // GL's largest
+  ASSERT_TRUE(mesh.materials[0].base_color_texture);
+  EXPECT_EQ(mesh.materials[0].base_color_texture->path, (testDirectory() / "sub/dir/my image.png").string());
+  EXPECT_EQ(mesh.materials[1].material.diffuse.a, 0.5f);  // d wins over Tr
+  ASSERT_EQ(mesh.draws.size(), 3u);
+  EXPECT_EQ(mesh.draws[0].material, 0);
+  EXPECT_EQ(mesh.draws[1].material, 1);
+  EXPECT_EQ(mesh.draws[2].material, -1);  // unknown: the scene's material
+  expectDrawsCoverTheIndices(mesh, path);
+  ASSERT_EQ(mesh.texcoords.size(), 9u);
+  EXPECT_EQ(mesh.texcoords[3], glm::vec2(1.0f, 0.0f));
+  EXPECT_EQ(mesh.texcoords[4], glm::vec2(0.0f, 0.0f));
+  EXPECT_EQ(mesh.texcoords[6], glm::vec2(0.0f, 0.0f));  // a corner without a vt index
+  EXPECT_EQ(std::count(warnings.begin(), warnings.end(), '\n'), 1) << warnings;
+  EXPECT_NE(warnings.find(path + ": not drawn: "), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("material 'nowhere'"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("map_Kd options"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("MTL map_Bump maps"), std::string::npos) << warnings;
+}
+
+TEST(ModelAppearance, MissingMtlIsOneWarningAndTheScenesMaterial) {
+  const std::string path = writeFile("lost.obj", "mtllib lost.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
+  Mesh mesh;
+  const std::string warnings = warningsOf(path, &mesh);
+  EXPECT_TRUE(mesh.materials.empty());
+  EXPECT_TRUE(mesh.draws.empty());
+  EXPECT_NE(warnings.find("material library 'lost.mtl' (no such file; the scene's material is drawn)"), std::string::npos)
+      << warnings;
+  EXPECT_EQ(std::count(warnings.begin(), warnings.end(), '\n'), 1) << warnings;
+}
+
+TEST(ModelAppearance, ObjTextureIndexOutOfRangeIsRefused) {
+  const std::string path = writeFile("vt_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n");
+  try {
+    readMeshFile(path);
+    ADD_FAILURE() << "a vt index out of range was read";
+  } catch (const MeshFileError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": texture coordinate index 2 of a face is out of range (1 vt)"),
+              std::string::npos) << e.what();
+  }
+}
+
+// Unusable normals: all zero (Wuson.stl's facets) or one not finite. The faces' normals are
+// drawn ("mesh"), with one warning naming the file.
+TEST(ModelAppearance, UnusableNormalsFallBackWithOneWarning) {
+  const std::string wuson = kModels + "/STL/Wuson.stl";
+  Mesh mesh;
+  std::string warnings = warningsOf(wuson, &mesh);
+  EXPECT_TRUE(mesh.normals.empty());
+  EXPECT_GT(mesh.triangleCount(), 0u);
+  EXPECT_EQ(warnings, "ffraster: warning: " + wuson + ": every vertex normal is zero; drawn with normals computed from the faces\n");
+  const std::string nan = writeFile("nan_normal.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn nan 0 1\nf 1//1 2//2 3//1\n");
+  warnings = warningsOf(nan, &mesh);
+  EXPECT_TRUE(mesh.normals.empty());
+  EXPECT_EQ(warnings, "ffraster: warning: " + nan + ": the normal of vertex 1 is NaN or infinite; drawn with normals computed from the faces\n");
+  warnings = warningsOf(kModels + "/STL/Spider_binary.stl", &mesh);
+  EXPECT_FALSE(mesh.normals.empty());
+  EXPECT_EQ(warnings, "");
+}
+
+TEST(ModelAppearance, GltfBaseColourTextureByPathAndEmbedded) {
+  Mesh mesh = readMeshFile(kModels + "/glTF2/BoxTextured-glTF/BoxTextured.gltf");
+  ASSERT_EQ(mesh.materials.size(), 1u);
+  ASSERT_TRUE(mesh.materials[0].base_color_texture);
+  EXPECT_EQ(mesh.materials[0].base_color_texture->path, kModels + "/glTF2/BoxTextured-glTF/CesiumLogoFlat.png");
+  EXPECT_TRUE(mesh.materials[0].base_color_texture->encoded.empty());
+  // The file's first TEXCOORD_0 is (6, 0): t is flipped to GL's origin.
+  ASSERT_EQ(mesh.texcoords.size(), mesh.vertexCount());
+  EXPECT_EQ(mesh.texcoords[0], glm::vec2(6.0f, 1.0f));
+  ASSERT_EQ(mesh.draws.size(), 1u);
+  EXPECT_EQ(mesh.draws[0].material, 0);
+  expectDrawsCoverTheIndices(mesh, "BoxTextured.gltf");
+  const std::string png = fileText(kModels + "/glTF2/BoxTextured-glTF/CesiumLogoFlat.png");
+  for (const char* file : {"BoxTextured-glTF-Embedded/BoxTextured.gltf", "BoxTextured-glTF-Binary/BoxTextured.glb"}) {
+    mesh = readMeshFile(kModels + "/glTF2/" + file);
+    ASSERT_EQ(mesh.materials.size(), 1u) << file;
+    ASSERT_TRUE(mesh.materials[0].base_color_texture) << file;
+    const FileTexture& texture = *mesh.materials[0].base_color_texture;
+    EXPECT_EQ(texture.path, "") << file;
+    EXPECT_EQ(std::string(texture.encoded.begin(), texture.encoded.end()), png) << file;
+    EXPECT_EQ(texture.label, kModels + "/glTF2/" + file + ": image 0");
+    EXPECT_EQ(texture.mag_filter, 0x2601) << file;  // GL_LINEAR
+    EXPECT_EQ(texture.min_filter, 0x2702) << file;  // GL_NEAREST_MIPMAP_LINEAR
+    EXPECT_EQ(texture.wrap_s, 0x2901) << file;      // GL_REPEAT
+    EXPECT_EQ(texture.wrap_t, 0x2901) << file;
+    // metallic 0, roughness 1: a matte surface, no highlight.
+    EXPECT_EQ(mesh.materials[0].material.diffuse, glm::vec4(1.0f));
+    EXPECT_EQ(mesh.materials[0].material.specular, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    EXPECT_EQ(mesh.materials[0].material.shininess, 0.0f);
+  }
+}
+
+TEST(ModelAppearance, EngineHasItsThirtyFourMaterials) {
+  const std::string path = kModels + "/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+  const Mesh mesh = readMeshFile(path);
+  EXPECT_EQ(mesh.materials.size(), 34u);
+  EXPECT_EQ(mesh.draws.size(), 115u);  // one a mesh instance of the node walk
+  expectDrawsCoverTheIndices(mesh, path);
+  std::vector<bool> used(mesh.materials.size());
+  for (const MeshDraw& draw : mesh.draws) {
+    ASSERT_GE(draw.material, 0);
+    used[std::size_t(draw.material)] = true;
+  }
+  EXPECT_EQ(std::count(used.begin(), used.end(), true), 34);
+}
+
+}  // namespace
+}  // namespace ffraster
