@@ -37,21 +37,30 @@ std::string plyHeader(const Mesh& mesh) {
     << "element vertex " << mesh.vertexCount() << "\n"
     << "property float x\nproperty float y\nproperty float z\n"
     << "property float nx\nproperty float ny\nproperty float nz\n"
-    << "property float u\nproperty float v\n"
-    << "element face " << mesh.triangleCount() << "\n"
+    << "property float u\nproperty float v\n";
+  if (!mesh.texcoords.empty()) h << "property float s\nproperty float t\n";
+  if (!mesh.colors.empty()) h << "property float red\nproperty float green\nproperty float blue\nproperty float alpha\n";
+  h << "element face " << mesh.triangleCount() << "\n"
     << "property list uchar uint vertex_indices\nend_header\n";
   return h.str();
 }
 
 std::string plyBody(const Mesh& mesh) {
   std::string body;
-  body.reserve(mesh.vertexCount() * 32 + mesh.triangleCount() * 13);
+  const std::size_t vertex_bytes = 4 * (8 + (mesh.texcoords.empty() ? 0 : 2) + (mesh.colors.empty() ? 0 : 4));
+  body.reserve(mesh.vertexCount() * vertex_bytes + mesh.triangleCount() * 13);
   for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
     const glm::vec2 uv = mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i];
     const float values[8] = {mesh.positions[i].x, mesh.positions[i].y, mesh.positions[i].z,
                              mesh.normals[i].x,   mesh.normals[i].y,   mesh.normals[i].z,
                              uv.x,                uv.y};
     for (float v : values) putLittleEndian(body, v);
+    if (!mesh.texcoords.empty()) {
+      for (int k = 0; k < 2; ++k) putLittleEndian(body, mesh.texcoords[i][k]);
+    }
+    if (!mesh.colors.empty()) {
+      for (int k = 0; k < 4; ++k) putLittleEndian(body, mesh.colors[i][k]);
+    }
   }
   for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
     body.push_back(char(3));
@@ -85,21 +94,28 @@ Mesh readPly(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ImageFileError(path + ": cannot open");
   std::size_t vertices = 0, faces = 0;
+  bool texcoords = false, colors = false;
   for (std::string line; std::getline(in, line) && line != "end_header";) {
     std::istringstream words(line);
-    std::string keyword, element;
-    words >> keyword >> element;
-    if (keyword == "element" && element == "vertex") words >> vertices;
-    if (keyword == "element" && element == "face") words >> faces;
+    std::string keyword, element, name;
+    words >> keyword >> element >> name;
+    if (keyword == "element" && element == "vertex") std::istringstream(name) >> vertices;
+    if (keyword == "element" && element == "face") std::istringstream(name) >> faces;
+    if (keyword == "property" && name == "s") texcoords = true;
+    if (keyword == "property" && name == "red") colors = true;
   }
   Mesh mesh;
   mesh.positions.resize(vertices);
   mesh.normals.resize(vertices);
   mesh.uvs.resize(vertices);
+  if (texcoords) mesh.texcoords.resize(vertices);
+  if (colors) mesh.colors.resize(vertices);
   for (std::size_t i = 0; i < vertices; ++i) {
     for (int k = 0; k < 3; ++k) mesh.positions[i][k] = getLittleEndian<float>(in);
     for (int k = 0; k < 3; ++k) mesh.normals[i][k] = getLittleEndian<float>(in);
     for (int k = 0; k < 2; ++k) mesh.uvs[i][k] = getLittleEndian<float>(in);
+    for (int k = 0; texcoords && k < 2; ++k) mesh.texcoords[i][k] = getLittleEndian<float>(in);
+    for (int k = 0; colors && k < 4; ++k) mesh.colors[i][k] = getLittleEndian<float>(in);
   }
   mesh.indices.resize(faces * 3);
   for (std::size_t t = 0; t < faces; ++t) {

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 
 namespace ffraster {
 namespace {
@@ -270,6 +271,135 @@ TEST(ModelAppearance, EngineHasItsThirtyFourMaterials) {
     used[std::size_t(draw.material)] = true;
   }
   EXPECT_EQ(std::count(used.begin(), used.end(), true), 34);
+}
+
+// A triangle with COLOR_0, two UV sets, a material with every factor, a texture by a
+// percent-encoded uri with its own sampler, a normal map and an extension.
+std::string writeColouredTriangle() {
+  const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const float colors[12] = {1, 0, 0, 1, 0, 1, 0, 0.5f, 0.25f, 0.5f, 0.75f, 1};
+  const float uv0[6] = {0, 0, 1, 0.25f, 0.5f, 1};
+  const float uv1[6] = {0};
+  std::string bin;
+  for (const auto& [data, bytes] : {std::pair<const float*, std::size_t>{positions, 36}, {colors, 48}, {uv0, 24}, {uv1, 24}}) {
+    bin.append(reinterpret_cast<const char*>(data), bytes);
+  }
+  writeFile("tri.bin", bin);
+  const std::string gltf = R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_materials_unlit"],
+    "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "COLOR_0": 1, "TEXCOORD_0": 2, "TEXCOORD_1": 3}, "material": 0}]}],
+    "materials": [{"name": "painted", "emissiveFactor": [0.125, 0.25, 0.375], "normalTexture": {"index": 0},
+      "pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.25, 1, 1], "metallicFactor": 1, "roughnessFactor": 0.5,
+                               "baseColorTexture": {"index": 0}}}],
+    "textures": [{"source": 0, "sampler": 0}], "images": [{"uri": "my%20image.png"}],
+    "samplers": [{"magFilter": 9728, "minFilter": 9729, "wrapS": 33071, "wrapT": 33648}],
+    "buffers": [{"uri": "tri.bin", "byteLength": 132}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 48},
+                    {"buffer": 0, "byteOffset": 84, "byteLength": 24}, {"buffer": 0, "byteOffset": 108, "byteLength": 24}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                  {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC4"},
+                  {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC2"},
+                  {"bufferView": 3, "componentType": 5126, "count": 3, "type": "VEC2"}]})";
+  return writeFile("tri.gltf", gltf);
+}
+
+TEST(ModelAppearance, GltfColoursTexcoordsMaterialAndWhatIsNotDrawn) {
+  const std::string path = writeColouredTriangle();
+  Mesh mesh;
+  const std::string warnings = warningsOf(path, &mesh);
+  ASSERT_EQ(mesh.colors.size(), 3u);
+  EXPECT_EQ(mesh.colors[1], glm::vec4(0.0f, 1.0f, 0.0f, 0.5f));
+  ASSERT_EQ(mesh.texcoords.size(), 3u);
+  EXPECT_EQ(mesh.texcoords[1], glm::vec2(1.0f, 0.75f));  // t = 1 - 0.25
+  ASSERT_EQ(mesh.materials.size(), 1u);
+  const FileMaterial& painted = mesh.materials[0];
+  EXPECT_EQ(painted.name, "painted");
+  EXPECT_EQ(painted.material.ambient, glm::vec4(0.5f, 0.25f, 1.0f, 1.0f));
+  EXPECT_EQ(painted.material.diffuse, glm::vec4(0.5f, 0.25f, 1.0f, 1.0f));
+  EXPECT_EQ(painted.material.specular, glm::vec4(0.25f, 0.125f, 0.5f, 1.0f));  // a metal: its base colour, halved by roughness 0.5
+  EXPECT_EQ(painted.material.shininess, 30.0f);  // 2 / 0.5^4 - 2
+  EXPECT_EQ(painted.material.emission, glm::vec4(0.125f, 0.25f, 0.375f, 1.0f));
+  ASSERT_TRUE(painted.base_color_texture);
+  EXPECT_EQ(painted.base_color_texture->path, (testDirectory() / "my image.png").string());
+  EXPECT_EQ(painted.base_color_texture->mag_filter, 9728);
+  EXPECT_EQ(painted.base_color_texture->min_filter, 9729);
+  EXPECT_EQ(painted.base_color_texture->wrap_s, 0x812F);  // GL_CLAMP_TO_EDGE
+  EXPECT_EQ(painted.base_color_texture->wrap_t, 0x8370);  // GL_MIRRORED_REPEAT
+  ASSERT_EQ(mesh.draws.size(), 1u);
+  EXPECT_EQ(mesh.draws[0].material, 0);
+  EXPECT_EQ(std::count(warnings.begin(), warnings.end(), '\n'), 1) << warnings;
+  for (const char* item : {"not drawn: ", "normal maps", "a second UV set", "extension KHR_materials_unlit"}) {
+    EXPECT_NE(warnings.find(item), std::string::npos) << item << " in " << warnings;
+  }
+}
+
+// A .glb whose buffer (its BIN chunk) is declared longer than the chunk: the image's buffer
+// view would be read from past the end of the file. Refused before Assimp reads it.
+TEST(ModelAppearance, GlbImageOutsideTheFileIsRefused) {
+  std::string glb = fileText(kModels + "/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
+  // Digits for digits: the JSON chunk keeps its length.
+  const std::pair<std::string, std::string> edits[] = {
+      {"\"buffers\":[{\"byteLength\":3273}]", "\"buffers\":[{\"byteLength\":9273}]"},
+      {"\"byteOffset\":840,\"byteLength\":2433", "\"byteOffset\":840,\"byteLength\":8433"}};
+  for (const auto& [from, to] : edits) {
+    const std::size_t at = glb.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    glb.replace(at, from.size(), to);
+  }
+  const std::string path = writeFile("outside.glb", glb);
+  try {
+    readMeshFile(path);
+    ADD_FAILURE() << "an image outside the file was read";
+  } catch (const MeshFileError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path + ": buffers[0] is 9273 bytes, the GLB file's BIN chunk 3276: its buffer views would lie outside the file");
+  }
+}
+
+// --export-mesh writes texture coordinates and colours; both readers give them back bit for bit.
+TEST(ModelAppearance, ExportedTexcoordsAndColoursRoundTrip) {
+  Mesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0.5f}};
+  mesh.normals = {{0, 0, 1}, {0, 0.6f, 0.8f}, {0, 0, 1}};
+  mesh.uvs = {{0, 0}, {1, 0}, {0, 1}};
+  mesh.texcoords = {{0.1f, 0.2f}, {-3.5f, 1e-7f}, {1, 1}};
+  mesh.colors = {{1, 0, 0, 1}, {0.3f, 0.6f, 0.9f, 0.25f}, {2, -1, 0, 1}};
+  mesh.indices = {0, 1, 2};
+  const std::string path = (testDirectory() / "export.ply").string();
+  writePly(path, mesh);
+  for (const Mesh& back : {readPly(path), readMeshFile(path)}) {
+    EXPECT_EQ(back.positions, mesh.positions);
+    EXPECT_EQ(back.normals, mesh.normals);
+    EXPECT_EQ(back.texcoords, mesh.texcoords);
+    EXPECT_EQ(back.colors, mesh.colors);
+    EXPECT_EQ(back.indices, mesh.indices);
+  }
+  const std::string text = fileText(path);
+  EXPECT_NE(text.find("property float u\nproperty float v\nproperty float s\nproperty float t\nproperty float red\n"
+                      "property float green\nproperty float blue\nproperty float alpha\nelement face 1\n"),
+            std::string::npos);
+  mesh.texcoords.clear();
+  mesh.colors.clear();
+  writePly(path, mesh);
+  const Mesh plain = readPly(path);
+  EXPECT_TRUE(plain.texcoords.empty());
+  EXPECT_TRUE(plain.colors.empty());
+  EXPECT_EQ(plain.uvs, mesh.uvs);
+}
+
+TEST(ModelAppearance, ColoursAndTexcoordsCountAgainstTheMemoryLimit) {
+  EXPECT_EQ(meshArrayBytes(10, true, 2, true, true), 10u * (12 + 12 + 16 + 8) + 2u * 12);
+  const std::string path = kModels + "/PLY/float-color.ply";
+  const std::uint64_t needed = meshArrayBytes(3, false, 1, true, false);
+  EXPECT_NO_THROW(readMeshFile(path, std::max<std::uint64_t>(needed, fs::file_size(path))));
+  const std::string big = writeFile("colours.obj", [] {
+    std::string obj;
+    for (int i = 0; i < 300; ++i) obj += "v 0 0 0 1 1 1\nv 1 0 0 1 1 1\nv 0 1 0 1 1 1\nf -3 -2 -1\n";
+    return obj;
+  }());
+  const std::uint64_t obj_bytes = meshArrayBytes(900, false, 300, true, false);
+  EXPECT_NO_THROW(readMeshFile(big, obj_bytes));
+  EXPECT_THROW(readMeshFile(big, obj_bytes - 1), MeshFileError);
 }
 
 }  // namespace
