@@ -5,7 +5,9 @@
 // .glb), the rest is the file's content, written to a file of that extension in a private
 // temporary directory (readMeshFile dispatches by extension, and Assimp reads glTF and
 // binary STL from a path). For every input readMeshFile either returns a Mesh whose indices
-// all address its vertices, with finite positions and normals, or throws MeshFileError;
+// all address its vertices, with finite positions, normals, colours and texture coordinates
+// (each array empty or one a vertex) and draws that cover the indices in order with
+// materials it has, or throws MeshFileError;
 // anything else (another exception, crash, hang, sanitizer report) is a bug. Seeds: the
 // model files of assimp-testmodels, each with its extension's byte in front
 // (.ci/steps/30-fuzz.sh makes them). FFRASTER_FUZZ_MESH_FORMATS, a comma-separated list of
@@ -47,6 +49,23 @@ void checkMesh(const ffraster::Mesh& mesh) {
   for (const glm::vec3& p : mesh.positions) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) std::abort();
   }
+  for (const glm::vec3& n : mesh.normals) {
+    if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z)) std::abort();
+  }
+  if (!mesh.colors.empty() && mesh.colors.size() != mesh.positions.size()) std::abort();
+  if (!mesh.texcoords.empty() && mesh.texcoords.size() != mesh.positions.size()) std::abort();
+  for (const glm::vec4& c : mesh.colors) {
+    if (!std::isfinite(c.r) || !std::isfinite(c.g) || !std::isfinite(c.b) || !std::isfinite(c.a)) std::abort();
+  }
+  for (const glm::vec2& t : mesh.texcoords) {
+    if (!std::isfinite(t.x) || !std::isfinite(t.y)) std::abort();
+  }
+  std::size_t next = 0;
+  for (const ffraster::MeshDraw& draw : mesh.draws) {
+    if (draw.first_index != next || draw.index_count % 3 != 0 || draw.material >= int(mesh.materials.size())) std::abort();
+    next += draw.index_count;
+  }
+  if (!mesh.draws.empty() && next != mesh.indices.size()) std::abort();
 }
 
 // Whether FFRASTER_FUZZ_MESH_FORMATS (unset: every format) names kExtensions[k].

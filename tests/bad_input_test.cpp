@@ -457,10 +457,20 @@ TEST_F(BadInputTest, MalformedStlObjAndGltfFilesAreRefusedNamingTheFileAndTheRea
   no_attributes.replace(attributes, 12, "\"attribuEes\"");
   std::string short_glb = "glTF";
   for (std::uint32_t word : {2u, 1000u}) append(short_glb, word);
+  // BoxTextured.glb with its buffer declared past its BIN chunk: the image's buffer view would
+  // lie outside the file (the digits replaced keep the JSON chunk's length).
+  std::string outside_glb = readFile("/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"{\"byteLength\":3273}", "{\"byteLength\":9273}"},
+                                 {"\"byteOffset\":840,\"byteLength\":2433", "\"byteOffset\":840,\"byteLength\":8433"}}) {
+    const std::size_t at = outside_glb.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    outside_glb.replace(at, from.size(), to);
+  }
   const std::pair<std::string, std::string> files[] = {
       {"off.gltf", off},
       {"off.glb", off},
       {"short.glb", short_glb},
+      {"outside.glb", outside_glb},
       {"noposition.gltf", R"({"asset": {"version": "2.0"}, "accessors": [{"count": 5, "type": "VEC3", "componentType": 5126}],
         "meshes": [{"primitives": [{"attributes": {"POsITION": 0}, "mode": 3}]}], "nodes": [{"mesh": 0}]})"},
       {"no_attributes.gltf", no_attributes},
@@ -477,6 +487,7 @@ TEST_F(BadInputTest, MalformedStlObjAndGltfFilesAreRefusedNamingTheFileAndTheRea
       "off.gltf: not a glTF file (not a JSON object)",
       "off.glb: not a GLB file (it does not start with \"glTF\")",
       "short.glb: the GLB header says 1000 bytes, the file has 12",
+      "outside.glb: buffers[0] is 9273 bytes, the GLB file's BIN chunk 3276: its buffer views would lie outside the file",
       "noposition.gltf: meshes[0].primitives[0]: no POSITION attribute naming one of the file's accessors",
       "no_attributes.gltf: meshes[\"Geometry-mesh002\"].primitives[0]: no POSITION attribute naming one of the file's accessors",
       "text.stl: not an STL file: neither binary",
