@@ -119,7 +119,11 @@ void prepareScene(ScenePlan& plan, bool aovs, std::uint64_t max_memory) {
   const MeshReader read_within_budget = [&](const SurfaceObject& object) {
     const std::uint64_t used = estimateRenderBytes(plan.scene, aovs, loaded);
     Mesh mesh = readMeshObject(object, max_memory > used ? max_memory - used : 0);
-    loaded += meshArrayBytes(mesh.vertexCount(), true, mesh.triangleCount());  // normals: file's or computed
+    // normals: the file's or computed; embedded images: their encoded bytes
+    loaded += meshArrayBytes(mesh.vertexCount(), true, mesh.triangleCount(), !mesh.colors.empty(), !mesh.texcoords.empty());
+    for (const FileMaterial& material : mesh.materials) {
+      if (material.base_color_texture) loaded += material.base_color_texture->encoded.size();
+    }
     return mesh;
   };
   plan.prepared = std::make_shared<const PreparedScene>(plan.scene, read_within_budget);

@@ -135,6 +135,26 @@ GltfFacts factsOf(const nlohmann::json& json) {
   GltfFacts facts;
   const auto materials = json.find("materials");
   if (materials != json.end() && (materials->is_array() || materials->is_object())) facts.materials = materials->size();
+  const auto meshes = json.find("meshes"), accessors = json.find("accessors");
+  if (meshes != json.end() && meshes->is_array()) {
+    for (const nlohmann::json& mesh : *meshes) {
+      if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+      for (const nlohmann::json& primitive : mesh["primitives"]) {
+        const nlohmann::json* color = nullptr;
+        if (primitive.is_object() && primitive.contains("attributes") && primitive["attributes"].is_object() &&
+            primitive["attributes"].contains("COLOR_0")) {
+          color = &primitive["attributes"]["COLOR_0"];
+        }
+        const nlohmann::json* accessor = nullptr;
+        if (color && color->is_number_unsigned() && accessors != json.end() && accessors->is_array() &&
+            color->get<std::uint64_t>() < accessors->size()) {
+          accessor = &(*accessors)[color->get<std::size_t>()];
+        }
+        facts.rgb_colors.push_back(accessor && accessor->is_object() && accessor->contains("type") &&
+                                   (*accessor)["type"] == "VEC3");
+      }
+    }
+  }
   const auto extensions = json.find("extensionsUsed");
   if (extensions != json.end() && extensions->is_array()) {
     for (const nlohmann::json& name : *extensions) {

@@ -17,7 +17,9 @@
 // Not checked (it needs the buffers decoded): a glTF 1.0 index beyond its POSITION count,
 // on which Assimp aborts the same way.
 // It returns what the file's JSON says that Assimp does not pass on: how many materials the
-// file defines (Assimp adds a default one after them) and its extensionsUsed.
+// file defines (Assimp adds a default one after them), its extensionsUsed, and for each
+// glTF 2.0 mesh primitive in file order (Assimp's meshes) whether its COLOR_0 is RGB
+// (VEC3): Assimp 5.2.5 gives those colours alpha 0 where glTF means 1.
 #ifndef FFRASTER_IO_GLTF_CHECK_H
 #define FFRASTER_IO_GLTF_CHECK_H
 
@@ -31,6 +33,7 @@ namespace ffraster {
 struct GltfFacts {
   std::size_t materials = 0;
   std::vector<std::string> extensions_used;
+  std::vector<bool> rgb_colors;  // one a primitive (glTF 2.0)
 };
 
 GltfFacts checkGltfFile(const std::string& path, std::string_view extension, std::string_view bytes);

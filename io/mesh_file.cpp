@@ -193,7 +193,8 @@ glm::dmat4 toDouble(const aiMatrix4x4& m) {
   return out;
 }
 
-void appendInstance(const MeshInstance& instance, const Counts& counts, Mesh& out) {
+// `rgb_colors`: the file's colours have no alpha (Assimp gives them 0; GL's and glTF's is 1).
+void appendInstance(const MeshInstance& instance, const Counts& counts, bool rgb_colors, Mesh& out) {
   const bool with_normals = counts.normals;
   const aiMesh& mesh = *instance.mesh;
   const auto base = std::uint32_t(out.positions.size());
@@ -219,7 +220,7 @@ void appendInstance(const MeshInstance& instance, const Counts& counts, Mesh& ou
   }
   for (unsigned v = 0; counts.colors && v < mesh.mNumVertices; ++v) {
     const aiColor4D c = mesh.mColors[0] ? mesh.mColors[0][v] : aiColor4D(1.0f, 1.0f, 1.0f, 1.0f);
-    out.colors.emplace_back(c.r, c.g, c.b, c.a);
+    out.colors.emplace_back(c.r, c.g, c.b, rgb_colors ? 1.0f : c.a);
   }
   // Assimp's glTF importer already gives t as 1 - t (GL's origin), the flip the Mesh contract asks.
   for (unsigned v = 0; counts.texcoords && v < mesh.mNumVertices; ++v) {
@@ -382,6 +383,15 @@ void listMeshExtras(const std::vector<MeshInstance>& instances, const Counts& co
   if (counts.other_faces > 0) not_drawn.push_back(std::to_string(counts.other_faces) + " points and line segments");
 }
 
+// Whether a glTF mesh's COLOR_0 is RGB (Assimp's meshes are the file's primitives in order).
+bool rgbColors(const aiScene& scene, const GltfFacts& gltf, const aiMesh* mesh) {
+  if (gltf.rgb_colors.size() != scene.mNumMeshes) return false;
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    if (scene.mMeshes[m] == mesh) return gltf.rgb_colors[m];
+  }
+  return false;
+}
+
 // The file through Assimp; `gltf` (for .gltf and .glb files) adds its materials and draws and
 // the warning on what is not drawn.
 Mesh readWithAssimp(const std::string& path, std::uint64_t max_bytes, const GltfFacts* gltf) {
@@ -415,7 +425,7 @@ Mesh readWithAssimp(const std::string& path, std::uint64_t max_bytes, const Gltf
     }
     for (const MeshInstance& instance : instances) {
       const std::size_t first = mesh.indices.size();
-      appendInstance(instance, counts, mesh);
+      appendInstance(instance, counts, gltf && rgbColors(*scene, *gltf, instance.mesh), mesh);
       if (mesh.materials.empty() || mesh.indices.size() == first) continue;
       const unsigned material = instance.mesh->mMaterialIndex;
       mesh.draws.push_back({first, mesh.indices.size() - first, material < mesh.materials.size() ? int(material) : -1});

@@ -17,15 +17,22 @@
 // from the float matrix and rounded to float once. Triangle faces are kept in file order,
 // their indices offset by the vertices of the meshes before; point and line primitives are
 // dropped (a file with nothing else is refused). normals are filled only when every mesh
-// has them; uvs stay empty. What the own readers find and the tool does not draw gets one
-// warning on stderr ("ffraster: warning: <path>: not drawn ...") when the file is drawn.
+// has them; uvs stay empty. colors and texcoords are filled when the file gives them (PLY
+// red green blue alpha and s t; OBJ `v x y z r g b` and vt; glTF COLOR_0 and TEXCOORD_0,
+// t flipped to 1 - t), materials and draws when it defines materials (OBJ's MTL libraries,
+// glTF's materials; one draw a mesh of the file, in the order above): docs/models.md says
+// how each maps to GL. A file's normals that are all zero or not all finite are dropped
+// (the renderer computes "mesh" normals), with one warning on stderr naming the file. What
+// the file holds and the tool does not draw gets one warning on stderr
+// ("ffraster: warning: <path>: not drawn: ...") when the file is drawn.
 //
 // Refused with MeshFileError, whose message starts with the path: a missing, empty,
 // unreadable or directory path; an extension other than .ply .obj .gltf .glb .stl; what
 // the readers refuse (their headers) or Assimp cannot import or imports incompletely; no
-// meshes; only points or lines; no triangles; a non-finite position or normal; an index out
-// of range; more than 2^32 - 1 vertices; and arrays (positions, normals, indices) larger
-// than `max_bytes`, checked before they are allocated (and the file itself larger than
+// meshes; only points or lines; no triangles; a non-finite position, colour or texture
+// coordinate; an index out of range; more than 2^32 - 1 vertices; and arrays (positions,
+// normals, colours, texture coordinates, indices, a glTF file's embedded images) larger than
+// `max_bytes`, checked before they are allocated (and the file itself larger than
 // max_bytes before it is read). Assimp's own copy of the file is freed before readMeshFile
 // returns.
 #ifndef FFRASTER_IO_MESH_FILE_H

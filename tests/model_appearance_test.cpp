@@ -333,6 +333,23 @@ TEST(ModelAppearance, GltfColoursTexcoordsMaterialAndWhatIsNotDrawn) {
   }
 }
 
+// RGB colours (COLOR_0 a VEC3) are opaque: Assimp 5.2.5 gives them alpha 0.
+TEST(ModelAppearance, GltfRgbColoursHaveAlphaOne) {
+  std::string gltf = fileText(writeColouredTriangle());
+  const std::string vec4 = R"({"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC4"})";
+  const std::size_t at = gltf.find(vec4);
+  ASSERT_NE(at, std::string::npos);
+  gltf.replace(at, vec4.size(), R"({"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"})");
+  testing::internal::CaptureStderr();
+  const Mesh mesh = readMeshFile(writeFile("rgb.gltf", gltf));
+  testing::internal::GetCapturedStderr();
+  ASSERT_EQ(mesh.colors.size(), 3u);
+  // The view's floats read three at a time: 1 0 0 | 1 0 1 | 0 0.5 0.25.
+  EXPECT_EQ(mesh.colors[0], glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
+  EXPECT_EQ(mesh.colors[1], glm::vec4(1.0f, 0.0f, 1.0f, 1.0f));
+  EXPECT_EQ(mesh.colors[2], glm::vec4(0.0f, 0.5f, 0.25f, 1.0f));
+}
+
 // A .glb whose buffer (its BIN chunk) is declared longer than the chunk: the image's buffer
 // view would be read from past the end of the file. Refused before Assimp reads it.
 TEST(ModelAppearance, GlbImageOutsideTheFileIsRefused) {
