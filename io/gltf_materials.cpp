@@ -7,6 +7,7 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <optional>
@@ -83,6 +84,16 @@ Material glMaterial(const aiMaterial& file) {
   m.shininess = r2 > 0.0f ? std::clamp(2.0f / (r2 * r2) - 2.0f, 0.0f, 128.0f) : 128.0f;
   m.emission = glm::vec4(glm::vec3(emissive), 1.0f);
   return m;
+}
+
+// JSON has no NaN, but a factor of 1e39 is infinite as a float.
+void checkFiniteMaterial(const std::string& path, unsigned index, const Material& m) {
+  const glm::vec4 colours[] = {m.ambient, m.diffuse, m.specular, m.emission};
+  bool finite = std::isfinite(m.shininess);
+  for (const glm::vec4& c : colours) {
+    finite = finite && std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b) && std::isfinite(c.a);
+  }
+  if (!finite) refuseMeshFile(path, "materials[" + std::to_string(index) + "]: a factor is too large for a float");
 }
 
 std::optional<FileTexture> baseColorTexture(const std::string& path, const aiScene& scene, const aiMaterial& material,
@@ -172,6 +183,7 @@ std::vector<FileMaterial> gltfMaterials(const std::string& path, const aiScene& 
     if (file) {
       material.name = text(*file, "?mat.name").value_or("");
       material.material = glMaterial(*file);
+      checkFiniteMaterial(path, i, material.material);
       material.base_color_texture = baseColorTexture(path, scene, *file, not_drawn);
       listOtherMaps(*file, not_drawn);
     }

@@ -17,7 +17,7 @@
 // (normal, occlusion, metallic-roughness, emissive and other maps; a base-colour texture on
 // a second UV set) is appended to `not_drawn`, once per kind. Refused with MeshFileError: a
 // "*N" texture that names no embedded image, or one Assimp decoded to texels (glTF images
-// stay encoded). embeddedImageBytes is what the embedded images take (for the memory limit).
+// stay encoded), or a factor too large for a float. embeddedImageBytes is what the embedded images take (for the memory limit).
 #ifndef FFRASTER_IO_GLTF_MATERIALS_H
 #define FFRASTER_IO_GLTF_MATERIALS_H
 

@@ -5,6 +5,7 @@
 #include <io/mesh_reader.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 
@@ -108,6 +109,7 @@ class MtlParser {
     float value = 0;
     if (!isNumber(word)) refuse("'" + std::string(word.substr(0, 40)) + "' is not a number");
     parseFloat(word.data(), word.data() + word.size(), value);
+    if (!std::isfinite(value)) refuse("'" + std::string(word.substr(0, 40)) + "' is not a finite number");
     return value;
   }
 

@@ -12,7 +12,8 @@
 // ...), other maps (map_Ks, map_Bump, bump, disp, decal, refl, norm, ...) and colours given
 // as `spectral` or `xyz` are not drawn: named once each in `library.not_drawn`. illum, Ni,
 // Tf and sharpness have no fixed-function meaning and are not read. Refused with MeshFileError
-// ("<model>: material library <mtl>, line <n>: <what>"): a colour or number that is not one.
+// ("<model>: material library <mtl>, line <n>: <what>"): a colour or number that is not one,
+// or is NaN or infinite.
 #ifndef FFRASTER_IO_MTL_READER_H
 #define FFRASTER_IO_MTL_READER_H
 

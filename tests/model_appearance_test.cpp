@@ -350,6 +350,27 @@ TEST(ModelAppearance, GltfRgbColoursHaveAlphaOne) {
   EXPECT_EQ(mesh.colors[2], glm::vec4(0.0f, 0.5f, 0.25f, 1.0f));
 }
 
+TEST(ModelAppearance, NonFiniteMaterialsAreRefused) {
+  writeFile("nan.mtl", "newmtl a\nKd 1 nan 0\n");
+  const std::string obj = writeFile("nan_material.obj", "mtllib nan.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
+  std::string gltf = fileText(writeColouredTriangle());
+  const std::string factor = "\"baseColorFactor\": [0.5, 0.25, 1, 1]";
+  ASSERT_NE(gltf.find(factor), std::string::npos);
+  gltf.replace(gltf.find(factor), factor.size(), "\"baseColorFactor\": [1e39, 0.25, 1, 1]");
+  const std::string huge = writeFile("huge_factor.gltf", gltf);
+  const std::pair<std::string, std::string> cases[] = {
+      {obj, obj + ": material library " + (testDirectory() / "nan.mtl").string() + ", line 2: 'nan' is not a finite number"},
+      {huge, huge + ": materials[0]: a factor is too large for a float"}};
+  for (const auto& [path, message] : cases) {
+    try {
+      readMeshFile(path);
+      ADD_FAILURE() << path << " was read";
+    } catch (const MeshFileError& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+  }
+}
+
 // A .glb whose buffer (its BIN chunk) is declared longer than the chunk: the image's buffer
 // view would be read from past the end of the file. Refused before Assimp reads it.
 TEST(ModelAppearance, GlbImageOutsideTheFileIsRefused) {
