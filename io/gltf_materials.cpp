@@ -144,6 +144,16 @@ void listOtherMaps(const aiMaterial& material, std::vector<std::string>& not_dra
   }
 }
 
+// Per-material state a GL program would set around the draw, which the scene decides here.
+void listBlending(const aiMaterial& material, std::vector<std::string>& not_drawn) {
+  const std::string alpha_mode = text(material, "$mat.gltf.alphaMode").value_or("OPAQUE");
+  if (alpha_mode != "OPAQUE") noteOnce(not_drawn, "alphaMode " + alpha_mode + " (drawn opaque)");
+  const aiMaterialProperty* two_sided = property(material, "$mat.twosided");
+  if (two_sided && two_sided->mDataLength >= 1 && two_sided->mData[0] != 0) {
+    noteOnce(not_drawn, "doubleSided (the scene's light_model decides two-sided lighting)");
+  }
+}
+
 int hexDigit(char c) {
   if (c >= '0' && c <= '9') return c - '0';
   if (c >= 'a' && c <= 'f') return c - 'a' + 10;
@@ -186,6 +196,7 @@ std::vector<FileMaterial> gltfMaterials(const std::string& path, const aiScene& 
       checkFiniteMaterial(path, i, material.material);
       material.base_color_texture = baseColorTexture(path, scene, *file, not_drawn);
       listOtherMaps(*file, not_drawn);
+      listBlending(*file, not_drawn);
     }
     materials.push_back(std::move(material));
   }

@@ -15,7 +15,8 @@
 // GLB buffer view: Assimp's "*N" textures) as its encoded bytes; the sampler's filters and
 // wraps as GL enums (0 where the file gives none). What a material holds and is not drawn
 // (normal, occlusion, metallic-roughness, emissive and other maps; a base-colour texture on
-// a second UV set) is appended to `not_drawn`, once per kind. Refused with MeshFileError: a
+// a second UV set; alphaMode BLEND or MASK; doubleSided) is appended to `not_drawn`, once
+// per kind. Refused with MeshFileError: a
 // "*N" texture that names no embedded image, or one Assimp decoded to texels (glTF images
 // stay encoded), or a factor too large for a float. embeddedImageBytes is what the embedded images take (for the memory limit).
 #ifndef FFRASTER_IO_GLTF_MATERIALS_H

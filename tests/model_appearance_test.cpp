@@ -273,8 +273,8 @@ TEST(ModelAppearance, EngineHasItsThirtyFourMaterials) {
   EXPECT_EQ(std::count(used.begin(), used.end(), true), 34);
 }
 
-// A triangle with COLOR_0, two UV sets, a material with every factor, a texture by a
-// percent-encoded uri with its own sampler, a normal map and an extension.
+// A triangle with COLOR_0, two UV sets, a blended double-sided material with every factor,
+// a texture by a percent-encoded uri with its own sampler, a normal map and an extension.
 std::string writeColouredTriangle() {
   const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
   const float colors[12] = {1, 0, 0, 1, 0, 1, 0, 0.5f, 0.25f, 0.5f, 0.75f, 1};
@@ -288,7 +288,7 @@ std::string writeColouredTriangle() {
   const std::string gltf = R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_materials_unlit"],
     "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
     "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "COLOR_0": 1, "TEXCOORD_0": 2, "TEXCOORD_1": 3}, "material": 0}]}],
-    "materials": [{"name": "painted", "emissiveFactor": [0.125, 0.25, 0.375], "normalTexture": {"index": 0},
+    "materials": [{"name": "painted", "alphaMode": "BLEND", "doubleSided": true, "emissiveFactor": [0.125, 0.25, 0.375], "normalTexture": {"index": 0},
       "pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.25, 1, 1], "metallicFactor": 1, "roughnessFactor": 0.5,
                                "baseColorTexture": {"index": 0}}}],
     "textures": [{"source": 0, "sampler": 0}], "images": [{"uri": "my%20image.png"}],
@@ -328,7 +328,8 @@ TEST(ModelAppearance, GltfColoursTexcoordsMaterialAndWhatIsNotDrawn) {
   ASSERT_EQ(mesh.draws.size(), 1u);
   EXPECT_EQ(mesh.draws[0].material, 0);
   EXPECT_EQ(std::count(warnings.begin(), warnings.end(), '\n'), 1) << warnings;
-  for (const char* item : {"not drawn: ", "normal maps", "a second UV set", "extension KHR_materials_unlit"}) {
+  for (const char* item : {"not drawn: ", "normal maps", "a second UV set", "extension KHR_materials_unlit",
+                           "alphaMode BLEND (drawn opaque)", "doubleSided"}) {
     EXPECT_NE(warnings.find(item), std::string::npos) << item << " in " << warnings;
   }
 }
