@@ -667,3 +667,52 @@ TEST(SceneFileLoad, ErrorsNameTheFile) {
 
 }  // namespace
 }  // namespace ffraster
+
+namespace ffraster {
+namespace {
+
+// Section: appearance and colour material (the model-look fields).
+
+TEST(SceneFileAppearance, ColorMaterialTakesABoolOrFaceAndMode) {
+  EXPECT_FALSE(parseScene("{}").state.color_material.has_value());
+  const ColorMaterial off = *parseScene(R"({"state": {"color_material": false}})").state.color_material;
+  EXPECT_FALSE(off.enabled);
+  const ColorMaterial on = *parseScene(R"({"state": {"color_material": true}})").state.color_material;
+  EXPECT_TRUE(on.enabled);
+  EXPECT_EQ(on.face, MaterialFace::kFrontAndBack);
+  EXPECT_EQ(on.mode, ColorMaterialMode::kAmbientAndDiffuse);
+  const ColorMaterial chosen =
+      *parseScene(R"({"state": {"color_material": {"face": "back", "mode": "specular"}}})").state.color_material;
+  EXPECT_TRUE(chosen.enabled);
+  EXPECT_EQ(chosen.face, MaterialFace::kBack);
+  EXPECT_EQ(chosen.mode, ColorMaterialMode::kSpecular);
+  for (const char* text : {R"({"state": {"color_material": false}})",
+                           R"({"state": {"color_material": {"face": "front", "mode": "emission"}}})",
+                           R"({"objects": [{"shape": "mesh", "file": "m.ply", "appearance": "scene"}]})"}) {
+    const std::string json = sceneToJson(parseScene(text));
+    EXPECT_EQ(sceneToJson(parseScene(json)), json) << text;
+  }
+  EXPECT_EQ(parseScene(sceneToJson(parseScene(R"({"state": {"color_material": {"mode": "diffuse"}}})")))
+                .state.color_material->mode,
+            ColorMaterialMode::kDiffuse);
+}
+
+TEST(SceneFileAppearance, AppearanceIsAMeshFieldWithTwoValues) {
+  EXPECT_EQ(parseScene(R"({"object": {"shape": "mesh", "file": "m.ply"}})").objects[0].appearance, Appearance::kFile);
+  EXPECT_EQ(parseScene(R"({"object": {"shape": "mesh", "file": "m.ply", "appearance": "scene"}})").objects[0].appearance,
+            Appearance::kScene);
+  expectErrors({
+      {R"({"object": {"appearance": "scene"}})", "object.appearance: only a mesh has this field, not a torus"},
+      {R"({"object": {"shape": "mesh", "file": "m.ply", "appearance": "files"}})",
+       R"(object.appearance: "files" is not "file" or "scene")"},
+      {R"({"state": {"color_material": "on"}})",
+       R"(state.color_material: expected true, false or an object with "face" and "mode", got "on")"},
+      {R"({"state": {"color_material": {"face": "both"}}})",
+       R"(state.color_material.face: "both" is not "front", "back" or "front_and_back")"},
+      {R"({"state": {"color_material": {"mode": "diffuse", "shininess": 1}}})",
+       "state.color_material.shininess: unknown key"},
+  });
+}
+
+}  // namespace
+}  // namespace ffraster
