@@ -11,6 +11,7 @@
 #include <pybind11/stl.h>
 
 #include <cstring>
+#include <optional>
 
 namespace py = pybind11;
 
@@ -45,9 +46,22 @@ std::vector<glm::vec<N, float>> vectorsFrom(const py::array_t<T, py::array::c_st
 
 // The package's Mesh has checked shapes, dtypes, finiteness and index range; this copies the
 // arrays once into the renderer's own vectors.
+using FloatRows = std::optional<py::array_t<float, py::array::c_style>>;
+
+// Optional per-vertex rows of `width` floats (colours 4, texture coordinates 2).
+template <int N>
+std::vector<glm::vec<N, float>> optionalRows(const FloatRows& rows, std::size_t count, const char* name) {
+  if (!rows) return {};
+  if (rows->ndim() != 2 || rows->shape(1) != N || std::size_t(rows->shape(0)) != count) {
+    throw py::value_error(std::string("NativeMesh: expected (N, ") + std::to_string(N) + ") " + name);
+  }
+  return vectorsFrom<float, N>(*rows);
+}
+
 Mesh meshFromArrays(const py::array_t<float, py::array::c_style>& positions,
                     const py::array_t<float, py::array::c_style>& normals,
-                    const py::array_t<std::uint32_t, py::array::c_style>& indices) {
+                    const py::array_t<std::uint32_t, py::array::c_style>& indices, const FloatRows& colors,
+                    const FloatRows& texcoords) {
   if (positions.ndim() != 2 || positions.shape(1) != 3 || normals.ndim() != 2 || normals.shape(1) != 3 ||
       normals.shape(0) != positions.shape(0) || indices.ndim() != 2 || indices.shape(1) != 3) {
     throw py::value_error("NativeMesh: expected (N, 3) positions and normals and (M, 3) indices");
@@ -59,6 +73,8 @@ Mesh meshFromArrays(const py::array_t<float, py::array::c_style>& positions,
   for (std::uint32_t index : mesh.indices) {
     if (index >= mesh.positions.size()) throw py::value_error("NativeMesh: an index is out of range");
   }
+  mesh.colors = optionalRows<4>(colors, mesh.positions.size(), "colors");
+  mesh.texcoords = optionalRows<2>(texcoords, mesh.positions.size(), "texture coordinates");
   return mesh;
 }
 
@@ -66,7 +82,8 @@ Mesh meshFromArrays(const py::array_t<float, py::array::c_style>& positions,
 
 void bindScene(py::module_& m) {
   py::class_<Mesh>(m, "NativeMesh", "A mesh's arrays as the renderer draws them (use ffraster.Mesh)")
-      .def(py::init(&meshFromArrays), py::arg("positions"), py::arg("normals"), py::arg("indices"))
+      .def(py::init(&meshFromArrays), py::arg("positions"), py::arg("normals"), py::arg("indices"),
+           py::arg("colors") = py::none(), py::arg("texcoords") = py::none())
       .def_property_readonly("vertex_count", &Mesh::vertexCount)
       .def_property_readonly("triangle_count", &Mesh::triangleCount);
   py::class_<Scene>(m, "NativeScene", "A checked scene (use ffraster.Scene)")

@@ -17,11 +17,12 @@ def _numpy():
     return numpy
 
 
-def _vectors(name, array, count=None):
+def _vectors(name, array, count=None, widths=(3,)):
     np = _numpy()
     array = np.asarray(array)
-    if array.ndim != 2 or array.shape[1] != 3:
-        raise ValueError(f"{name}: expected shape (N, 3), got {array.shape}")
+    if array.ndim != 2 or array.shape[1] not in widths:
+        shapes = " or ".join(f"(N, {w})" for w in widths)
+        raise ValueError(f"{name}: expected shape {shapes}, got {array.shape}")
     if count is not None and array.shape[0] != count:
         raise ValueError(f"{name}: {array.shape[0]} rows, but positions has {count}")
     if array.dtype != np.float32:
@@ -64,18 +65,29 @@ def area_weighted_normals(positions, indices):
 class Mesh:
     """A triangle mesh: positions (N, 3) float32, indices (M, 3) integers (counter-clockwise
     seen from the front), normals (N, 3) float32 or None for area-weighted ones.
+    colors (N, 3) or (N, 4) float32 (RGB gets alpha 1) are vertex colours: drawn unlit as
+    they are, lit through colour material (GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE unless
+    the scene's state.color_material says otherwise), as a model file's are. uvs (N, 2)
+    float32 are texture coordinates (s, t), kept with the mesh and written by write_ply;
+    texturing is not drawn yet.
 
     Put it in a scene with scene.add_mesh(mesh, name=..., transform=..., material=...).
     """
 
-    def __init__(self, positions, indices, normals=None):
+    def __init__(self, positions, indices, normals=None, colors=None, uvs=None):
+        np = _numpy()
         self.positions = _vectors("positions", positions)
-        self.indices = _triangles(indices, self.positions.shape[0])
+        count = self.positions.shape[0]
+        self.indices = _triangles(indices, count)
         if normals is None:
             self.normals = area_weighted_normals(self.positions, self.indices)
         else:
-            self.normals = _vectors("normals", normals, self.positions.shape[0])
-        self._native = _core.NativeMesh(self.positions, self.normals, self.indices)
+            self.normals = _vectors("normals", normals, count)
+        self.colors = None if colors is None else _vectors("colors", colors, count, widths=(3, 4))
+        if self.colors is not None and self.colors.shape[1] == 3:
+            self.colors = np.concatenate([self.colors, np.ones((count, 1), np.float32)], axis=1)
+        self.uvs = None if uvs is None else _vectors("uvs", uvs, count, widths=(2,))
+        self._native = _core.NativeMesh(self.positions, self.normals, self.indices, self.colors, self.uvs)
 
     @classmethod
     def from_file(cls, path, normals="auto"):

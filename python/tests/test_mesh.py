@@ -130,3 +130,30 @@ def test_write_ply_reads_back_to_the_same_arrays(tmp_path):
     with pytest.raises(ffraster.SceneError) as error:
         ffraster.Mesh.from_file(tmp_path / "quad.txt")
     assert error.value.path == str(tmp_path / "quad.txt")
+
+
+def test_vertex_colours_draw_as_a_model_files_do(tmp_path):
+    positions, indices = quad()
+    colors = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 0]], np.float32)
+    mesh = ffraster.Mesh(positions, indices, colors=colors, uvs=positions[:, :2])
+    assert mesh.colors.shape == (4, 4) and np.all(mesh.colors[:, 3] == 1)
+    document = {"image": {"width": 64, "height": 48}, "camera": {"eye": [0, 0, 5], "up": [0, 1, 0]},
+                "lights": [{"position": [0, 0, 1, 0]}], "state": {"lighting": False}}
+    scene = ffraster.Scene.from_dict(document)
+    scene.add_mesh(mesh, replace=True)
+    unlit = ffraster.render(scene).color
+    red, blue = unlit[34, 23], unlit[14, 41]  # near the red vertex (-1, -1) and the blue one (1, 1)
+    assert red[0] > 150 > red[2] and blue[2] > 150 > blue[0], (red, blue)
+    # The same arrays as a PLY file (write_ply keeps colours and texture coordinates) draw
+    # the same bytes, lit (through colour material) and unlit.
+    mesh.write_ply(tmp_path / "quad.ply")
+    for lighting in (False, True):
+        document["state"]["lighting"] = lighting
+        from_arrays = ffraster.Scene.from_dict(document)
+        from_arrays.add_mesh(mesh, replace=True)
+        from_file = ffraster.Scene.from_dict(dict(document, objects=[{"shape": "mesh", "file": str(tmp_path / "quad.ply")}]))
+        assert np.array_equal(ffraster.render(from_arrays).color, ffraster.render(from_file).color), lighting
+    with pytest.raises(ValueError, match=r"colors: expected shape \(N, 3\) or \(N, 4\)"):
+        ffraster.Mesh(positions, indices, colors=colors[:, :2])
+    with pytest.raises(ValueError, match="uvs: dtype float64"):
+        ffraster.Mesh(positions, indices, uvs=positions[:, :2].astype(np.float64))
