@@ -98,6 +98,10 @@ Mesh meshObjectGeometry(const SurfaceObject& object, const MeshReader& read_mesh
 PreparedScene::PreparedScene(Scene scene, const MeshReader& read_mesh) : scene_(std::move(scene)) {
   objects_.reserve(scene_.objects.size());
   for (const SurfaceObject& object : scene_.objects) {
+    if (object.texture) {
+      std::cerr << "ffraster: warning: object '" << object.name << "': texture " << object.texture->file
+                << " not drawn (texturing is not implemented yet)\n";
+    }
     Object prepared;
     if (object.shape == Shape::kMesh) {
       prepared.geometry = meshObjectGeometry(object, read_mesh);

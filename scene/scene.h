@@ -11,6 +11,8 @@
 #define FFRASTER_SCENE_SCENE_H
 
 #include <raster/pipeline_state.h>
+#include <raster/texture_environment.h>
+#include <raster/texture_sampling.h>
 
 #include <glm/glm.hpp>
 
@@ -82,12 +84,21 @@ struct TransformOp {
   glm::vec4 values{0.0f};  // rotate: degrees, x, y, z; translate/scale: x, y, z, unused
 };
 
+// object.texture: GL_TEXTURE_2D on one unit (GL 2.1 3.8), an RGBA8 image from a PNG or JPEG.
+struct ObjectTexture {
+  std::string file;  // as written, or, read with loadSceneFile, joined to the scene file's directory
+  SamplerState sampler{};
+  TextureEnvMode env_mode = TextureEnvMode::Modulate;
+  std::vector<TransformOp> transform;  // the texture matrix, ops as in the model transform
+};
+
 struct SurfaceObject {
   Shape shape = Shape::kTorus;
   std::string name = "object0";           // "object<i>" (i: index in objects) unless named
   std::string file;                       // mesh only: the model file
   MeshNormals normals = MeshNormals::kAuto;  // mesh only
   Appearance appearance = Appearance::kFile;  // mesh only
+  std::optional<ObjectTexture> texture;  // for a mesh, replaces its file's base-colour texture
   float major_radius = 1.0f;
   float minor_radius = 0.4f;
   glm::ivec2 segments{64, 128};  // quads along u and v; the plane's default is {64, 64}

@@ -336,6 +336,19 @@ constexpr NameTable<ColorMaterialMode> kColorMaterialModeNames[] = {
     {"diffuse", ColorMaterialMode::kDiffuse},
     {"specular", ColorMaterialMode::kSpecular},
     {"ambient_and_diffuse", ColorMaterialMode::kAmbientAndDiffuse}};
+constexpr NameTable<MinFilter> kMinFilterNames[] = {{"nearest", MinFilter::Nearest},
+                                                    {"linear", MinFilter::Linear},
+                                                    {"nearest_mipmap_nearest", MinFilter::NearestMipmapNearest},
+                                                    {"linear_mipmap_nearest", MinFilter::LinearMipmapNearest},
+                                                    {"nearest_mipmap_linear", MinFilter::NearestMipmapLinear},
+                                                    {"linear_mipmap_linear", MinFilter::LinearMipmapLinear}};
+constexpr NameTable<MagFilter> kMagFilterNames[] = {{"nearest", MagFilter::Nearest}, {"linear", MagFilter::Linear}};
+constexpr NameTable<TextureWrap> kTextureWrapNames[] = {{"repeat", TextureWrap::Repeat},
+                                                        {"clamp_to_edge", TextureWrap::ClampToEdge},
+                                                        {"mirrored_repeat", TextureWrap::MirroredRepeat}};
+constexpr NameTable<TextureEnvMode> kTextureEnvModeNames[] = {{"modulate", TextureEnvMode::Modulate},
+                                                              {"replace", TextureEnvMode::Replace},
+                                                              {"decal", TextureEnvMode::Decal}};
 constexpr NameTable<BumpNormals> kBumpNormalsNames[] = {{"base", BumpNormals::kBase},
                                                         {"tbn", BumpNormals::kTbn},
                                                         {"analytic", BumpNormals::kAnalytic},
@@ -702,6 +715,20 @@ void readMeshFields(SurfaceObject& object, const ObjectFields& fields, const std
 
 Material parseMaterial(const Json& value, const std::string& path, Material material);
 
+ObjectTexture parseTexture(const Json& value, const std::string& path) {
+  ObjectTexture texture;
+  const ObjectFields fields(value, path, {"file", "min_filter", "mag_filter", "wrap_s", "wrap_t", "env_mode", "transform"});
+  if (!fields.find("file")) fail(path, "a texture needs \"file\", the path of a PNG or JPEG image");
+  fields.read("file", texture.file, readNonEmptyString);
+  fields.read("min_filter", texture.sampler.min_filter, enumOf(kMinFilterNames));
+  fields.read("mag_filter", texture.sampler.mag_filter, enumOf(kMagFilterNames));
+  fields.read("wrap_s", texture.sampler.wrap_s, enumOf(kTextureWrapNames));
+  fields.read("wrap_t", texture.sampler.wrap_t, enumOf(kTextureWrapNames));
+  fields.read("env_mode", texture.env_mode, enumOf(kTextureEnvModeNames));
+  fields.read("transform", texture.transform, parseTransform);
+  return texture;
+}
+
 // `index` names the default; `defaults` gives the materials an object without its own takes;
 // `with_materials`: objects in `objects` may have their own, the single `object` may not.
 SurfaceObject parseObject(const Json& value, const std::string& path, std::size_t index,
@@ -713,7 +740,7 @@ SurfaceObject parseObject(const Json& value, const std::string& path, std::size_
   const ObjectFields fields(value, path,
                             {"shape", "name", "file", "normals", "major_radius", "minor_radius",
                              "segments", "bumps", "evaluate", "transform", "color", "material",
-                             "back_material", "appearance"});
+                             "back_material", "appearance", "texture"});
   fields.read("shape", object.shape, enumOf(kShapeNames));
   checkShapeKeys(object, fields);
   if (!with_materials) {
@@ -729,6 +756,11 @@ SurfaceObject parseObject(const Json& value, const std::string& path, std::size_
   }
   fields.read("transform", object.transform, parseTransform);
   fields.read("color", object.color, readVec4);
+  if (fields.find("texture")) {
+    ObjectTexture texture;
+    fields.read("texture", texture, parseTexture);
+    object.texture = std::move(texture);
+  }
   // As at the top level: a given back_material starts from the GL defaults, an omitted one
   // is the object's front material when the object gives one, else the scene's back material.
   const auto readOwnMaterial = [](const Json& v, const std::string& p) { return parseMaterial(v, p, Material{}); };
@@ -990,6 +1022,19 @@ Json transformOpJson(const TransformOp& op) {
 Json materialJson(const Material& material);
 
 // Every field the object's shape has, and its resolved name and materials.
+Json textureJson(const ObjectTexture& texture) {
+  Json json = Json::object();
+  json["file"] = texture.file;
+  json["min_filter"] = nameOf(texture.sampler.min_filter, kMinFilterNames);
+  json["mag_filter"] = nameOf(texture.sampler.mag_filter, kMagFilterNames);
+  json["wrap_s"] = nameOf(texture.sampler.wrap_s, kTextureWrapNames);
+  json["wrap_t"] = nameOf(texture.sampler.wrap_t, kTextureWrapNames);
+  json["env_mode"] = nameOf(texture.env_mode, kTextureEnvModeNames);
+  json["transform"] = Json::array();
+  for (const TransformOp& op : texture.transform) json["transform"].push_back(transformOpJson(op));
+  return json;
+}
+
 Json objectJson(const SurfaceObject& object) {
   Json json = Json::object();
   json["shape"] = nameOf(object.shape, kShapeNames);
@@ -1008,6 +1053,7 @@ Json objectJson(const SurfaceObject& object) {
   json["transform"] = Json::array();
   for (const TransformOp& op : object.transform) json["transform"].push_back(transformOpJson(op));
   json["color"] = floatsJson(object.color);
+  if (const std::optional<ObjectTexture>& texture = object.texture) json["texture"] = textureJson(*texture);
   json["material"] = materialJson(object.material);
   json["back_material"] = materialJson(object.back_material);
   return json;
@@ -1120,10 +1166,12 @@ Scene loadSceneFile(const std::string& path, const SceneReadOptions& options) {
   Scene scene = parseScene(text, options);
   // Model files are named relative to the scene file.
   const std::filesystem::path directory = std::filesystem::path(path).parent_path();
+  const auto relativeToScene = [&directory](std::string& file) {
+    if (std::filesystem::path(file).is_relative()) file = (directory / file).lexically_normal().string();
+  };
   for (SurfaceObject& object : scene.objects) {
-    if (object.shape == Shape::kMesh && std::filesystem::path(object.file).is_relative()) {
-      object.file = (directory / object.file).lexically_normal().string();
-    }
+    if (object.shape == Shape::kMesh) relativeToScene(object.file);
+    if (object.texture) relativeToScene(object.texture->file);
   }
   return scene;
 }

@@ -716,3 +716,49 @@ TEST(SceneFileAppearance, AppearanceIsAMeshFieldWithTwoValues) {
 
 }  // namespace
 }  // namespace ffraster
+
+namespace ffraster {
+namespace {
+
+TEST(SceneFileTexture, EveryFieldParsesAndRoundTrips) {
+  const Scene scene = parseScene(R"({"object": {"shape": "plane", "texture": {"file": "checker.png",
+      "min_filter": "linear_mipmap_nearest", "mag_filter": "nearest", "wrap_s": "clamp_to_edge",
+      "wrap_t": "mirrored_repeat", "env_mode": "decal", "transform": [{"scale": [4, 4, 1]}]}}})");
+  const ObjectTexture& texture = *scene.objects[0].texture;
+  EXPECT_EQ(texture.file, "checker.png");
+  EXPECT_EQ(texture.sampler.min_filter, MinFilter::LinearMipmapNearest);
+  EXPECT_EQ(texture.sampler.mag_filter, MagFilter::Nearest);
+  EXPECT_EQ(texture.sampler.wrap_s, TextureWrap::ClampToEdge);
+  EXPECT_EQ(texture.sampler.wrap_t, TextureWrap::MirroredRepeat);
+  EXPECT_EQ(texture.env_mode, TextureEnvMode::Decal);
+  ASSERT_EQ(texture.transform.size(), 1u);
+  const std::string json = sceneToJson(scene);
+  EXPECT_EQ(sceneToJson(parseScene(json)), json);
+  const ObjectTexture defaults = *parseScene(R"({"object": {"texture": {"file": "t.jpg"}}})").objects[0].texture;
+  EXPECT_EQ(defaults.sampler.min_filter, MinFilter::NearestMipmapLinear);  // GL's defaults
+  EXPECT_EQ(defaults.sampler.mag_filter, MagFilter::Linear);
+  EXPECT_EQ(defaults.sampler.wrap_s, TextureWrap::Repeat);
+  EXPECT_EQ(defaults.env_mode, TextureEnvMode::Modulate);
+  EXPECT_FALSE(parseScene("{}").objects[0].texture.has_value());
+}
+
+TEST(SceneFileTexture, RefusalsNameTheField) {
+  expectErrors({
+      {R"({"object": {"texture": {}}})", R"(object.texture: a texture needs "file", the path of a PNG or JPEG image)"},
+      {R"({"object": {"texture": {"file": "t.png", "min_filter": "mipmap"}}})",
+       R"(object.texture.min_filter: "mipmap" is not "nearest", "linear", "nearest_mipmap_nearest", "linear_mipmap_nearest", "nearest_mipmap_linear" or "linear_mipmap_linear")"},
+      {R"({"object": {"texture": {"file": "t.png", "wrap_s": "clamp"}}})",
+       R"(object.texture.wrap_s: "clamp" is not "repeat", "clamp_to_edge" or "mirrored_repeat")"},
+      {R"({"object": {"texture": {"file": "t.png", "env": "decal"}}})", "object.texture.env: unknown key"},
+      {R"({"object": {"texture": "t.png"}})", R"(object.texture: expected an object, got "t.png")"},
+  });
+}
+
+TEST(SceneFileTexture, TextureFileIsRelativeToTheSceneFile) {
+  const TempDir dir;
+  const Scene scene = loadSceneFile(dir.write("s.json", R"({"object": {"texture": {"file": "img/t.png"}}})"));
+  EXPECT_EQ(scene.objects[0].texture->file, dir.path() + "/img/t.png");
+}
+
+}  // namespace
+}  // namespace ffraster
