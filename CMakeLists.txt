@@ -72,6 +72,7 @@ if(NOT FFRASTER_CORE_ONLY)
   include(ffrasterFindOpenImageIO)
   find_package(OpenEXR REQUIRED)
   find_package(PNG REQUIRED)
+  find_package(JPEG REQUIRED)  # texture images (io/texture_file.h): libjpeg-turbo
   find_package(ZLIB REQUIRED)
   find_package(CLI11 REQUIRED)
   find_package(PkgConfig REQUIRED)

@@ -5,7 +5,7 @@ file(GLOB FFRASTER_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 list(FILTER FFRASTER_IO_SOURCES EXCLUDE REGEX "_test\\.cpp$")
 add_library(ffraster_io STATIC ${FFRASTER_IO_SOURCES})
 target_link_libraries(ffraster_io PUBLIC ffraster_scene
-  PRIVATE OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::LIBDEFLATE PNG::PNG ZLIB::ZLIB TBB::tbb ${CMAKE_DL_LIBS})
+  PRIVATE OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::LIBDEFLATE PNG::PNG JPEG::JPEG ZLIB::ZLIB TBB::tbb ${CMAKE_DL_LIBS})
 # Where the loader looks for the OpenImageIO module once installed (io/oiio_loader.h).
 target_compile_definitions(ffraster_io PRIVATE
   FFRASTER_INSTALL_LIBDIR="${CMAKE_INSTALL_FULL_LIBDIR}" FFRASTER_RELATIVE_LIBDIR="${CMAKE_INSTALL_LIBDIR}")

@@ -255,6 +255,7 @@ void appendImageData(std::string& out, int width, int height, const std::uint8_t
 
 struct PngReadError {
   std::string message;
+  std::string first_warning;  // refuses the file when PngDecodeOptions::strict
 };
 
 extern "C" void throwPngError(png_structp png, png_const_charp message) {
@@ -263,11 +264,29 @@ extern "C" void throwPngError(png_structp png, png_const_charp message) {
   png_longjmp(png, 1);
 }
 
-extern "C" void ignorePngWarning(png_structp, png_const_charp) {}
+// Warnings are noted, not thrown: libpng expects its warning callback to return.
+extern "C" void notePngWarning(png_structp png, png_const_charp message) {
+  auto* error = static_cast<PngReadError*>(png_get_error_ptr(png));
+  if (error->first_warning.empty()) error->first_warning = message;
+}
 
 struct FileCloser {
   void operator()(std::FILE* file) const { std::fclose(file); }
 };
+
+// Bytes in memory, read through png_set_read_fn.
+struct PngMemorySource {
+  const std::uint8_t* data = nullptr;
+  std::size_t size = 0;
+  std::size_t position = 0;
+};
+
+extern "C" void readPngMemory(png_structp png, png_bytep out, png_size_t length) {
+  auto* source = static_cast<PngMemorySource*>(png_get_io_ptr(png));
+  if (length > source->size - source->position) png_error(png, "the data ends early (truncated)");
+  std::memcpy(out, source->data + source->position, length);
+  source->position += length;
+}
 
 void collectText(png_structp png, png_infop info, FileMetadata& text) {
   png_textp entries = nullptr;
@@ -279,19 +298,38 @@ void collectText(png_structp png, png_infop info, FileMetadata& text) {
   }
 }
 
+void applyLimits(png_structp png, const PngDecodeOptions& options) {
+  if (options.max_width > 0 && options.max_height > 0) {
+    png_set_user_limits(png, options.max_width, options.max_height);
+  }
+  if (options.max_chunk_bytes > 0) png_set_chunk_malloc_max(png, options.max_chunk_bytes);
+  if (!options.strict) return;
+  png_set_benign_errors(png, 0);
+  png_set_crc_action(png, PNG_CRC_ERROR_QUIT, PNG_CRC_ERROR_QUIT);
+  // Negative count: every chunk but IHDR, PLTE, tRNS, IDAT and IEND, known or not.
+  png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, nullptr, -1);
+}
+
 // Asks libpng for 8-bit RGBA whatever the file holds.
-void requestRgba8(png_structp png, png_infop info) {
+void requestRgba8(png_structp png, png_infop info, const PngDecodeOptions& options) {
   png_set_expand(png);
-  png_set_strip_16(png);
+  if (options.round_16_bit) {
+    png_set_scale_16(png);
+  } else {
+    png_set_strip_16(png);
+  }
   png_set_gray_to_rgb(png);
   png_set_add_alpha(png, 0xff, PNG_FILLER_AFTER);
   png_set_interlace_handling(png);
   png_read_update_info(png, info);
 }
 
-// The libpng calls; returns false after a libpng error (error.message set).
-bool decodePng(std::FILE* file, PngContents& contents, PngReadError& error) {
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, throwPngError, ignorePngWarning);
+// The libpng calls, reading `file` or else `memory`; returns false after a libpng error
+// (error.message set). Every C++ object lives from before the setjmp: a longjmp skips no
+// destructor.
+bool decodePng(std::FILE* file, PngMemorySource* memory, const PngDecodeOptions& options, PngContents& contents,
+               PngReadError& error) {
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, throwPngError, notePngWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   png_infop end_info = info ? png_create_info_struct(png) : nullptr;
   if (!end_info) {
@@ -304,9 +342,14 @@ bool decodePng(std::FILE* file, PngContents& contents, PngReadError& error) {
     png_destroy_read_struct(&png, &info, &end_info);
     return false;
   }
-  png_init_io(png, file);
+  if (file) {
+    png_init_io(png, file);
+  } else {
+    png_set_read_fn(png, memory, readPngMemory);
+  }
+  applyLimits(png, options);
   png_read_info(png, info);
-  requestRgba8(png, info);
+  requestRgba8(png, info, options);
   Rgba8Image& image = contents.image;
   image.width = int(png_get_image_width(png, info));
   image.height = int(png_get_image_height(png, info));
@@ -315,7 +358,10 @@ bool decodePng(std::FILE* file, PngContents& contents, PngReadError& error) {
   adviseHugePages(image.pixels.data(), bytes);  // an HD image: 2 thousand page faults otherwise
   image.pixels.resize(bytes);
   rows.resize(std::size_t(image.height));
-  for (int y = 0; y < image.height; ++y) rows[y] = image.pixels.data() + std::size_t(y) * image.width * 4;
+  for (int y = 0; y < image.height; ++y) {
+    const int row = options.bottom_row_first ? image.height - 1 - y : y;
+    rows[y] = image.pixels.data() + std::size_t(row) * image.width * 4;
+  }
   png_read_image(png, rows.data());
   png_read_end(png, end_info);
   collectText(png, info, contents.text);
@@ -360,7 +406,18 @@ PngContents readPng(const std::string& path) {
   if (!file) throw IoError(systemErrorMessage(path, errno));
   PngContents contents;
   PngReadError error;
-  if (!decodePng(file.get(), contents, error)) throw ImageFileError(path + ": " + error.message);
+  if (!decodePng(file.get(), nullptr, PngDecodeOptions{}, contents, error)) {
+    throw ImageFileError(path + ": " + error.message);
+  }
+  return contents;
+}
+
+PngContents decodePngBytes(const std::uint8_t* data, std::size_t size, const PngDecodeOptions& options) {
+  PngMemorySource memory{data, size, 0};
+  PngContents contents;
+  PngReadError error;
+  if (!decodePng(nullptr, &memory, options, contents, error)) throw ImageFileError(error.message);
+  if (options.strict && !error.first_warning.empty()) throw ImageFileError(error.first_warning);
   return contents;
 }
 

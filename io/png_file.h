@@ -13,6 +13,9 @@
 // readPng decodes any PNG libpng can read into 8-bit RGBA (grey and palette expanded,
 // 16-bit reduced, a missing alpha opaque) with its text chunks; a truncated or corrupt file
 // (a bad CRC, a bad Adler-32, missing rows) throws ImageFileError naming the path.
+// decodePngBytes is the reader for files from elsewhere (textures, io/texture_file.h):
+// from bytes in memory, with the PngDecodeOptions below; it throws ImageFileError with
+// libpng's reason and no name (the caller names the image).
 #ifndef FFRASTER_IO_PNG_FILE_H
 #define FFRASTER_IO_PNG_FILE_H
 
@@ -38,6 +41,19 @@ struct PngContents {
 };
 PngContents readPng(const std::string& path);
 bool hasPngSignature(const std::string& path);
+
+struct PngDecodeOptions {
+  bool bottom_row_first = false;   // image.pixels starts with the file's last row
+  // 16-bit channels to round(v * 255 / 65535) (libpng's png_set_scale_16, GL's conversion of
+  // a normalised value) instead of readPng's high byte.
+  bool round_16_bit = false;
+  // libpng's warnings and benign errors refuse the file (a bad CRC in any chunk, extra or
+  // missing image data); every ancillary chunk but tRNS is skipped unread.
+  bool strict = false;
+  std::uint32_t max_width = 0, max_height = 0;  // png_set_user_limits; 0: libpng's defaults
+  std::size_t max_chunk_bytes = 0;              // png_set_chunk_malloc_max; 0: libpng's default
+};
+PngContents decodePngBytes(const std::uint8_t* data, std::size_t size, const PngDecodeOptions& options);
 
 }  // namespace ffraster
 

@@ -9,6 +9,7 @@ packages=(
   cmake g++ make pkg-config ca-certificates
   libglm-dev libtbb-dev libhwy-dev nlohmann-json3-dev libcli11-dev nettle-dev libdeflate-dev
   libopenimageio-dev openimageio-tools libopenexr-dev openexr libpng-dev zlib1g-dev
+  libjpeg-dev                       # texture images: libjpeg-turbo (io/texture_file.cpp)
   libassimp-dev                     # model files: glTF, GLB, binary STL (io/mesh_file.cpp)
   libgtest-dev libgmock-dev
   assimp-testmodels                 # test-only: real and broken models (/usr/share/assimp/models)
