@@ -7,6 +7,8 @@
 // jpeglib.h needs size_t and FILE declared before it.
 #include <cstdio>
 #include <jpeglib.h>
+#include <jerror.h>
+#include <jpegint.h>  // struct jpeg_inverse_dct: the IDCT of each component
 
 #include <algorithm>
 #include <cctype>
@@ -135,6 +137,11 @@ TextureImage decodePngTexture(const std::uint8_t* data, std::size_t size, const 
 
 // ---- JPEG ---------------------------------------------------------------------------------
 
+// libjpeg's C accurate integer IDCT (jidctint.c): exported by libjpeg62-turbo, declared in a
+// header it does not install.
+extern "C" void jpeg_idct_islow(j_decompress_ptr cinfo, jpeg_component_info* component, JCOEFPTR coefficients,
+                                JSAMPARRAY output, JDIMENSION output_column);
+
 // libjpeg's error manager, extended with the jump back into decodeJpegTexture.
 struct JpegErrors {
   jpeg_error_mgr manager;  // first: libjpeg sees a jpeg_error_mgr*
@@ -195,6 +202,30 @@ void requestRgba8(jpeg_decompress_struct& cinfo, std::uint64_t max_bytes) {
   cinfo.mem->max_memory_to_use = long(std::min<std::uint64_t>(max_bytes, LONG_MAX));
 }
 
+// After a libjpeg error: its own memory beyond the budget (a progressive file's coefficients,
+// 2 bytes a sample, can take more than the texture) or the reason for the refusal.
+[[noreturn]] void refuseJpeg(const std::string& label, const JpegSession& session, std::uint64_t max_bytes) {
+  const int code = session.errors.manager.msg_code;
+  if (code == JERR_NO_BACKING_STORE || code == JERR_OUT_OF_MEMORY) {
+    refuse(label, "decoding this JPEG takes more than the memory limit of " + std::to_string(max_bytes) +
+                      " bytes; raise it with --max-memory");
+  }
+  refuse(label, std::string("corrupt or unreadable JPEG: ") + session.errors.message);
+}
+
+// libjpeg-turbo's SIMD IDCTs (SSE2, AVX2, NEON) compute in 16-bit lanes, its C IDCT in 32
+// bits: they agree on every coefficient an 8-bit image produces, but a file's coefficients
+// can be anything, and where they overflow x86 and ARM64 give different bytes. So every
+// component goes through the C IDCT (set after jpeg_start_decompress, which picks the
+// IDCTs; the one output pass keeps them). Upsampling and colour conversion keep their SIMD
+// code: their inputs are 8-bit samples, on which it equals the C code.
+void useTheCIdct(const std::string& label, jpeg_decompress_struct& cinfo) {
+  for (int c = 0; c < cinfo.num_components; ++c) {
+    if (cinfo.comp_info[c].DCT_scaled_size != DCTSIZE) refuse(label, "libjpeg chose a scaled IDCT");
+    cinfo.idct->inverse_DCT[c] = jpeg_idct_islow;
+  }
+}
+
 // Between the setjmp and the end, no C++ object is constructed while libjpeg runs: its
 // longjmp skips no destructor.
 TextureImage decodeJpegTexture(const std::uint8_t* data, std::size_t size, const std::string& label,
@@ -204,7 +235,7 @@ TextureImage decodeJpegTexture(const std::uint8_t* data, std::size_t size, const
   session.cinfo.err = jpeg_std_error(&session.errors.manager);
   session.errors.manager.error_exit = jpegErrorExit;
   session.errors.manager.emit_message = jpegEmitMessage;
-  if (setjmp(session.errors.jump)) refuse(label, std::string("corrupt or unreadable JPEG: ") + session.errors.message);
+  if (setjmp(session.errors.jump)) refuseJpeg(label, session, max_bytes);
   jpeg_create_decompress(&session.cinfo);
   session.created = true;
   session.progress.progress_monitor = jpegCountScans;
@@ -215,6 +246,7 @@ TextureImage decodeJpegTexture(const std::uint8_t* data, std::size_t size, const
   checkSize(label, session.cinfo.image_width, session.cinfo.image_height, max_bytes);
   requestRgba8(session.cinfo, max_bytes);
   jpeg_start_decompress(&session.cinfo);
+  useTheCIdct(label, session.cinfo);
   if (session.cinfo.output_components != 4 || session.cinfo.output_width != session.cinfo.image_width ||
       session.cinfo.output_height != session.cinfo.image_height) {
     refuse(label, "libjpeg did not decode the JPEG to full-size RGBA");

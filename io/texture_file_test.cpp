@@ -163,6 +163,8 @@ struct JpegSpec {
   J_COLOR_SPACE color_space = JCS_RGB;
   bool progressive = false;
   bool arithmetic = false;
+  bool full_chroma = false;           // 4:4:4 instead of libjpeg's default 4:2:0
+  int quality = 90;
   std::vector<jpeg_scan_info> scans;  // a custom scan script, if any
   Bytes pixels;                       // width * height * components, top row first
 };
@@ -180,7 +182,10 @@ Bytes encodeJpeg(const JpegSpec& spec) {
   cinfo.input_components = spec.components;
   cinfo.in_color_space = spec.color_space;
   jpeg_set_defaults(&cinfo);
-  jpeg_set_quality(&cinfo, 90, TRUE);
+  jpeg_set_quality(&cinfo, spec.quality, TRUE);
+  for (int c = 0; spec.full_chroma && c < cinfo.num_components; ++c) {
+    cinfo.comp_info[c].h_samp_factor = cinfo.comp_info[c].v_samp_factor = 1;
+  }
   if (spec.progressive) jpeg_simple_progression(&cinfo);
   if (!spec.scans.empty()) {
     cinfo.scan_info = spec.scans.data();
@@ -218,6 +223,20 @@ std::size_t jpegFrameSizeOffset(const Bytes& jpeg) {
   }
   ADD_FAILURE() << "no SOF marker";
   return 0;
+}
+
+// Every entry of the JPEG's 8-bit quantisation tables set to `value`: the entropy-coded
+// coefficients stay valid, their dequantised values grow beyond any 8-bit image's.
+void setQuantTables(Bytes& jpeg, std::uint8_t value) {
+  for (std::size_t at = 2; at + 4 < jpeg.size() && jpeg[at + 1] != 0xda;) {
+    const std::size_t length = std::size_t(jpeg[at + 2]) << 8 | jpeg[at + 3];
+    if (jpeg[at + 1] == 0xdb) {
+      for (std::size_t table = at + 4; table < at + 2 + length; table += 65) {
+        std::fill(jpeg.begin() + std::ptrdiff_t(table + 1), jpeg.begin() + std::ptrdiff_t(table + 65), value);
+      }
+    }
+    at += 2 + length;
+  }
 }
 
 std::uint32_t checksum(const TextureImage& image) {
@@ -376,6 +395,20 @@ TEST(TextureFile, JpegBytesArePinned) {
   EXPECT_EQ(checksum(decode(encodeJpeg(gradientJpeg(3, JCS_RGB)))), 4084928498u);
 }
 
+TEST(TextureFile, JpegCoefficientsNoImageHasDecodeAsLibjpegsCIdctDoes) {
+  // Quality 100, then every quantiser 255: dequantised coefficients overflow the 16-bit
+  // lanes of libjpeg-turbo's SIMD IDCTs, which then give other bytes on x86 (AVX2, SSE2) and
+  // on ARM64 (NEON). The pinned value is its C IDCT's, the bytes of JSIMD_FORCENONE=1 on
+  // both (docs/bad-input.md).
+  JpegSpec spec = gradientJpeg(3, JCS_RGB);
+  spec.quality = 100;
+  std::uint32_t state = 7;
+  for (std::uint8_t& sample : spec.pixels) sample = std::uint8_t((state = state * 1664525u + 1013904223u) >> 24);
+  Bytes jpeg = encodeJpeg(spec);
+  setQuantTables(jpeg, 255);
+  EXPECT_EQ(checksum(decode(jpeg)), 275986133u);
+}
+
 TEST(TextureFile, JpegIsBottomRowFirstAndOpaque) {
   JpegSpec spec = gradientJpeg(1, JCS_GRAYSCALE);
   std::fill(spec.pixels.begin(), spec.pixels.begin() + spec.width * 8, 0);      // top half black
@@ -518,6 +551,21 @@ TEST(TextureFileRefusals, OverTheMemoryBudget) {
             "tex: 16 x 16 texels need 1364 bytes with their mipmaps, more than the memory limit of 1000 bytes; "
             "raise it with --max-memory");
   EXPECT_EQ(decode(jpeg, 1364).width, 16);
+}
+
+TEST(TextureFileRefusals, JpegDecoderOverTheMemoryBudget) {
+  // A progressive 4:4:4 colour JPEG keeps 6 bytes of coefficients a texel while it decodes,
+  // more than its texture's 16/3: within the texture budget, over libjpeg's.
+  JpegSpec spec;
+  spec.width = spec.height = 256;
+  spec.progressive = true;
+  spec.full_chroma = true;
+  for (int i = 0; i < 256 * 256 * 3; ++i) spec.pixels.push_back(std::uint8_t(i % 251));
+  const Bytes jpeg = encodeJpeg(spec);
+  const std::uint64_t texture = textureBytesWithMipmaps(256, 256);
+  EXPECT_EQ(refusal(jpeg, "tex", texture),
+            "tex: decoding this JPEG takes more than the memory limit of 349524 bytes; raise it with --max-memory");
+  EXPECT_EQ(decode(jpeg, 2 * texture).width, 256);
 }
 
 TEST(TextureFileRefusals, CmykJpeg) {
