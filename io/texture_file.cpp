@@ -191,7 +191,7 @@ void checkJpegColours(const std::string& label, const jpeg_decompress_struct& ci
   }
 }
 
-// The decoder settings that decide the bytes, set explicitly (docs/bad-input.md).
+// The decoder settings that decide the bytes, set explicitly (docs/determinism.md).
 void requestRgba8(jpeg_decompress_struct& cinfo, std::uint64_t max_bytes) {
   cinfo.out_color_space = JCS_EXT_RGBA;  // alpha 255; grey replicated
   cinfo.dct_method = JDCT_ISLOW;

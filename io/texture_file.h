@@ -11,8 +11,9 @@
 // to round(v * 255 / 65535), the value GL's own conversion of a normalised 16-bit channel
 // gives; no gamma or colour-space conversion. JPEG (libjpeg-turbo): grey, YCbCr or RGB,
 // baseline, progressive or arithmetic-coded, decoded with the accurate integer IDCT
-// (JDCT_ISLOW), fancy upsampling and no block smoothing, whose bytes are the same on every
-// CPU (docs/bad-input.md says how that was checked).
+// (JDCT_ISLOW, libjpeg's C code for every component), fancy upsampling and no block
+// smoothing, whose bytes are the same on every CPU, for every file (docs/determinism.md
+// says how that was checked).
 //
 // Refused with TextureFileError, whose message starts with the path or label: a missing,
 // unreadable or directory path; data that is neither PNG nor JPEG (the message says what it

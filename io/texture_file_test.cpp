@@ -571,6 +571,7 @@ TEST(TextureFileRefusals, JpegDecoderOverTheMemoryBudget) {
 TEST(TextureFileRefusals, CmykJpeg) {
   EXPECT_EQ(refusal(encodeJpeg(gradientJpeg(4, JCS_CMYK))),
             "tex: a CMYK JPEG; a texture JPEG is grey or colour (YCbCr or RGB)");
+  EXPECT_EQ(refusal(encodeJpeg(gradientJpeg(2, JCS_UNKNOWN))), "tex: a JPEG of 2 components; a texture is grey or colour");
 }
 
 TEST(TextureFileRefusals, JpegWithTooManyScans) {
