@@ -3,6 +3,7 @@
 #include <io/texture_file.h>
 
 #include <io/png_file.h>
+#include <raster/texture_object.h>
 
 // jpeglib.h needs size_t and FILE declared before it.
 #include <cstdio>
@@ -265,14 +266,7 @@ TextureImage decodeJpegTexture(const std::uint8_t* data, std::size_t size, const
 }  // namespace
 
 std::uint64_t textureBytesWithMipmaps(int width, int height) {
-  std::uint64_t bytes = 0;
-  std::uint64_t w = std::uint64_t(std::max(width, 1)), h = std::uint64_t(std::max(height, 1));
-  for (;;) {
-    bytes += w * h * 4;
-    if (w == 1 && h == 1) return bytes;
-    w = std::max<std::uint64_t>(1, w / 2);
-    h = std::max<std::uint64_t>(1, h / 2);
-  }
+  return textureBytesNeeded(std::max(width, 1), std::max(height, 1));  // the texture object's own count
 }
 
 TextureImage decodeTextureBytes(const std::uint8_t* data, std::size_t size, const std::string& label,
