@@ -45,6 +45,7 @@ SetupContext makeSetupContext(const PipelineState& state, const VertexShader& sh
   // Unlit vertices of one colour fill a triangle with it: flat set-up gives the same bytes.
   layout.flat = state.raster.shade_model == ShadeModel::kFlat || (!lighting.enabled && !shader.unlitColorsVary());
   layout.aovs = framebuffer.hasAovs();
+  layout.textured = state.texture.enabled && state.texture.object != nullptr;
   return setup;
 }
 
@@ -58,7 +59,7 @@ class DrawContext {
               DrawWorkspace& workspace)
       : framebuffer_(framebuffer), grid_(framebuffer), viewport_{framebuffer.width(), framebuffer.height()},
         setup_(makeSetupContext(state, shader, framebuffer)),
-        fragment_{state.raster.depth_test, setup_.layout},
+        fragment_{state.raster.depth_test, setup_.layout, 0, &state.texture},
         vertices_(shader, viewport_, setup_.layout, workspace.vertices), chunk_sets_(workspace.chunk_sets),
         tile_buffers_(workspace.tile_buffers) {}
 

@@ -2,16 +2,20 @@
 //
 // Contract: this is what glLight*, glMaterial*, glLightModel*, glShadeModel, glCullFace,
 // glFrontFace, glColorMaterial, glEnable(GL_DEPTH_TEST/GL_NORMALIZE/GL_RESCALE_NORMAL/GL_LIGHTING/
-// GL_COLOR_MATERIAL) and the
+// GL_COLOR_MATERIAL/GL_TEXTURE_2D), glBindTexture, glTexParameter, glTexEnv and the
 // matrix stacks would hold at draw time. Defaults are OpenGL's (GL 2.1 tables 6.9-6.11).
 // Light positions and spot directions are stored in eye coordinates, as GL stores them
 // after transforming them by the modelview current when glLightfv was called (2.14.1).
 #ifndef FFRASTER_RASTER_PIPELINE_STATE_H
 #define FFRASTER_RASTER_PIPELINE_STATE_H
 
+#include <raster/texture_environment.h>
+#include <raster/texture_sampling.h>
+
 #include <glm/glm.hpp>
 
 #include <array>
+#include <memory>
 
 namespace ffraster {
 
@@ -86,11 +90,23 @@ struct TransformState {
   bool rescale_normal = false;  // GL_RESCALE_NORMAL
 };
 
+// Texture unit 0 (GL 2.1 section 3.8): GL_TEXTURE_2D with its bound texture object, the
+// object's sampler parameters, the unit's environment mode and the texture matrix
+// (glMatrixMode(GL_TEXTURE)). A draw is textured when enabled and object is set.
+struct TextureState {
+  bool enabled = false;
+  std::shared_ptr<const TextureObject> object;
+  SamplerState sampler{};
+  TextureEnvMode env_mode = TextureEnvMode::Modulate;
+  glm::mat4 matrix{1.0f};
+};
+
 // Everything a draw reads besides its vertices and the framebuffer.
 struct PipelineState {
   TransformState transform{};
   LightingState lighting{};
   RasterState raster{};
+  TextureState texture{};
   // glColor: what an unlit vertex has, and what colour material reads, where the draw has
   // no colour array.
   glm::vec4 current_color{1.0f, 1.0f, 1.0f, 1.0f};

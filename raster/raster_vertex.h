@@ -26,17 +26,18 @@ inline constexpr int kBackSecondary = 12;   // rgba
 inline constexpr int kEyeNormal = 16;       // xyz
 inline constexpr int kEyePosition = 19;     // xyz
 inline constexpr int kUv = 22;              // uv
-inline constexpr int kCount = 24;
+inline constexpr int kTexCoord = 24;        // s, t, r, q (textured draws)
+inline constexpr int kCount = 28;
 }  // namespace varying
 
-// 128 bytes on a 64-byte boundary: what set-up reads of the common layout (window
+// 192 bytes on a 64-byte boundary: what set-up reads of the common layout (window
 // position and front primary colour) and what clipping tests (clip) share one line.
 struct alignas(64) RasterVertex {
   glm::vec4 clip{0.0f};
   glm::vec4 window{0.0f};
   float varyings[varying::kCount] = {};
 };
-static_assert(sizeof(RasterVertex) == 128, "two cache lines; the hot fields in the first");
+static_assert(sizeof(RasterVertex) == 192, "three cache lines; the hot fields in the first");
 
 namespace clip_plane {
 inline constexpr std::uint32_t kRight = 1u << 0;   // x > w
@@ -71,6 +72,11 @@ inline void setRasterPosition(const glm::vec4& clip, const Viewport& viewport, R
   if (computeClipMask(clip) == 0) r.window = viewport.toWindow(clip);
 }
 
+// The texture coordinate varyings (textured layouts).
+inline void setRasterTexCoord(const glm::vec4& texcoord, RasterVertex& r) {
+  for (int k = 0; k < 4; ++k) r.varyings[varying::kTexCoord + k] = texcoord[k];
+}
+
 // The varyings part of toRasterVertex.
 inline void setRasterVaryings(const ShadedVertex& v, RasterVertex& r) {
   const glm::vec4 colors[4] = {v.front.primary, v.front.secondary, v.back.primary, v.back.secondary};
@@ -87,6 +93,7 @@ inline RasterVertex toRasterVertex(const ShadedVertex& v, const Viewport& viewpo
   RasterVertex r;
   setRasterPosition(v.clip, viewport, r);
   setRasterVaryings(v, r);
+  setRasterTexCoord(v.texcoord, r);
   return r;
 }
 

@@ -7,7 +7,12 @@
 // in the SIMD kernel, raster/rasterizer_simd.h), and for each covered sample: evaluates
 // window z, converts it to 24 bits and tests it against the depth buffer; on a pass
 // writes depth (if the test is enabled), the 8-bit colour and, with AOVs, the
-// renormalised eye normal, eye position and uv. Pixels of one tile are only ever written
+// renormalised eye normal, eye position and uv. A textured layout visits the samples by
+// aligned 2 x 2 quads, rows paired from the top as llvmpipe pairs them; a quad's
+// fragments outside the triangle still give their extrapolated texture coordinates for
+// its level of detail (llvmpipe's helper pixels), and each covered fragment's colour is
+// the texture environment of its primary colour and texel, plus the secondary colour
+// (colour sum). Pixels of one tile are only ever written
 // by one thread, and triangles reach a tile in primitive order, so the result does not
 // depend on how the work is scheduled. The tiles the clipped rectangle meets get their
 // pending clear first (Framebuffer::prepareRect).
@@ -28,6 +33,8 @@ struct FragmentState {
   bool depth_test = true;
   InterpolationLayout layout{};
   std::uint32_t object_id = 0;  // AOVs only: the id.object value of this draw
+  // Textured layouts only: the texture unit (its object, sampler and environment mode).
+  const TextureState* texture = nullptr;
 };
 
 void rasterizeTriangle(const TriangleSetup& setup, const FragmentState& state,

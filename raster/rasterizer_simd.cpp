@@ -462,6 +462,7 @@ HWY_INLINE void withShading(const FragmentState& state, Draw&& draw) {
 bool RasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, const PixelRect& r,
                        const RasterTarget& target) {
 #if FFRASTER_SIMD_KERNEL_TARGET
+  if (state.layout.textured) return false;  // textured layouts: the portable quad loop
   bool drawn = false;
   withShading(state, [&](const auto& shading) { drawn = rasterizeRect(setup, shading, r, target); });
   return drawn;
@@ -474,6 +475,7 @@ bool RasterizeRectSimd(const TriangleSetup& setup, const FragmentState& state, c
 bool RasterizeTriangleListsSimd(const TriangleList* lists, std::size_t list_count, const FragmentState& state,
                                 const PreparedTile& tile) {
 #if FFRASTER_SIMD_KERNEL_TARGET
+  if (state.layout.textured) return false;  // textured layouts: the portable quad loop
   withShading(state, [&](const auto& shading) {
     raster_detail::forEachTriangle(lists, list_count, [&](const TriangleSetup& setup) {
       PixelRect r;

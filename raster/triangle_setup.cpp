@@ -201,6 +201,11 @@ void setupPlanes(const SetupContext& context, const RasterVertex* const (&v)[3],
   if (context.layout.aovs) {
     for (int k = 0; k < kAovPlanes; ++k) out.extras->aov[k] = builder.perspectivePlane(v, varying::kEyeNormal + k);
   }
+  if (context.layout.textured) {
+    for (int k = 0; k < kTexCoordPlanes; ++k) {
+      out.extras->texcoord[k] = builder.perspectivePlane(v, varying::kTexCoord + k);
+    }
+  }
 }
 
 bool setupFromSnapped(const SetupContext& context, const RasterVertex& v0, const RasterVertex& v1,

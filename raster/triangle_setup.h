@@ -53,22 +53,30 @@ struct InterpolationLayout {
   // linker propagates into the fragment shader, so it is never interpolated.
   bool flat = false;
   bool aovs = false;               // interpolate eye normal, eye position and uv
+  // Interpolate the texture coordinates (s, t, r, q), always smooth (GL_FLAT is for
+  // colours only), and sample the draw's texture per 2 x 2 quad.
+  bool textured = false;
 };
 
 inline constexpr int kColorPlanes = 4;  // rgba
 inline constexpr int kAovPlanes = 8;
 
-// The planes only some layouts interpolate: the secondary colour (separate specular) and
-// the AOV values. Kept apart from TriangleSetup so that a common draw's set-ups take three
+inline constexpr int kTexCoordPlanes = 4;  // s, t, r, q
+
+// The planes only some layouts interpolate: the secondary colour (separate specular), the
+// AOV values and the texture coordinates. Kept apart from TriangleSetup so that a common draw's set-ups take three
 // cache lines, not five (a frame's set-ups are tens of megabytes: docs/performance.md,
 // "Set-up records: 192 bytes, streamed").
 struct TriangleSetupExtras {
   AttributePlane secondary[kColorPlanes];  // secondary rgba, added to the primary
   AttributePlane aov[kAovPlanes];          // eye normal xyz, eye position xyz, uv (a / w planes)
+  AttributePlane texcoord[kTexCoordPlanes];  // s, t, r, q (a / w planes)
 };
 
 // Whether a draw of this layout fills (and reads) a TriangleSetupExtras per set-up.
-inline bool needsSetupExtras(const InterpolationLayout& layout) { return layout.separate_specular || layout.aovs; }
+inline bool needsSetupExtras(const InterpolationLayout& layout) {
+  return layout.separate_specular || layout.aovs || layout.textured;
+}
 
 // 192 bytes on a 64-byte boundary: what a common draw sets up and rasterizes.
 struct alignas(64) TriangleSetup {

@@ -147,7 +147,7 @@ unsigned setupPositionsLanes(const SetupContext& context, const SetupInput* in, 
 // slots: the primary colour, the secondary colour, and the eight AOV values as two groups.
 // A group's base slot is per triangle (two-sided lighting picks the back colours of back
 // faces); its four planes go to a per-triangle target.
-constexpr int kMaxVaryingGroups = 4;
+constexpr int kMaxVaryingGroups = 5;
 constexpr int kMaxPlanes = 2 + 4 * kMaxVaryingGroups;  // z, 1 / w, then four a group
 
 struct VaryingGroups {
@@ -291,6 +291,10 @@ VaryingGroups varyingGroupsOf(const InterpolationLayout& layout, unsigned accept
     add([](int, bool) { return varying::kEyeNormal; }, [](TriangleSetup& o) { return o.extras->aov; });
     add([](int, bool) { return varying::kEyeNormal + 4; }, [](TriangleSetup& o) { return o.extras->aov + 4; });
   }
+  if (layout.textured) {
+    static_assert(kTexCoordPlanes == 4, "one group");
+    add([](int, bool) { return varying::kTexCoord; }, [](TriangleSetup& o) { return o.extras->texcoord; });
+  }
   return groups;
 }
 
@@ -314,7 +318,8 @@ void setupPlanesLanes(const InterpolationLayout& layout, const GroupVertices& v,
     case 1: planesOfGroup<1>(v, groups, planes); break;
     case 2: planesOfGroup<2>(v, groups, planes); break;
     case 3: planesOfGroup<3>(v, groups, planes); break;
-    default: planesOfGroup<4>(v, groups, planes); break;
+    case 4: planesOfGroup<4>(v, groups, planes); break;
+    default: planesOfGroup<5>(v, groups, planes); break;
   }
   auto planeOf = [&](int p, int t) -> AttributePlane {
     return {planes[p][0].lane[t], planes[p][1].lane[t], planes[p][2].lane[t]};

@@ -74,6 +74,7 @@ void toRasterVertices(const ShadedVertex* shaded, std::size_t count, const Viewp
       return secondary ? colors.secondary : colors.primary;
     }, r);
     if (layout.aovs) setRasterVaryings(v, r);
+    if (layout.textured) setRasterTexCoord(v.texcoord, r);
   }
 }
 
@@ -81,7 +82,14 @@ FixedFunctionVertexProcessing::FixedFunctionVertexProcessing(const PipelineState
     : transform_(state.transform),
       lighting_(state.lighting),
       lighting_enabled_(state.lighting.enabled),
-      current_color_(state.current_color) {}
+      current_color_(state.current_color),
+      texture_matrix_(state.texture.matrix),
+      texture_matrix_identity_(state.texture.matrix == glm::mat4(1.0f)) {}
+
+glm::vec4 FixedFunctionVertexProcessing::textureCoordinate(const glm::vec2& st) const {
+  const glm::vec4 in(st, 0.0f, 1.0f);
+  return texture_matrix_identity_ ? in : transformPoint(texture_matrix_, in);
+}
 
 namespace {
 float clampUnit(float x) {
@@ -93,8 +101,9 @@ glm::vec4 clampUnit(const glm::vec4& c) { return {clampUnit(c.x), clampUnit(c.y)
 
 ShadedVertex FixedFunctionVertexProcessing::process(const glm::vec3& object_position,
                                                     const glm::vec3& object_normal, const glm::vec2& uv,
-                                                    const glm::vec4* color) const {
+                                                    const glm::vec4* color, const glm::vec2* texcoord) const {
   ShadedVertex out;
+  out.texcoord = textureCoordinate(texcoord ? *texcoord : glm::vec2(0.0f));
   const glm::vec4 eye = transform_.eyePosition(object_position);
   out.clip = transform_.clipPosition(object_position);
   out.eye_position = glm::vec3(eye);
@@ -209,17 +218,21 @@ void FixedFunctionVertexProcessing::processLanes(const glm::vec3* positions, con
 
 void FixedFunctionVertexProcessing::processBatch(const glm::vec3* positions, const glm::vec3* normals,
                                                  const glm::vec2* uvs, std::size_t count, ShadedVertex* out,
-                                                 const glm::vec4* colors) const {
+                                                 const glm::vec4* colors, const glm::vec2* texcoords) const {
   if (count >= kShortestLaneRun && vertexLanesAvailable()) {
     processLanes(positions, normals, colors, count,
                  [&](std::size_t k, int real, const VertexLanes& lanes, const FaceColorLanes& front,
                      const FaceColorLanes& back) {
                    stage_detail::storeShadedLanes(lanes, front, back, uvs ? uvs + k : nullptr, real, out + k);
+                   for (int i = 0; i < real; ++i) {
+                     out[k + i].texcoord = textureCoordinate(texcoords ? texcoords[k + i] : glm::vec2(0.0f));
+                   }
                  });
     return;
   }
   for (std::size_t k = 0; k < count; ++k) {
-    out[k] = process(positions[k], normals[k], uvs ? uvs[k] : glm::vec2(0.0f), colors ? &colors[k] : nullptr);
+    out[k] = process(positions[k], normals[k], uvs ? uvs[k] : glm::vec2(0.0f), colors ? &colors[k] : nullptr,
+                     texcoords ? &texcoords[k] : nullptr);
   }
 }
 
@@ -228,19 +241,24 @@ void FixedFunctionVertexProcessing::processBatch(const glm::vec3* positions, con
 void FixedFunctionVertexProcessing::processBatchRaster(const glm::vec3* positions, const glm::vec3* normals,
                                                        const glm::vec2* uvs, std::size_t count,
                                                        const Viewport& viewport, const InterpolationLayout& layout,
-                                                       RasterVertex* out, const glm::vec4* colors) const {
+                                                       RasterVertex* out, const glm::vec4* colors,
+                                                       const glm::vec2* texcoords) const {
   if (count >= kShortestLaneRun && vertexLanesAvailable()) {
     processLanes(positions, normals, colors, count,
                  [&](std::size_t k, int real, const VertexLanes& lanes, const FaceColorLanes& front,
                      const FaceColorLanes& back) {
                    stage_detail::storeRasterLanes(lanes, front, back, uvs ? uvs + k : nullptr, real, viewport, layout,
                                                   out + k);
+                   if (!layout.textured) return;
+                   for (int i = 0; i < real; ++i) {
+                     setRasterTexCoord(textureCoordinate(texcoords ? texcoords[k + i] : glm::vec2(0.0f)), out[k + i]);
+                   }
                  });
     return;
   }
   shadeThroughBuffer(count, viewport, layout, out, [&](std::size_t done, std::size_t n, ShadedVertex* shaded) {
     processBatch(positions + done, normals + done, uvs ? uvs + done : nullptr, n, shaded,
-                 colors ? colors + done : nullptr);
+                 colors ? colors + done : nullptr, texcoords ? texcoords + done : nullptr);
   });
 }
 
@@ -248,7 +266,8 @@ void FixedFunctionVertexShader::shade(std::size_t first, std::size_t count,
                                       ShadedVertex* out) const {
   processing_.processBatch(arrays_.positions + first, arrays_.normals + first,
                            arrays_.uvs ? arrays_.uvs + first : nullptr, count, out,
-                           arrays_.colors ? arrays_.colors + first : nullptr);
+                           arrays_.colors ? arrays_.colors + first : nullptr,
+                           arrays_.texcoords ? arrays_.texcoords + first : nullptr);
 }
 
 }  // namespace ffraster
@@ -264,7 +283,8 @@ void FixedFunctionVertexShader::shadeRaster(std::size_t first, std::size_t count
                                             const InterpolationLayout& layout, RasterVertex* out) const {
   processing_.processBatchRaster(arrays_.positions + first, arrays_.normals + first,
                                  arrays_.uvs ? arrays_.uvs + first : nullptr, count, viewport, layout, out,
-                                 arrays_.colors ? arrays_.colors + first : nullptr);
+                                 arrays_.colors ? arrays_.colors + first : nullptr,
+                                 arrays_.texcoords ? arrays_.texcoords + first : nullptr);
 }
 
 }  // namespace ffraster

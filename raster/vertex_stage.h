@@ -39,6 +39,8 @@ struct ShadedVertex {
   glm::vec3 eye_position{0.0f};
   glm::vec3 eye_normal{0.0f};  // as used for lighting (after normalize/rescale)
   glm::vec2 uv{0.0f};          // surface parameters, carried for the AOVs
+  // (s, t, r, q) after the texture matrix (a textured draw interpolates it).
+  glm::vec4 texcoord{0.0f, 0.0f, 0.0f, 1.0f};
 };
 
 class VertexShader {
@@ -72,16 +74,25 @@ class FixedFunctionVertexProcessing {
   // color: the vertex's colour (a colour array's entry), or null for the current colour.
   // Unlit, the vertex has that colour; lit, colour material reads it. Vertex colours are
   // clamped to [0, 1] as lit ones are (2.14.6; llvmpipe clamps every vertex colour).
+  // texcoord: the vertex's (s, t) (a texture coordinate array's entry), or null for the
+  // current texture coordinate (0, 0); see textureCoordinate.
   ShadedVertex process(const glm::vec3& object_position, const glm::vec3& object_normal,
-                       const glm::vec2& uv, const glm::vec4* color = nullptr) const;
+                       const glm::vec2& uv, const glm::vec4* color = nullptr,
+                       const glm::vec2* texcoord = nullptr) const;
   // out[k] = process(positions[k], normals[k], uvs ? uvs[k] : (0, 0), colors ? &colors[k] :
-  // null) for k < count.
+  // null, texcoords ? &texcoords[k] : null) for k < count.
   void processBatch(const glm::vec3* positions, const glm::vec3* normals, const glm::vec2* uvs,
-                    std::size_t count, ShadedVertex* out, const glm::vec4* colors = nullptr) const;
-  // toRasterVertices of processBatch(positions, normals, uvs, count, colors).
+                    std::size_t count, ShadedVertex* out, const glm::vec4* colors = nullptr,
+                    const glm::vec2* texcoords = nullptr) const;
+  // toRasterVertices of processBatch(positions, normals, uvs, count, colors, texcoords).
   void processBatchRaster(const glm::vec3* positions, const glm::vec3* normals, const glm::vec2* uvs,
                           std::size_t count, const Viewport& viewport, const InterpolationLayout& layout,
-                          RasterVertex* out, const glm::vec4* colors = nullptr) const;
+                          RasterVertex* out, const glm::vec4* colors = nullptr,
+                          const glm::vec2* texcoords = nullptr) const;
+  // The texture coordinate output of Mesa's fixed-function program for (s, t, 0, 1): the
+  // input itself with an identity texture matrix (the program then has no transform), else
+  // the matrix applied as a MUL and three unfused MADs, column by column, as the MVP is.
+  glm::vec4 textureCoordinate(const glm::vec2& st) const;
   // process(p, ...).clip, without lighting.
   glm::vec4 clipPosition(const glm::vec3& object_position) const {
     return transform_.clipPosition(object_position);
@@ -101,6 +112,8 @@ class FixedFunctionVertexProcessing {
   VertexLighting lighting_;
   bool lighting_enabled_;
   glm::vec4 current_color_;
+  glm::mat4 texture_matrix_;
+  bool texture_matrix_identity_;
 };
 
 // Vertex arrays, as glVertexPointer / glNormalPointer / glTexCoordPointer would give them.
@@ -110,6 +123,8 @@ struct VertexArrays {
   const glm::vec2* uvs = nullptr;  // optional
   std::size_t count = 0;
   const glm::vec4* colors = nullptr;  // optional (glColorPointer); else the current colour
+  // optional (glTexCoordPointer, two floats); else the current texture coordinate (0, 0)
+  const glm::vec2* texcoords = nullptr;
 };
 
 // Fixed-function vertex processing of vertex arrays.

@@ -33,7 +33,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 using DF = hn::CappedTag<float, kVertexLanes>;
 using VF = hn::Vec<DF>;
 
-constexpr int kShadedFloats = 28;
+constexpr int kShadedFloats = 32;
 
 // The records of the first `count` (at most kVertexLanes) lanes, a bit each.
 HWY_INLINE unsigned firstRecords(int count) { return (1u << count) - 1; }

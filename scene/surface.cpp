@@ -557,6 +557,49 @@ Mesh buildMesh(const SurfaceObject& object) {
   return mesh;
 }
 
+namespace {
+
+// The torus of buildMesh re-indexed on a (segments + 1)^2 grid whose last row and column
+// copy the first, with s = i / segments.x, t = j / segments.y.
+Mesh torusWithSeamVertices(const Mesh& closed, const glm::ivec2& segments) {
+  const int columns = segments.x + 1, rows = segments.y + 1;
+  Mesh mesh;
+  const std::size_t count = static_cast<std::size_t>(columns) * rows;
+  mesh.positions.reserve(count);
+  mesh.normals.reserve(count);
+  mesh.uvs.reserve(count);
+  mesh.texcoords.reserve(count);
+  for (int j = 0; j < rows; ++j) {
+    for (int i = 0; i < columns; ++i) {
+      const std::size_t from = static_cast<std::size_t>(j % segments.y) * segments.x + i % segments.x;
+      mesh.positions.push_back(closed.positions[from]);
+      mesh.normals.push_back(closed.normals[from]);
+      mesh.uvs.push_back(closed.uvs[from]);
+      mesh.texcoords.push_back({static_cast<float>(static_cast<double>(i) / segments.x),
+                                static_cast<float>(static_cast<double>(j) / segments.y)});
+    }
+  }
+  mesh.indices.reserve(closed.indices.size());
+  const auto at = [columns](int i, int j) { return static_cast<std::uint32_t>(j * columns + i); };
+  for (int j = 0; j < segments.y; ++j) {
+    for (int i = 0; i < segments.x; ++i) {
+      // writeIndices' torus triangles (a, d, c), (a, c, b).
+      const std::uint32_t a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+      mesh.indices.insert(mesh.indices.end(), {a, d, c, a, c, b});
+    }
+  }
+  return mesh;
+}
+
+}  // namespace
+
+Mesh buildTexturedMesh(const SurfaceObject& object) {
+  Mesh mesh = buildMesh(object);
+  if (SurfaceModel(object).isTorus()) return torusWithSeamVertices(mesh, object.segments);
+  mesh.texcoords = mesh.uvs;
+  return mesh;
+}
+
 Mesh buildParameterGrid(const SurfaceObject& object) {
   const SurfaceModel model(object);
   const glm::ivec2 size = model.gridSize();

@@ -40,6 +40,12 @@ class SurfaceEvaluator {
 };
 
 Mesh buildMesh(const SurfaceObject& object);
+// buildMesh with the format's texture coordinates: the plane's s = u, t = v; the torus'
+// s = u / 2 pi, t = v / 2 pi, with its seam vertices duplicated (s = 1 along i =
+// segments.x, t = 1 along j = segments.y, positions and normals those of row and column 0)
+// so that no triangle's coordinates wrap from 1 back to 0. Same triangles in the same order.
+// (buildMesh alone, for untextured objects, keeps the closed torus.)
+Mesh buildTexturedMesh(const SurfaceObject& object);
 // The vertex-shader path's input: the same grid and triangles as buildMesh, but each
 // vertex carries only its (u, v) (positions and normals stay empty).
 Mesh buildParameterGrid(const SurfaceObject& object);

@@ -195,6 +195,43 @@ TEST(Surface, TorusSeamReusesTheFirstRowAndColumn) {
   }
 }
 
+TEST(Surface, TexturedTorusDuplicatesItsSeamAndKeepsItsTriangles) {
+  const glm::ivec2 segments{6, 9};
+  const SurfaceObject object = torusObject(segments);
+  const Mesh closed = buildMesh(object);
+  const Mesh textured = buildTexturedMesh(object);
+  EXPECT_TRUE(closed.texcoords.empty());
+  ASSERT_EQ(textured.vertexCount(), static_cast<std::size_t>((segments.x + 1) * (segments.y + 1)));
+  ASSERT_EQ(textured.texcoords.size(), textured.vertexCount());
+  ASSERT_EQ(textured.indices.size(), closed.indices.size());
+  for (std::size_t k = 0; k < closed.indices.size(); ++k) {
+    // The same corner: same position and normal bits, in the same triangle order.
+    expectSameBits(textured.positions[textured.indices[k]], closed.positions[closed.indices[k]], "corner");
+    expectSameBits(textured.normals[textured.indices[k]], closed.normals[closed.indices[k]], "corner normal");
+  }
+  // s = u / 2 pi and t = v / 2 pi, reaching 1 at the seams; no triangle spans more than a cell.
+  const auto& st = textured.texcoords;
+  EXPECT_EQ(st[0], glm::vec2(0.0f, 0.0f));
+  EXPECT_EQ(st[static_cast<std::size_t>(segments.x)], glm::vec2(1.0f, 0.0f));
+  EXPECT_EQ(st.back(), glm::vec2(1.0f, 1.0f));
+  for (std::size_t t = 0; t < textured.triangleCount(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec2 d = st[textured.indices[3 * t + k]] - st[textured.indices[3 * t + (k + 1) % 3]];
+      EXPECT_LE(std::fabs(d.x), 1.0f / segments.x + 1e-6f);
+      EXPECT_LE(std::fabs(d.y), 1.0f / segments.y + 1e-6f);
+    }
+  }
+}
+
+TEST(Surface, TexturedPlaneTakesItsUv) {
+  const SurfaceObject object = planeObject({5, 7});
+  const Mesh textured = buildTexturedMesh(object);
+  const Mesh plain = buildMesh(object);
+  EXPECT_EQ(textured.indices, plain.indices);
+  ASSERT_EQ(textured.texcoords.size(), plain.uvs.size());
+  for (std::size_t k = 0; k < plain.uvs.size(); ++k) EXPECT_EQ(textured.texcoords[k], plain.uvs[k]);
+}
+
 glm::dvec3 faceNormal(const Mesh& mesh, std::size_t triangle) {
   const glm::dvec3 p0(mesh.positions[mesh.indices[3 * triangle]]);
   const glm::dvec3 p1(mesh.positions[mesh.indices[3 * triangle + 1]]);

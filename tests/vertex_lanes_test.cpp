@@ -152,6 +152,7 @@ struct Vertices {
   std::vector<glm::vec3> positions, normals;
   std::vector<glm::vec2> uvs;
   std::vector<glm::vec4> colors;
+  std::vector<glm::vec2> texcoords;
 };
 
 Vertices randomVertices(Random& random, const PipelineState& state, std::size_t count, bool adversarial) {
@@ -174,14 +175,18 @@ Vertices randomVertices(Random& random, const PipelineState& state, std::size_t 
     glm::vec4 colour = random.colour();
     if (adversarial && random.chance(0.2f)) colour[random.below(4)] = adversarialFloat(random);
     v.colors.push_back(colour);
+    glm::vec2 texcoord(random.uniform(-2.0f, 2.0f), random.uniform(-2.0f, 2.0f));
+    if (adversarial && random.chance(0.2f)) texcoord[random.below(2)] = adversarialFloat(random);
+    v.texcoords.push_back(texcoord);
   }
   return v;
 }
 
 // Compares the batch with process() per vertex for batch lengths 1..kMaxLength.
 void expectBatchMatchesScalar(const PipelineState& state, const Vertices& v, bool with_uvs,
-                              bool with_colors = false) {
+                              bool with_colors = false, bool with_texcoords = false) {
   const glm::vec4* colors = with_colors ? v.colors.data() : nullptr;
+  const glm::vec2* texcoords = with_texcoords ? v.texcoords.data() : nullptr;
   const FixedFunctionVertexProcessing processing(state);
   const std::size_t count = v.positions.size();
   std::vector<ShadedVertex> batch(count);
@@ -189,13 +194,13 @@ void expectBatchMatchesScalar(const PipelineState& state, const Vertices& v, boo
   for (std::size_t length = 1; done < count; length = length % 21 + 1) {
     const std::size_t n = std::min(length, count - done);
     processing.processBatch(&v.positions[done], &v.normals[done], with_uvs ? &v.uvs[done] : nullptr, n,
-                            &batch[done], colors ? colors + done : nullptr);
+                            &batch[done], colors ? colors + done : nullptr, texcoords ? texcoords + done : nullptr);
     done += n;
   }
   int mismatches = 0;
   for (std::size_t k = 0; k < count; ++k) {
-    const ShadedVertex scalar = processing.process(v.positions[k], v.normals[k],
-                                                   with_uvs ? v.uvs[k] : glm::vec2(0.0f), colors ? colors + k : nullptr);
+    const ShadedVertex scalar = processing.process(v.positions[k], v.normals[k], with_uvs ? v.uvs[k] : glm::vec2(0.0f),
+                                                   colors ? colors + k : nullptr, texcoords ? texcoords + k : nullptr);
     if (std::memcmp(&scalar, &batch[k], sizeof scalar) != 0 && ++mismatches <= 3) {
       const auto* a = reinterpret_cast<const std::uint32_t*>(&scalar);
       const auto* b = reinterpret_cast<const std::uint32_t*>(&batch[k]);
@@ -216,11 +221,13 @@ void expectBatchMatchesScalar(const PipelineState& state, const Vertices& v, boo
 // batches of lengths 1..21, in one batch of every vertex (runs of 64 and more), and through
 // FixedFunctionVertexShader::shadeRaster from vertex 7 on. Every output starts from the
 // same junk bytes, so the fields a layout leaves alone must be left alone.
-void expectRasterBatchMatchesScalar(const PipelineState& state, const Vertices& v, bool with_colors = false) {
+void expectRasterBatchMatchesScalar(const PipelineState& state, const Vertices& v, bool with_colors = false,
+                                    bool with_texcoords = false) {
   const glm::vec4* colors = with_colors ? v.colors.data() : nullptr;
+  const glm::vec2* texcoords = with_texcoords ? v.texcoords.data() : nullptr;
   const FixedFunctionVertexProcessing processing(state);
   const FixedFunctionVertexShader shader(
-      state, {v.positions.data(), v.normals.data(), v.uvs.data(), v.positions.size(), colors});
+      state, {v.positions.data(), v.normals.data(), v.uvs.data(), v.positions.size(), colors, texcoords});
   const Viewport viewport{1920, 1080};
   const std::size_t count = v.positions.size();
   auto junk = [count] {
@@ -228,25 +235,28 @@ void expectRasterBatchMatchesScalar(const PipelineState& state, const Vertices& 
     std::memset(static_cast<void*>(vertices.data()), 0x5A, count * sizeof(RasterVertex));
     return vertices;
   };
-  for (int bits = 0; bits < 8; ++bits) {
+  for (int bits = 0; bits < 16; ++bits) {
     InterpolationLayout layout;
     layout.separate_specular = bits & 1;
     layout.two_sided = bits & 2;
     layout.aovs = bits & 4;
+    layout.textured = bits & 8;
     SCOPED_TRACE("layout " + std::to_string(bits));
     std::vector<RasterVertex> scalar = junk(), batches = junk(), whole = junk(), shaded = junk();
     for (std::size_t k = 0; k < count; ++k) {
-      const ShadedVertex vertex = processing.process(v.positions[k], v.normals[k], v.uvs[k], colors ? colors + k : nullptr);
+      const ShadedVertex vertex = processing.process(v.positions[k], v.normals[k], v.uvs[k], colors ? colors + k : nullptr,
+                                                     texcoords ? texcoords + k : nullptr);
       toRasterVertices(&vertex, 1, viewport, layout, &scalar[k]);
     }
     for (std::size_t done = 0, length = 1; done < count; length = length % 21 + 1) {
       const std::size_t n = std::min(length, count - done);
       processing.processBatchRaster(&v.positions[done], &v.normals[done], &v.uvs[done], n, viewport, layout,
-                                    &batches[done], colors ? colors + done : nullptr);
+                                    &batches[done], colors ? colors + done : nullptr,
+                                    texcoords ? texcoords + done : nullptr);
       done += n;
     }
     processing.processBatchRaster(v.positions.data(), v.normals.data(), v.uvs.data(), count, viewport, layout,
-                                  whole.data(), colors);
+                                  whole.data(), colors, texcoords);
     constexpr std::size_t kFirst = 7;
     std::copy_n(scalar.begin(), kFirst, shaded.begin());
     shader.shadeRaster(kFirst, count - kFirst, viewport, layout, &shaded[kFirst]);
@@ -302,6 +312,47 @@ TEST_P(VertexLanesKernel, ProcessBatchRasterMatchesScalarWithColorMaterial) {
     PipelineState state = randomState(random);
     randomColorMaterial(random, state);
     expectRasterBatchMatchesScalar(state, randomVertices(random, state, 150, s % 3 == 2), s % 4 != 3);
+  }
+}
+
+// A texture matrix with translation, scale, shear and projective terms (q varies).
+glm::mat4 randomTextureMatrix(Random& random) {
+  glm::mat4 m(1.0f);
+  for (int c = 0; c < 4; ++c) {
+    for (int r = 0; r < 4; ++r) m[c][r] = random.uniform(-2.0f, 2.0f);
+  }
+  return m;
+}
+
+TEST_P(VertexLanesKernel, TextureCoordinatesMatchScalarWithAndWithoutTextureMatrix) {
+  Random random(2718u);
+  for (int s = 0; s < 60; ++s) {
+    SCOPED_TRACE("state " + std::to_string(s));
+    PipelineState state = randomState(random);
+    if (s % 3 != 0) state.texture.matrix = randomTextureMatrix(random);
+    const Vertices v = randomVertices(random, state, 150, s % 4 == 3);
+    const bool with_texcoords = s % 5 != 4;  // else the current texture coordinate
+    expectBatchMatchesScalar(state, v, true, false, with_texcoords);
+    expectRasterBatchMatchesScalar(state, v, false, with_texcoords);
+  }
+}
+
+// Mesa's fixed-function program: (s, t, 0, 1) itself without a texture matrix, else a MUL
+// and three unfused MADs over the matrix columns.
+TEST(TextureCoordinate, IsTheInputOrTheTextureMatrixAppliedAsMulAndMads) {
+  Random random(161u);
+  PipelineState state;
+  const glm::vec2 st(0.3f, -1.7f);
+  EXPECT_EQ(FixedFunctionVertexProcessing(state).textureCoordinate(st), glm::vec4(0.3f, -1.7f, 0.0f, 1.0f));
+  state.texture.matrix = randomTextureMatrix(random);
+  const glm::mat4& m = state.texture.matrix;
+  const glm::vec4 got = FixedFunctionVertexProcessing(state).textureCoordinate(st);
+  for (int r = 0; r < 4; ++r) {
+    const float product_x = st.x * m[0][r];
+    const float sum_y = product_x + st.y * m[1][r];
+    const float sum_z = sum_y + 0.0f * m[2][r];
+    const float expected = sum_z + 1.0f * m[3][r];
+    EXPECT_EQ(got[r], expected) << "row " << r;
   }
 }
 

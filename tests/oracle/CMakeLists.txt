@@ -26,7 +26,8 @@ set(FFRASTER_CONFORMANCE_DEFINITIONS
   FFRASTER_CONFORMANCE_DIR="${PROJECT_SOURCE_DIR}/tests/conformance"
   FFRASTER_CONFORMANCE_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test-output/conformance")
 
-add_executable(ffraster_conformance_tests conformance_test.cpp color_material_test.cpp)
+add_executable(ffraster_conformance_tests conformance_test.cpp color_material_test.cpp
+  texture_draw_oracle_test.cpp)
 target_link_libraries(ffraster_conformance_tests PRIVATE ffraster_conformance_suite
   GTest::gtest GTest::gtest_main)
 target_compile_definitions(ffraster_conformance_tests PRIVATE ${FFRASTER_CONFORMANCE_DEFINITIONS})

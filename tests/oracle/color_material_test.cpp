@@ -5,6 +5,7 @@
 // mode, lit and unlit, and split into three draws with their own materials, must meet the
 // conformance thresholds (conformance_suite.h) against the oracle drawing the same arrays.
 #include <tests/oracle/conformance_suite.h>
+#include <tests/oracle/expect_conformance.h>
 
 #include <scene/scene_file.h>
 #include <scene/surface.h>
@@ -32,14 +33,7 @@ Mesh colouredTorus(const Scene& scene) {
 }
 
 void expectMatches(const Scene& scene, const Mesh& mesh, const std::string& name) {
-  const SceneRun run = runMesh(scene, mesh);
-  const ImageComparison& c = run.comparison;
-  std::cout << "[ scene    ] " << name << ": " << summarize(c) << "\n";
-  EXPECT_GE(c.percentIdentical(), kMinPercentIdentical) << name;
-  EXPECT_GE(c.percentWithinOne(), kMinPercentWithinOne) << name;
-  EXPECT_LE(c.percentCoverageMismatch(), kMaxPercentCoverageMismatch) << name;
-  EXPECT_GT(c.covered_both, 0) << name;
-  if (!run.passes()) writeComparisonImages(run, kOutputDir + "/" + name);
+  expectConformance(runMesh(scene, mesh), name, kOutputDir);
 }
 
 struct Tracking {

@@ -5,8 +5,11 @@
 
 #include <io/mesh_file.h>
 #include <raster/framebuffer.h>
+#include <raster/pipeline.h>
+#include <raster/vertex_stage.h>
 #include <scene/render.h>
 #include <scene/scene_file.h>
+#include <scene/scene_setup.h>
 #include <scene/surface.h>
 
 #include <OpenImageIO/imageio.h>
@@ -58,7 +61,8 @@ namespace {
 
 // ffraster's image is in; the oracle draws `meshes` (one draw each) and the two are compared.
 SceneRun compareWithOracle(const Scene& scene, const Plane<std::uint8_t>& ffraster,
-                           const std::vector<const Mesh*>& meshes, bool verbose) {
+                           const std::vector<const Mesh*>& meshes, bool verbose,
+                           const TextureState* texture = nullptr) {
   SceneRun run;
   run.width = scene.image.width;
   run.height = scene.image.height;
@@ -66,6 +70,7 @@ SceneRun compareWithOracle(const Scene& scene, const Plane<std::uint8_t>& ffrast
   run.ffraster.assign(ffraster.begin(), ffraster.end());
   OracleOptions options;
   options.verbose = verbose;
+  options.texture = texture;
   OracleImage gl = renderObjectsWithOpenGL(scene, meshes, options);
   run.opengl = std::move(gl.rgba);
   run.renderer = gl.renderer;
@@ -77,6 +82,20 @@ SceneRun compareWithOracle(const Scene& scene, const Plane<std::uint8_t>& ffrast
 
 SceneRun runMesh(const Scene& scene, const Mesh& mesh, bool verbose) {
   return compareWithOracle(scene, renderSceneMesh(scene, mesh).color(), {&mesh}, verbose);
+}
+
+SceneRun runTexturedMesh(const Scene& scene, const Mesh& mesh, const TextureState& texture, bool verbose) {
+  Framebuffer framebuffer(scene.image.width, scene.image.height);
+  framebuffer.clear(scene.image.clear_color);
+  PipelineState state = pipelineStateFor(scene);
+  state.lighting.color_material = colorMaterialFor(scene, mesh);
+  state.texture = texture;
+  const VertexArrays arrays{mesh.positions.data(), mesh.normals.data(), nullptr, mesh.vertexCount(),
+                            mesh.colors.empty() ? nullptr : mesh.colors.data(),
+                            mesh.texcoords.empty() ? nullptr : mesh.texcoords.data()};
+  const FixedFunctionVertexShader shader(state, arrays);
+  drawTriangles(state, shader, mesh.indices.data(), mesh.indices.size(), framebuffer);
+  return compareWithOracle(scene, framebuffer.color(), {&mesh}, verbose, &texture);
 }
 
 SceneRun runPrepared(const PreparedScene& prepared, bool verbose) {

@@ -13,6 +13,7 @@
 
 #include <tests/oracle/compare.h>
 
+#include <raster/pipeline_state.h>
 #include <scene/mesh.h>
 #include <scene/render.h>
 #include <scene/scene.h>
@@ -57,6 +58,11 @@ SceneRun runScene(const SceneEntry& entry, bool verbose = false);
 SceneRun runPrepared(const PreparedScene& prepared, bool verbose = false);
 // The two renderers on a given scene and mesh (no file involved).
 SceneRun runMesh(const Scene& scene, const Mesh& mesh, bool verbose = false);
+// The same with texture unit 0 (texture.enabled, texture.object set) for the scene's first
+// object, drawn with the mesh's texcoords: ffraster's pipeline as the scene's draw sets it
+// up (pipelineStateFor, colour material) plus `texture`; the oracle with
+// OracleOptions::texture.
+SceneRun runTexturedMesh(const Scene& scene, const Mesh& mesh, const TextureState& texture, bool verbose = false);
 
 // Writes ffraster.png, opengl.png and diff.png (compare.h's differenceImage) into dir,
 // creating it. Returns false and says why on stderr when a file cannot be written.

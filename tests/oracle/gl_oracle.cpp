@@ -7,6 +7,7 @@
 #include <GL/gl.h>
 #include <GL/glu.h>
 
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -202,9 +203,53 @@ void setDrawMaterial(const SurfaceObject& object, const Mesh& mesh, const MeshDr
   }
 }
 
+GLint glMinFilter(MinFilter f) {
+  switch (f) {
+    case MinFilter::Nearest: return GL_NEAREST;
+    case MinFilter::Linear: return GL_LINEAR;
+    case MinFilter::NearestMipmapNearest: return GL_NEAREST_MIPMAP_NEAREST;
+    case MinFilter::LinearMipmapNearest: return GL_LINEAR_MIPMAP_NEAREST;
+    case MinFilter::NearestMipmapLinear: return GL_NEAREST_MIPMAP_LINEAR;
+    case MinFilter::LinearMipmapLinear: return GL_LINEAR_MIPMAP_LINEAR;
+  }
+  return GL_NEAREST;
+}
+
+GLint glWrap(TextureWrap w) {
+  switch (w) {
+    case TextureWrap::Repeat: return GL_REPEAT;
+    case TextureWrap::ClampToEdge: return GL_CLAMP_TO_EDGE;
+    case TextureWrap::MirroredRepeat: return 0x8370;  // GL_MIRRORED_REPEAT
+  }
+  return GL_REPEAT;
+}
+
+GLint glEnvMode(TextureEnvMode m) {
+  switch (m) {
+    case TextureEnvMode::Modulate: return GL_MODULATE;
+    case TextureEnvMode::Replace: return GL_REPLACE;
+    case TextureEnvMode::Decal: return GL_DECAL;
+  }
+  return GL_REPLACE;
+}
+
+// Texture unit 0 for a draw: the texture, its matrix and the mesh's coordinate array.
+void setTexturing(const TextureState& texture, const Mesh& mesh) {
+  if (mesh.texcoords.size() != mesh.positions.size()) {
+    throw std::runtime_error("renderWithOpenGL: a textured mesh needs one texture coordinate per position");
+  }
+  uploadTexture(*texture.object, texture.sampler, texture.env_mode);
+  glMatrixMode(GL_TEXTURE);
+  glLoadMatrixf(&texture.matrix[0][0]);
+  glMatrixMode(GL_MODELVIEW);
+  glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+  glTexCoordPointer(2, GL_FLOAT, sizeof(glm::vec2), mesh.texcoords.data());
+}
+
 // One glDrawElements per draw of the mesh (one for all its triangles when it has none),
-// each after its materials; the colour array where the mesh has vertex colours.
-void drawMesh(const Scene& scene, const SurfaceObject& object, const Mesh& mesh) {
+// each after its materials; the colour array where the mesh has vertex colours; the
+// texture where there is one.
+void drawMesh(const Scene& scene, const SurfaceObject& object, const Mesh& mesh, const TextureState* texture) {
   if (mesh.indices.empty()) return;
   if (mesh.normals.size() != mesh.positions.size()) {
     throw std::runtime_error("renderWithOpenGL: mesh needs one normal per position");
@@ -217,6 +262,7 @@ void drawMesh(const Scene& scene, const SurfaceObject& object, const Mesh& mesh)
     glEnableClientState(GL_COLOR_ARRAY);
     glColorPointer(4, GL_FLOAT, sizeof(glm::vec4), mesh.colors.data());
   }
+  if (texture) setTexturing(*texture, mesh);
   std::vector<MeshDraw> draws = mesh.draws;
   if (draws.empty()) draws.push_back(MeshDraw{0, mesh.indices.size(), -1});
   for (const MeshDraw& draw : draws) {
@@ -227,6 +273,8 @@ void drawMesh(const Scene& scene, const SurfaceObject& object, const Mesh& mesh)
     glDrawElements(GL_TRIANGLES, GLsizei(draw.index_count), GL_UNSIGNED_INT, mesh.indices.data() + draw.first_index);
   }
   glDisable(GL_COLOR_MATERIAL);
+  glDisable(GL_TEXTURE_2D);
+  glDisableClientState(GL_TEXTURE_COORD_ARRAY);
   glDisableClientState(GL_COLOR_ARRAY);
   glDisableClientState(GL_NORMAL_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
@@ -241,6 +289,24 @@ void throwOnGlError(const char* where) {
 }
 
 }  // namespace
+
+void uploadTexture(const TextureObject& texture, const SamplerState& sampler, TextureEnvMode env_mode) {
+  glEnable(GL_TEXTURE_2D);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  for (int k = 0; k < texture.levelCount(); ++k) {
+    const TextureLevel& l = texture.level(k);
+    glTexImage2D(GL_TEXTURE_2D, k, GL_RGBA8, l.width, l.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 texture.texels().data() + l.first_texel * 4);
+  }
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, texture.levelCount() - 1);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, glMinFilter(sampler.min_filter));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER,
+                  sampler.mag_filter == MagFilter::Linear ? GL_LINEAR : GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(sampler.wrap_s));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(sampler.wrap_t));
+  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, glEnvMode(env_mode));
+}
 
 void setFixedFunctionState(const Scene& scene) {
   setViewport(scene.image);
@@ -262,6 +328,8 @@ OracleImage renderWithOpenGL(const Scene& scene, const Mesh& mesh,
 OracleImage renderObjectsWithOpenGL(const Scene& scene, const std::vector<const Mesh*>& meshes,
                                     const OracleOptions& options) {
   if (meshes.size() > scene.objects.size()) throw std::runtime_error("renderWithOpenGL: more meshes than objects");
+  // llvmpipe reads LP_PERF when its screen is made: before the first context.
+  if (options.texture) setenv("LP_PERF", "no_rast_linear", 1);
   GlContext context(scene.image.width, scene.image.height, options.verbose);
   clearBuffers(scene.image);
   setViewport(scene.image);
@@ -274,7 +342,7 @@ OracleImage renderObjectsWithOpenGL(const Scene& scene, const std::vector<const 
   for (std::size_t i = 0; i < meshes.size(); ++i) {
     glPushMatrix();  // the view
     applyModelTransform(scene.objects[i].transform);
-    drawMesh(scene, scene.objects[i], *meshes[i]);
+    drawMesh(scene, scene.objects[i], *meshes[i], options.texture);
     glPopMatrix();
     throwOnGlError("glDrawElements");
   }

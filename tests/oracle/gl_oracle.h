@@ -16,6 +16,7 @@
 #ifndef FFRASTER_TESTS_ORACLE_GL_ORACLE_H
 #define FFRASTER_TESTS_ORACLE_GL_ORACLE_H
 
+#include <raster/pipeline_state.h>
 #include <scene/mesh.h>
 #include <scene/scene.h>
 
@@ -34,6 +35,12 @@ struct OracleImage {
 
 struct OracleOptions {
   bool verbose = false;  // print the GL renderer strings
+  // Texture unit 0 for every draw (null: untextured): GL_TEXTURE_2D enabled, every level
+  // of the object uploaded with glTexImage2D, its filters and wraps, glTexEnv's mode, the
+  // matrix loaded under glMatrixMode(GL_TEXTURE), and each mesh's texcoords as a
+  // glTexCoordPointer(2, GL_FLOAT) array. The context is then made with
+  // LP_PERF=no_rast_linear (llvmpipe's linear rasterizer allows a 1-bit error).
+  const TextureState* texture = nullptr;
 };
 
 // The first object of the scene, drawn from `mesh`.
@@ -42,6 +49,10 @@ OracleImage renderWithOpenGL(const Scene& scene, const Mesh& mesh,
 // Objects 0 .. meshes.size() - 1 of the scene, one draw each.
 OracleImage renderObjectsWithOpenGL(const Scene& scene, const std::vector<const Mesh*>& meshes,
                                     const OracleOptions& options = {});
+
+// The texture object's levels, sampler and environment mode on the current context's
+// GL_TEXTURE_2D of unit 0, which it enables.
+void uploadTexture(const TextureObject& texture, const SamplerState& sampler, TextureEnvMode env_mode);
 
 // The state part of renderWithOpenGL for the current context: viewport, projection,
 // view, lights, the first object's model transform and materials, light model and raster

@@ -13,6 +13,7 @@
 #include <raster/texture_object.h>
 #include <raster/texture_sampling.h>
 #include <tests/oracle/gl_context.h>
+#include <tests/oracle/gl_oracle.h>
 
 #include <GL/gl.h>
 #include <gtest/gtest.h>
@@ -83,36 +84,6 @@ std::vector<std::uint8_t> noiseTexture(int width, int height, std::uint32_t seed
   return rgba;
 }
 
-GLint glFilter(MinFilter f) {
-  switch (f) {
-    case MinFilter::Nearest: return GL_NEAREST;
-    case MinFilter::Linear: return GL_LINEAR;
-    case MinFilter::NearestMipmapNearest: return GL_NEAREST_MIPMAP_NEAREST;
-    case MinFilter::LinearMipmapNearest: return GL_LINEAR_MIPMAP_NEAREST;
-    case MinFilter::NearestMipmapLinear: return GL_NEAREST_MIPMAP_LINEAR;
-    case MinFilter::LinearMipmapLinear: return GL_LINEAR_MIPMAP_LINEAR;
-  }
-  return GL_NEAREST;
-}
-
-GLint glWrap(TextureWrap w) {
-  switch (w) {
-    case TextureWrap::Repeat: return GL_REPEAT;
-    case TextureWrap::ClampToEdge: return GL_CLAMP_TO_EDGE;
-    case TextureWrap::MirroredRepeat: return 0x8370;  // GL_MIRRORED_REPEAT
-  }
-  return GL_REPEAT;
-}
-
-GLint glEnvMode(TextureEnvMode m) {
-  switch (m) {
-    case TextureEnvMode::Modulate: return GL_MODULATE;
-    case TextureEnvMode::Replace: return GL_REPLACE;
-    case TextureEnvMode::Decal: return GL_DECAL;
-  }
-  return GL_REPLACE;
-}
-
 // One OSMesa context for the whole file; LP_PERF must be set before it is made.
 GlContext& context() {
   static std::unique_ptr<GlContext> ctx = [] {
@@ -120,24 +91,6 @@ GlContext& context() {
     return std::make_unique<GlContext>(kWidth, kHeight);
   }();
   return *ctx;
-}
-
-void uploadTexture(const TextureObject& tex, const SamplerState& st, TextureEnvMode env) {
-  glEnable(GL_TEXTURE_2D);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  for (int k = 0; k < tex.levelCount(); ++k) {
-    const TextureLevel& l = tex.level(k);
-    glTexImage2D(GL_TEXTURE_2D, k, GL_RGBA8, l.width, l.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                 tex.texel(k, 0, 0));
-  }
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, tex.levelCount() - 1);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, glFilter(st.min_filter));
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER,
-                  st.mag_filter == MagFilter::Linear ? GL_LINEAR : GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(st.wrap_s));
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(st.wrap_t));
-  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, glEnvMode(env));
 }
 
 // Draws the viewport-filling quad (object coordinates = the viewport's pixels), calling
