@@ -15,6 +15,7 @@
 #include <io/file_writer.h>
 #include <io/image_file.h>
 #include <io/mesh_file.h>
+#include <io/texture_file.h>
 #include <scene/scene_file.h>
 
 #include <cstdio>
@@ -49,6 +50,8 @@ int planOrFail(const RenderArguments& args, RenderPlan& plan) {
   } catch (const RenderBudgetError& e) {
     return fail(kExitBadInput, e.what());
   } catch (const MeshFileError& e) {
+    return fail(kExitBadInput, e.what());
+  } catch (const TextureFileError& e) {
     return fail(kExitBadInput, e.what());
   } catch (const SceneError& e) {  // a mesh object's normals the file does not have
     return fail(kExitBadInput, e.what());

@@ -5,6 +5,7 @@
 #include <apps/render_budget.h>
 #include <io/image_file.h>
 #include <io/mesh_file.h>
+#include <io/texture_file.h>
 #include <scene/default_scene.h>
 #include <scene/scene_bounds.h>
 #include <scene/scene_file.h>
@@ -113,7 +114,7 @@ FrameRange orbitRange(const RenderArguments& args, const FrameRange& range) {
   return orbit;
 }
 
-// Mesh files are read now, so a bad one writes nothing; each may use what is left of the budget.
+// Mesh files and textures are read now, so a bad one writes nothing; each may use what is left of the budget.
 void prepareScene(ScenePlan& plan, bool aovs, std::uint64_t max_memory) {
   checkRenderBudget(plan.scene, aovs, max_memory);
   std::uint64_t loaded = 0;
@@ -127,7 +128,14 @@ void prepareScene(ScenePlan& plan, bool aovs, std::uint64_t max_memory) {
     }
     return mesh;
   };
-  plan.prepared = std::make_shared<const PreparedScene>(plan.scene, read_within_budget);
+  // A texture and its mip chain, within what is left (io/texture_file.h checks the header first).
+  const TextureReader read_texture_within_budget = [&](const FileTexture& image) {
+    const std::uint64_t used = estimateRenderBytes(plan.scene, aovs, loaded);
+    std::shared_ptr<const TextureObject> texture = readTextureObject(image, max_memory > used ? max_memory - used : 0);
+    loaded += texture->texels().size();
+    return texture;
+  };
+  plan.prepared = std::make_shared<const PreparedScene>(plan.scene, read_within_budget, read_texture_within_budget);
   checkRenderBudget(plan.scene, aovs, max_memory, loaded);
 }
 

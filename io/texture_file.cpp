@@ -265,6 +265,11 @@ TextureImage decodeJpegTexture(const std::uint8_t* data, std::size_t size, const
 
 }  // namespace
 
+std::shared_ptr<const TextureObject> readTextureObject(const FileTexture& texture, std::uint64_t max_bytes) {
+  const TextureImage image = decodeFileTexture(texture, max_bytes);
+  return std::make_shared<const TextureObject>(image.width, image.height, image.rgba.data());
+}
+
 std::uint64_t textureBytesWithMipmaps(int width, int height) {
   return textureBytesNeeded(std::max(width, 1), std::max(height, 1));  // the texture object's own count
 }

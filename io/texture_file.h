@@ -29,10 +29,12 @@
 #ifndef FFRASTER_IO_TEXTURE_FILE_H
 #define FFRASTER_IO_TEXTURE_FILE_H
 
+#include <raster/texture_object.h>
 #include <scene/mesh.h>
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,6 +61,10 @@ TextureImage decodeTextureBytes(const std::uint8_t* data, std::size_t size, cons
                                 std::uint64_t max_bytes);
 // A model's texture: its embedded bytes when it has them, otherwise its file.
 TextureImage decodeFileTexture(const FileTexture& texture, std::uint64_t max_bytes);
+
+// decodeFileTexture's image as a texture object with its mip chain: the scene/render.h
+// TextureReader of the tool (max_bytes as there).
+std::shared_ptr<const TextureObject> readTextureObject(const FileTexture& texture, std::uint64_t max_bytes);
 
 // The bytes of a width x height RGBA8 texture with every mip level down to 1 x 1 (the
 // levels of docs/scene-format.md: max(1, w / 2) x max(1, h / 2) each), about 4/3 of level 0.

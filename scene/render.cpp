@@ -11,7 +11,10 @@
 #include <scene/surface.h>
 #include <scene/surface_vertex_shader.h>
 
+#include <algorithm>
+#include <functional>
 #include <iostream>
+#include <map>
 #include <utility>
 
 namespace ffraster {
@@ -26,27 +29,31 @@ void addStatistics(DrawStatistics& sum, const DrawStatistics& draw) {
   sum.triangles_rasterized += draw.triangles_rasterized;
 }
 
-// The glDrawElements calls of `geometry` with `state`: the fixed-function shader over the
-// arrays (colour array included), one draw per run of its draws with that run's materials,
-// or the surface evaluated in the vertex stage over a (u, v) grid.
-DrawStatistics drawObject(const Scene& scene, const SurfaceObject& object, const Mesh& geometry,
-                          bool vertex_shader, Framebuffer& framebuffer, const DrawOptions& options) {
+// Texture unit 0 for one of an object's draws.
+using DrawTexture = std::function<TextureState(const MeshDraw& draw)>;
+
+// The glDrawElements calls of `geometry` with the object's state: the fixed-function shader
+// over the arrays (colour and texture-coordinate arrays included), one draw per run of its
+// draws with that run's materials and texture, or the surface evaluated in the vertex
+// stage over a (u, v) grid.
+DrawStatistics drawObjectGeometry(const Scene& scene, const SurfaceObject& object, const Mesh& geometry,
+                                  bool vertex_shader, Framebuffer& framebuffer, const DrawOptions& options,
+                                  const DrawTexture& texture_of) {
   PipelineState state = pipelineStateFor(scene, object);
   if (vertex_shader) {
     const SurfaceVertexShader shader(state, object, geometry.uvs.data(), geometry.uvs.size());
     return drawTriangles(state, shader, geometry.indices.data(), geometry.indices.size(), framebuffer, options);
   }
   state.lighting.color_material = colorMaterialFor(scene, geometry);
-  const VertexArrays arrays{geometry.positions.data(), geometry.normals.data(),
-                            geometry.uvs.empty() ? nullptr : geometry.uvs.data(), geometry.vertexCount(),
-                            geometry.colors.empty() ? nullptr : geometry.colors.data()};
-  if (geometry.draws.empty()) {
-    const FixedFunctionVertexShader shader(state, arrays);
-    return drawTriangles(state, shader, geometry.indices.data(), geometry.indices.size(), framebuffer, options);
-  }
+  VertexArrays arrays{geometry.positions.data(), geometry.normals.data(),
+                      geometry.uvs.empty() ? nullptr : geometry.uvs.data(), geometry.vertexCount(),
+                      geometry.colors.empty() ? nullptr : geometry.colors.data()};
+  arrays.texcoords = geometry.texcoords.empty() ? nullptr : geometry.texcoords.data();
+  const std::vector<MeshDraw> whole{MeshDraw{0, geometry.indices.size(), -1}};
   DrawStatistics sum;
-  for (const MeshDraw& draw : geometry.draws) {
-    setDrawMaterials(object, geometry, draw, state.lighting);
+  for (const MeshDraw& draw : geometry.draws.empty() ? whole : geometry.draws) {
+    if (!geometry.draws.empty()) setDrawMaterials(object, geometry, draw, state.lighting);
+    if (texture_of) state.texture = texture_of(draw);
     const FixedFunctionVertexShader shader(state, arrays);
     addStatistics(sum, drawTriangles(state, shader, geometry.indices.data() + draw.first_index, draw.index_count,
                                      framebuffer, options));
@@ -54,15 +61,52 @@ DrawStatistics drawObject(const Scene& scene, const SurfaceObject& object, const
   return sum;
 }
 
-// What a mesh's file defines and this renderer does not draw yet: one warning.
-void warnOfUndrawnTextures(const SurfaceObject& object, const Mesh& mesh) {
-  std::size_t textured = 0;
-  for (const FileMaterial& material : mesh.materials) textured += material.base_color_texture ? 1 : 0;
-  if (textured == 0) return;
-  std::cerr << "ffraster: warning: " << object.file << ": not drawn: " << textured
-            << " base-colour texture" << (textured == 1 ? "" : "s")
-            << " (texturing is not implemented yet; the materials' colours are drawn)\n";
+// GL's enums of a glTF sampler (0: not given) as sampler state; GL's defaults where not given.
+SamplerState fileSampler(const FileTexture& image) {
+  SamplerState sampler;
+  switch (image.mag_filter) {
+    case 0x2600: sampler.mag_filter = MagFilter::Nearest; break;
+    case 0x2601: sampler.mag_filter = MagFilter::Linear; break;
+    default: break;
+  }
+  switch (image.min_filter) {
+    case 0x2600: sampler.min_filter = MinFilter::Nearest; break;
+    case 0x2601: sampler.min_filter = MinFilter::Linear; break;
+    case 0x2700: sampler.min_filter = MinFilter::NearestMipmapNearest; break;
+    case 0x2701: sampler.min_filter = MinFilter::LinearMipmapNearest; break;
+    case 0x2702: sampler.min_filter = MinFilter::NearestMipmapLinear; break;
+    case 0x2703: sampler.min_filter = MinFilter::LinearMipmapLinear; break;
+    default: break;
+  }
+  const auto wrap = [](int mode, TextureWrap fallback) {
+    switch (mode) {
+      case 0x2901: return TextureWrap::Repeat;
+      case 0x812F: return TextureWrap::ClampToEdge;
+      case 0x8370: return TextureWrap::MirroredRepeat;
+      default: return fallback;
+    }
+  };
+  sampler.wrap_s = wrap(image.wrap_s, sampler.wrap_s);
+  sampler.wrap_t = wrap(image.wrap_t, sampler.wrap_t);
+  return sampler;
 }
+
+// Reads each image once: keyed by its path, or by its label when the model embeds it.
+class TextureCache {
+ public:
+  explicit TextureCache(const TextureReader& read) : read_(read) {}
+  std::shared_ptr<const TextureObject> get(const FileTexture& image) {
+    const std::string key = image.encoded.empty() ? "file " + image.path : "embedded " + image.label;
+    auto found = textures_.find(key);
+    if (found != textures_.end()) return found->second;
+    if (!read_) throw SceneError(image.label + ": this program cannot read textures");
+    return textures_[key] = read_(image);
+  }
+
+ private:
+  const TextureReader& read_;
+  std::map<std::string, std::shared_ptr<const TextureObject>> textures_;
+};
 
 Framebuffer clearedFramebuffer(const Scene& scene, const RenderOptions& options) {
   Framebuffer framebuffer(scene.image.width, scene.image.height);
@@ -89,22 +133,47 @@ Mesh meshObjectGeometry(const SurfaceObject& object, const MeshReader& read_mesh
     mesh.texcoords.clear();
     mesh.materials.clear();
     mesh.draws.clear();
-  } else {
-    warnOfUndrawnTextures(object, mesh);
   }
   return mesh;
 }
 
-PreparedScene::PreparedScene(Scene scene, const MeshReader& read_mesh) : scene_(std::move(scene)) {
+namespace {
+
+// A textured mesh without texture coordinates is drawn as GL draws it: every vertex with
+// the current texture coordinate (0, 0); a warning says so.
+void giveTextureCoordinates(const SurfaceObject& object, Mesh& mesh) {
+  if (!mesh.texcoords.empty()) return;
+  std::cerr << "ffraster: warning: " << object.file
+            << ": textured, but the file has no texture coordinates; every vertex samples the texture at (0, 0)\n";
+  mesh.texcoords.assign(mesh.positions.size(), glm::vec2(0.0f));
+}
+
+}  // namespace
+
+PreparedScene::PreparedScene(Scene scene, const MeshReader& read_mesh, const TextureReader& read_texture)
+    : scene_(std::move(scene)) {
   objects_.reserve(scene_.objects.size());
+  TextureCache textures(read_texture);
   for (const SurfaceObject& object : scene_.objects) {
-    if (object.texture) {
-      std::cerr << "ffraster: warning: object '" << object.name << "': texture " << object.texture->file
-                << " not drawn (texturing is not implemented yet)\n";
-    }
     Object prepared;
+    if (object.texture) {
+      if (object.shape != Shape::kMesh && object.evaluate == Evaluation::kVertexShader) {
+        throw SceneError("object '" + object.name + "': a texture is drawn on \"evaluate\": \"mesh\" objects only");
+      }
+      prepared.texture = textures.get(FileTexture{object.texture->file, {}, object.texture->file});
+    }
     if (object.shape == Shape::kMesh) {
       prepared.geometry = meshObjectGeometry(object, read_mesh);
+      for (const FileMaterial& material : prepared.geometry.materials) {
+        const bool file_texture = material.base_color_texture && !prepared.texture;
+        prepared.material_textures.push_back(file_texture ? textures.get(*material.base_color_texture) : nullptr);
+      }
+      const bool textured = prepared.texture || std::any_of(prepared.material_textures.begin(),
+                                                            prepared.material_textures.end(),
+                                                            [](const auto& t) { return t != nullptr; });
+      if (textured) giveTextureCoordinates(object, prepared.geometry);
+    } else if (object.texture) {
+      prepared.geometry = buildTexturedMesh(object);
     } else if (object.evaluate == Evaluation::kVertexShader) {
       prepared.geometry = buildParameterGrid(object);
       prepared.vertex_shader = true;
@@ -175,6 +244,33 @@ Mesh PreparedScene::worldGeometry() const {
   return world;
 }
 
+TextureState PreparedScene::drawTexture(std::size_t i, const MeshDraw& draw) const {
+  const Object& prepared = objects_[i];
+  TextureState texture;
+  if (prepared.texture) {
+    const ObjectTexture& given = *scene_.objects[i].texture;
+    texture.enabled = true;
+    texture.object = prepared.texture;
+    texture.sampler = given.sampler;
+    texture.env_mode = given.env_mode;
+    texture.matrix = glm::mat4(modelMatrix(given.transform));
+    return texture;
+  }
+  if (draw.material < 0 || std::size_t(draw.material) >= prepared.material_textures.size()) return texture;
+  if (const std::shared_ptr<const TextureObject>& image = prepared.material_textures[std::size_t(draw.material)]) {
+    texture.enabled = true;
+    texture.object = image;
+    texture.sampler = fileSampler(*prepared.geometry.materials[std::size_t(draw.material)].base_color_texture);
+  }
+  return texture;
+}
+
+DrawStatistics PreparedScene::drawObject(std::size_t i, const Scene& framed, Framebuffer& framebuffer,
+                                         const DrawOptions& options) const {
+  return drawObjectGeometry(framed, framed.objects[i], objects_[i].geometry, objects_[i].vertex_shader, framebuffer,
+                            options, [this, i](const MeshDraw& draw) { return drawTexture(i, draw); });
+}
+
 DrawStatistics PreparedScene::draw(const Camera& camera, Framebuffer& framebuffer, int threads) const {
   Scene framed = scene_;  // the state of a frame: this camera, the scene's everything else
   framed.camera = camera;
@@ -182,8 +278,7 @@ DrawStatistics PreparedScene::draw(const Camera& camera, Framebuffer& framebuffe
   for (std::size_t i = 0; i < objects_.size(); ++i) {
     const SurfaceObject& object = scene_.objects[i];
     const DrawOptions options{threads, std::uint32_t(i + 1)};
-    addStatistics(sum, drawObject(framed, object, objects_[i].geometry, objects_[i].vertex_shader, framebuffer,
-                                  options));
+    addStatistics(sum, drawObject(i, framed, framebuffer, options));
   }
   return sum;
 }
@@ -194,14 +289,15 @@ Framebuffer PreparedScene::render(const Camera& camera, const RenderOptions& opt
   return framebuffer;
 }
 
-Framebuffer renderScene(const Scene& scene, const RenderOptions& options, const MeshReader& read_mesh) {
-  return PreparedScene(scene, read_mesh).render(options);
+Framebuffer renderScene(const Scene& scene, const RenderOptions& options, const MeshReader& read_mesh,
+                        const TextureReader& read_texture) {
+  return PreparedScene(scene, read_mesh, read_texture).render(options);
 }
 
 Framebuffer renderSceneMesh(const Scene& scene, const Mesh& mesh, const RenderOptions& options) {
   Framebuffer framebuffer = clearedFramebuffer(scene, options);
   const SurfaceObject& object = scene.objects.front();
-  drawObject(scene, object, mesh, false, framebuffer, DrawOptions{options.threads, 1});
+  drawObjectGeometry(scene, object, mesh, false, framebuffer, DrawOptions{options.threads, 1}, {});
   return framebuffer;
 }
 

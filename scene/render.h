@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace ffraster {
@@ -33,6 +34,12 @@ struct RenderOptions {
 // on a bad file. io/mesh_file.h's readMeshObject is the one the tool uses.
 using MeshReader = std::function<Mesh(const SurfaceObject& object)>;
 
+// Reads a texture image into a texture object (its mip chain made): an object's
+// texture.file (as FileTexture::path) or a model file's base-colour image (its path or
+// embedded bytes). Throws on a bad image. io/texture_file.h's readTextureObject is the
+// tool's.
+using TextureReader = std::function<std::shared_ptr<const TextureObject>(const FileTexture& image)>;
+
 // A mesh object's arrays as they are drawn: read_mesh's, with the normals the object's
 // `normals` asks for (the file's, or area-weighted ones: scene/mesh_normals.h), uvs empty.
 // SceneError without a reader or for "file" normals of a file that has none.
@@ -45,7 +52,11 @@ class PreparedScene {
   // scene has a mesh object and no reader was given, or asks for the file's normals of a
   // file that has none. Whatever read_mesh throws passes through. A camera with `fit` is
   // then fitted to the objects (scene/camera_fit.h): scene() holds the fitted camera.
-  explicit PreparedScene(Scene scene, const MeshReader& read_mesh = {});
+  // Textures are read here too, once each (an image several draws name is read once):
+  // an object's `texture`, else, with appearance "file", its model's base-colour textures.
+  // SceneError when one is needed and no reader was given, or for a textured object drawn
+  // in the vertex shader.
+  explicit PreparedScene(Scene scene, const MeshReader& read_mesh = {}, const TextureReader& read_texture = {});
 
   const Scene& scene() const { return scene_; }
   // `camera` as drawn: one with `fit` fitted to these objects (scene/camera_fit.h; a pass
@@ -56,6 +67,11 @@ class PreparedScene {
   // which draws a grid of (u, v) only).
   const Mesh& geometry(std::size_t i) const { return objects_[i].geometry; }
   bool evaluatedInVertexShader(std::size_t i) const { return objects_[i].vertex_shader; }
+  // Texture unit 0 as object i's draw `draw` has it (disabled for an untextured draw):
+  // the object's own texture with its sampler, environment and matrix, else the draw's
+  // file material's base-colour texture with the file's sampler, GL_MODULATE and the
+  // identity matrix.
+  TextureState drawTexture(std::size_t i, const MeshDraw& draw) const;
   std::uint64_t triangleCount() const;
   std::uint64_t geometryBytes() const;  // what the prepared arrays take
   // Every object as one mesh in world coordinates (after its transform, before the view),
@@ -80,14 +96,19 @@ class PreparedScene {
   struct Object {
     Mesh geometry;
     bool vertex_shader = false;
+    std::shared_ptr<const TextureObject> texture;  // the object's `texture`
+    std::vector<std::shared_ptr<const TextureObject>> material_textures;  // per file material; null: none
   };
+  // drawObject's work for object i (render.cpp).
+  DrawStatistics drawObject(std::size_t i, const Scene& framed, Framebuffer& framebuffer,
+                            const DrawOptions& options) const;
   Scene scene_;
   std::vector<Object> objects_;
 };
 
 // PreparedScene(scene, read_mesh).render(options): one frame.
 Framebuffer renderScene(const Scene& scene, const RenderOptions& options = {},
-                        const MeshReader& read_mesh = {});
+                        const MeshReader& read_mesh = {}, const TextureReader& read_texture = {});
 // A one-object scene drawn from an already built mesh (what the oracle's single-object
 // scenes use): the first object's state, `mesh` as its arrays.
 Framebuffer renderSceneMesh(const Scene& scene, const Mesh& mesh, const RenderOptions& options = {});

@@ -15,6 +15,7 @@
 #include <apps/image_compare.h>
 #include <io/image_file.h>
 #include <io/mesh_file.h>
+#include <io/texture_file.h>
 #include <scene/render.h>
 #include <scene/scene_file.h>
 
@@ -144,7 +145,8 @@ TEST_P(GoldenImage, MatchesReferenceExactly) {
   const std::string name = GetParam();
   const fs::path base = fs::path(FFRASTER_SOURCE_DIR) / "reference" / name;
   const Scene scene = loadSceneFile(base.string() + ".json");
-  const Rgba8Image actual = imageFromFramebuffer(renderScene(scene, {}, [](const SurfaceObject& o) { return readMeshObject(o); }));
+  const Rgba8Image actual = imageFromFramebuffer(renderScene(scene, {}, [](const SurfaceObject& o) { return readMeshObject(o); },
+                                                                 [](const FileTexture& t) { return readTextureObject(t, ~std::uint64_t(0)); }));
   const std::string expected_path = base.string() + ".png";
   const Rgba8Image expected = readImage(expected_path);
   const ImageDifference difference = compareImages(actual, expected);

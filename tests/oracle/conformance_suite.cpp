@@ -4,6 +4,7 @@
 #include <tests/oracle/gl_oracle.h>
 
 #include <io/mesh_file.h>
+#include <io/texture_file.h>
 #include <raster/framebuffer.h>
 #include <raster/pipeline.h>
 #include <raster/vertex_stage.h>
@@ -59,10 +60,13 @@ std::vector<std::string> sceneFilesOnDisk(const std::string& conformance_dir) {
 
 namespace {
 
+constexpr std::uint64_t kNoMemoryLimit = ~std::uint64_t(0);
+
 // ffraster's image is in; the oracle draws `meshes` (one draw each) and the two are compared.
 SceneRun compareWithOracle(const Scene& scene, const Plane<std::uint8_t>& ffraster,
                            const std::vector<const Mesh*>& meshes, bool verbose,
-                           const TextureState* texture = nullptr) {
+                           const TextureState* texture = nullptr,
+                           std::vector<std::vector<TextureState>> draw_textures = {}) {
   SceneRun run;
   run.width = scene.image.width;
   run.height = scene.image.height;
@@ -71,6 +75,7 @@ SceneRun compareWithOracle(const Scene& scene, const Plane<std::uint8_t>& ffrast
   OracleOptions options;
   options.verbose = verbose;
   options.texture = texture;
+  options.draw_textures = std::move(draw_textures);
   OracleImage gl = renderObjectsWithOpenGL(scene, meshes, options);
   run.opengl = std::move(gl.rgba);
   run.renderer = gl.renderer;
@@ -107,11 +112,19 @@ SceneRun runPrepared(const PreparedScene& prepared, bool verbose) {
     if (prepared.evaluatedInVertexShader(i)) evaluated[i] = buildMesh(scene.objects[i]);
     meshes.push_back(prepared.evaluatedInVertexShader(i) ? &evaluated[i] : &prepared.geometry(i));
   }
-  return compareWithOracle(scene, prepared.render().color(), meshes, verbose);
+  // Each draw's texture as ffraster binds it: the same images, samplers and matrices.
+  std::vector<std::vector<TextureState>> draw_textures(prepared.objectCount());
+  for (std::size_t i = 0; i < prepared.objectCount(); ++i) {
+    const Mesh& mesh = *meshes[i];
+    if (mesh.draws.empty()) draw_textures[i].push_back(prepared.drawTexture(i, MeshDraw{0, mesh.indices.size(), -1}));
+    for (const MeshDraw& draw : mesh.draws) draw_textures[i].push_back(prepared.drawTexture(i, draw));
+  }
+  return compareWithOracle(scene, prepared.render().color(), meshes, verbose, nullptr, std::move(draw_textures));
 }
 
 SceneRun runScene(const SceneEntry& entry, bool verbose) {
-  const PreparedScene prepared(loadSceneFile(entry.path), [](const SurfaceObject& o) { return readMeshObject(o); });
+  const PreparedScene prepared(loadSceneFile(entry.path), [](const SurfaceObject& o) { return readMeshObject(o); },
+                               [](const FileTexture& image) { return readTextureObject(image, kNoMemoryLimit); });
   SceneRun run = runPrepared(prepared, verbose);
   run.entry = entry;
   return run;

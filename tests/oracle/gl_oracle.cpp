@@ -249,7 +249,8 @@ void setTexturing(const TextureState& texture, const Mesh& mesh) {
 // One glDrawElements per draw of the mesh (one for all its triangles when it has none),
 // each after its materials; the colour array where the mesh has vertex colours; the
 // texture where there is one.
-void drawMesh(const Scene& scene, const SurfaceObject& object, const Mesh& mesh, const TextureState* texture) {
+void drawMesh(const Scene& scene, const SurfaceObject& object, const Mesh& mesh, const TextureState* texture,
+              const std::vector<TextureState>* draw_textures) {
   if (mesh.indices.empty()) return;
   if (mesh.normals.size() != mesh.positions.size()) {
     throw std::runtime_error("renderWithOpenGL: mesh needs one normal per position");
@@ -265,7 +266,17 @@ void drawMesh(const Scene& scene, const SurfaceObject& object, const Mesh& mesh,
   if (texture) setTexturing(*texture, mesh);
   std::vector<MeshDraw> draws = mesh.draws;
   if (draws.empty()) draws.push_back(MeshDraw{0, mesh.indices.size(), -1});
-  for (const MeshDraw& draw : draws) {
+  for (std::size_t k = 0; k < draws.size(); ++k) {
+    const MeshDraw& draw = draws[k];
+    if (draw_textures && k < draw_textures->size()) {
+      const TextureState& own = (*draw_textures)[k];
+      if (own.enabled && own.object) {
+        setTexturing(own, mesh);
+      } else {
+        glDisable(GL_TEXTURE_2D);
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+      }
+    }
     glDisable(GL_COLOR_MATERIAL);
     setDrawMaterial(object, mesh, draw);
     glColor4fv(&object.color.x);
@@ -329,7 +340,11 @@ OracleImage renderObjectsWithOpenGL(const Scene& scene, const std::vector<const 
                                     const OracleOptions& options) {
   if (meshes.size() > scene.objects.size()) throw std::runtime_error("renderWithOpenGL: more meshes than objects");
   // llvmpipe reads LP_PERF when its screen is made: before the first context.
-  if (options.texture) setenv("LP_PERF", "no_rast_linear", 1);
+  bool textured = options.texture != nullptr;
+  for (const std::vector<TextureState>& draws : options.draw_textures) {
+    for (const TextureState& t : draws) textured = textured || (t.enabled && t.object);
+  }
+  if (textured) setenv("LP_PERF", "no_rast_linear", 1);
   GlContext context(scene.image.width, scene.image.height, options.verbose);
   clearBuffers(scene.image);
   setViewport(scene.image);
@@ -342,7 +357,8 @@ OracleImage renderObjectsWithOpenGL(const Scene& scene, const std::vector<const 
   for (std::size_t i = 0; i < meshes.size(); ++i) {
     glPushMatrix();  // the view
     applyModelTransform(scene.objects[i].transform);
-    drawMesh(scene, scene.objects[i], *meshes[i], options.texture);
+    drawMesh(scene, scene.objects[i], *meshes[i], options.texture,
+             i < options.draw_textures.size() ? &options.draw_textures[i] : nullptr);
     glPopMatrix();
     throwOnGlError("glDrawElements");
   }

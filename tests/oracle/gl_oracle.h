@@ -41,6 +41,9 @@ struct OracleOptions {
   // glTexCoordPointer(2, GL_FLOAT) array. The context is then made with
   // LP_PERF=no_rast_linear (llvmpipe's linear rasterizer allows a 1-bit error).
   const TextureState* texture = nullptr;
+  // Or per object and draw (mesh.draws' order; one entry for a mesh without draws), as the
+  // scene's draws have them (PreparedScene::drawTexture); a disabled entry draws untextured.
+  std::vector<std::vector<TextureState>> draw_textures;
 };
 
 // The first object of the scene, drawn from `mesh`.
