@@ -9,6 +9,7 @@
 #include <io/aov_file.h>
 #include <io/image_file.h>
 #include <io/mesh_file.h>
+#include <io/texture_file.h>
 #include <io/ply_file.h>
 #include <scene/render.h>
 #include <scene/scene_file.h>
@@ -106,6 +107,16 @@ Mesh readModelFile(const SurfaceObject& object) {
   }
 }
 
+// The tool's texture reader, for _core's TextureReader (a capsule, as the mesh reader). A
+// bad or missing image is a SceneError naming it.
+std::shared_ptr<const TextureObject> readTextureImage(const FileTexture& image) {
+  try {
+    return readTextureObject(image, std::numeric_limits<std::uint64_t>::max());
+  } catch (const TextureFileError& e) {
+    throw SceneError(e.what());
+  }
+}
+
 MeshNormals meshNormalsNamed(const std::string& name) {
   if (name == "auto") return MeshNormals::kAuto;
   if (name == "file") return MeshNormals::kFile;
@@ -181,6 +192,9 @@ PYBIND11_MODULE(_io, m) {
         py::arg("beauty") = "linear");
   m.def("mesh_file_reader", [] {
     return py::capsule(reinterpret_cast<void*>(&readModelFile), "ffraster.FileMeshReader");
+  });
+  m.def("texture_file_reader", [] {
+    return py::capsule(reinterpret_cast<void*>(&readTextureImage), "ffraster.FileTextureReader");
   });
   m.def("read_mesh_file", &readMeshArrays, py::arg("path"), py::arg("normals") = "auto",
         "A model file's (positions, normals, indices) as the tool draws it");

@@ -3,7 +3,8 @@
 
 namespace ffraster::python {
 
-PreparedRenderer::PreparedRenderer(const Scene& scene, const MeshReader& read_mesh, bool aovs, int threads)
+PreparedRenderer::PreparedRenderer(const Scene& scene, const MeshReader& read_mesh, const TextureReader& read_texture,
+                                   bool aovs, int threads)
     : aovs_(aovs) {
   MeshReader counted;
   if (read_mesh) {
@@ -12,7 +13,7 @@ PreparedRenderer::PreparedRenderer(const Scene& scene, const MeshReader& read_me
       return read_mesh(object);
     };
   }
-  runWithThreads(threads, [&] { prepared_ = std::make_unique<PreparedScene>(scene, counted); });
+  runWithThreads(threads, [&] { prepared_ = std::make_unique<PreparedScene>(scene, counted, read_texture); });
 }
 
 std::vector<std::uintptr_t> PreparedRenderer::geometryAddresses() const {

@@ -30,7 +30,8 @@ void runWithThreads(int threads, Work&& work);
 
 class PreparedRenderer {
  public:
-  PreparedRenderer(const Scene& scene, const MeshReader& read_mesh, bool aovs, int threads);
+  PreparedRenderer(const Scene& scene, const MeshReader& read_mesh, const TextureReader& read_texture, bool aovs,
+                   int threads);
   // A camera with `fit` is fitted to the prepared objects first (PreparedScene::resolveCamera).
   RenderResult render(const Camera& camera, int threads);
 

@@ -134,12 +134,27 @@ py::array planeView(const py::object& self, const Plane& plane) {
 }
 
 using FileMeshReader = Mesh (*)(const SurfaceObject&);
+using FileTextureReader = std::shared_ptr<const TextureObject> (*)(const FileTexture&);
+
+// The package passes the _io extension's readers as (mesh capsule, texture capsule), or None
+// when the scene reads no file.
+template <class Function>
+Function readerFrom(const py::object& file_readers, int which) {
+  if (file_readers.is_none()) return nullptr;
+  return reinterpret_cast<Function>(file_readers.cast<py::tuple>()[which].cast<py::capsule>().get_pointer());
+}
+
+// Textures through the _io extension's reader, when the package passed one.
+TextureReader textureReader(const py::object& file_readers) {
+  const FileTextureReader read = readerFrom<FileTextureReader>(file_readers, 1);
+  if (!read) return {};
+  return [read](const FileTexture& image) { return read(image); };
+}
 
 // Mesh objects: a numpy mesh by its key (the object's "file"), a model file through the _io
 // extension's reader (a capsule holding a FileMeshReader) when the package passed one.
 MeshReader meshReader(std::map<std::string, const Mesh*> numpy_meshes, const py::object& file_reader) {
-  FileMeshReader read_file = nullptr;
-  if (!file_reader.is_none()) read_file = reinterpret_cast<FileMeshReader>(file_reader.cast<py::capsule>().get_pointer());
+  const FileMeshReader read_file = readerFrom<FileMeshReader>(file_reader, 0);
   return [numpy_meshes, read_file](const SurfaceObject& object) -> Mesh {
     const auto found = numpy_meshes.find(object.file);
     if (found != numpy_meshes.end()) return *found->second;  // the one copy into the renderer
@@ -152,6 +167,7 @@ RenderResult renderOnce(const Scene& scene, int threads, bool aovs, std::map<std
                         const py::object& file_reader) {
   checkThreads(threads);
   const MeshReader read_mesh = meshReader(std::move(numpy_meshes), file_reader);
+  const TextureReader read_texture = textureReader(file_reader);
   py::gil_scoped_release release;
   RenderOptions options;
   options.threads = threads;
@@ -159,7 +175,7 @@ RenderResult renderOnce(const Scene& scene, int threads, bool aovs, std::map<std
   std::shared_ptr<RenderFrame> frame;
   std::unique_ptr<PreparedScene> prepared;
   runWithThreads(threads, [&] {
-    prepared = std::make_unique<PreparedScene>(scene, read_mesh);
+    prepared = std::make_unique<PreparedScene>(scene, read_mesh, read_texture);
     frame = std::make_shared<RenderFrame>(prepared->render(options));
     frame->framebuffer.resolveClears();
   });
@@ -191,8 +207,9 @@ void bindRenderer(py::module_& m) {
                        const py::object& file_reader, bool aovs, int threads) {
              checkThreads(threads);
              const MeshReader read_mesh = meshReader(std::move(numpy_meshes), file_reader);
+             const TextureReader read_texture = textureReader(file_reader);
              py::gil_scoped_release release;
-             return std::make_unique<PreparedRenderer>(scene, read_mesh, aovs, threads);
+             return std::make_unique<PreparedRenderer>(scene, read_mesh, read_texture, aovs, threads);
            }),
            py::arg("scene"), py::arg("numpy_meshes"), py::arg("file_reader"), py::arg("aovs") = false,
            py::arg("threads") = 0)
@@ -217,7 +234,7 @@ py::tuple sceneBounds(Scene scene, std::map<std::string, const Mesh*> numpy_mesh
   Bounds bounds;
   {
     py::gil_scoped_release release;
-    bounds = worldBounds(PreparedScene(std::move(scene), read_mesh));
+    bounds = worldBounds(PreparedScene(std::move(scene), read_mesh, textureReader(file_reader)));
   }
   if (bounds.empty) throw py::value_error("Scene.bounds: the scene has no vertex");
   const auto array = [](const glm::dvec3& v) {

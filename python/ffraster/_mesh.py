@@ -68,8 +68,8 @@ class Mesh:
     colors (N, 3) or (N, 4) float32 (RGB gets alpha 1) are vertex colours: drawn unlit as
     they are, lit through colour material (GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE unless
     the scene's state.color_material says otherwise), as a model file's are. uvs (N, 2)
-    float32 are texture coordinates (s, t), kept with the mesh and written by write_ply;
-    texturing is not drawn yet.
+    float32 are texture coordinates (s, t), kept with the mesh and written by write_ply (a
+    scene object's "texture" reads them; Python itself reads no texture files yet).
 
     Put it in a scene with scene.add_mesh(mesh, name=..., transform=..., material=...).
     """

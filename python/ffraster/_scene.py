@@ -154,14 +154,16 @@ class Scene:
 
     def _native_meshes(self):
         """What the renderer needs for the mesh objects: the numpy meshes in use by key, and the
-        model-file reader when an object names a file (it loads the _io extension)."""
-        files = [o["file"] for o in self.to_dict()["objects"] if o["shape"] == "mesh"]
+        file readers (model files, textures) when an object names a file or has a texture (they
+        load the _io extension)."""
+        objects = self.to_dict()["objects"]
+        files = [o["file"] for o in objects if o["shape"] == "mesh"]
         meshes = {key: self._meshes[key]._native for key in files if key in self._meshes}
-        reader = None
-        if any(key not in self._meshes for key in files):
+        readers = None
+        if any(key not in self._meshes for key in files) or any("texture" in o for o in objects):
             from . import _io
-            reader = _io.mesh_file_reader()
-        return meshes, reader
+            readers = (_io.mesh_file_reader(), _io.texture_file_reader())
+        return meshes, readers
 
     @property
     def width(self):
