@@ -529,5 +529,60 @@ TEST_F(BadInputTest, MutatedBinaryPlyFilesThatCrashedAssimpAreRefused) {
   }
 }
 
+
+// Texture images (object.texture and a model's textures): each refusal exits 2 naming the
+// image and what is wrong, and writes nothing.
+std::uint32_t crc32Of(const std::string& bytes) {
+  std::uint32_t crc = 0xFFFFFFFFu;
+  for (const char c : bytes) {
+    crc ^= std::uint8_t(c);
+    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return ~crc;
+}
+
+void putBigEndian(std::string& bytes, std::size_t at, std::uint32_t value) {
+  for (int k = 0; k < 4; ++k) bytes[at + std::size_t(k)] = char(value >> (24 - 8 * k));
+}
+
+TEST_F(BadInputTest, BadTexturesAreRefusedNamingTheImage) {
+  const std::string textures = std::string(FFRASTER_SOURCE_DIR) + "/tests/conformance/textures/";
+  const std::string png = readFile(textures + "checker.png");
+  const std::string jpeg = readFile(textures + "checker.jpg");
+  write("truncated.png", png.substr(0, png.size() / 2));
+  write("truncated.jpg", jpeg.substr(0, jpeg.size() / 2));
+  write("text.png", "not an image at all\n");
+  // The checker's IHDR (offset 8: length, type, width, height, ...) claiming 10^6 x 10^6 texels,
+  // its CRC fixed so that only the size is wrong.
+  std::string huge = png;
+  putBigEndian(huge, 16, 1000000);
+  putBigEndian(huge, 20, 1000000);
+  putBigEndian(huge, 29, crc32Of(huge.substr(12, 17)));
+  write("huge.png", huge);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"missing.png", "missing.png"},
+      {"truncated.png", "truncated.png: "},
+      {"truncated.jpg", "truncated.jpg: "},
+      {"text.png", "text.png: "},
+      {"huge.png", "huge.png: the header says 1000000 x 1000000 texels; a texture is at most 16384 x 16384"},
+  };
+  for (const auto& [file, expected] : cases) {
+    expectSceneRefused(R"({"image": {"width": 16, "height": 12}, "object": {"texture": {"file": ")" + file + R"("}}})",
+                       expected);
+  }
+  // Over --max-memory: the 64 x 64 texture and its mip chain (21,844 bytes) do not fit in
+  // 20,000 bytes more than the scene needs without it (what the tool reports for a limit of 1).
+  const std::string plane = R"({"image": {"width": 16, "height": 12}, "object": {"shape": "plane", "segments": [1, 1])";
+  write("scene.json", plane + "}}");
+  const std::string report = runTool(dir(), {"render", "scene.json", "-o", "out.png", "--max-memory", "1"}).error_output;
+  const std::size_t at = report.find("need about ");
+  ASSERT_NE(at, std::string::npos) << report;
+  const std::uint64_t without_texture = std::stoull(report.substr(at + 11));
+  write("scene.json", plane + R"(, "texture": {"file": ")" + textures + R"(checker.png"}}})");
+  expectRefused({"render", "scene.json", "-o", "out.png", "--max-memory", std::to_string(without_texture + 20000)},
+                "checker.png: 64 x 64 texels need 21844 bytes with their mipmaps");
+  EXPECT_EQ(runTool(dir(), {"render", "scene.json", "-o", "out.png"}).exit_status, 0);
+}
+
 }  // namespace
 }  // namespace ffraster
