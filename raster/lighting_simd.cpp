@@ -93,39 +93,41 @@ HWY_INLINE VF clampExponent(VF e) {
   const VF low = hn::IfThenElse(hn::Lt(e, splat(kMaxLitExponent)), e, splat(kMaxLitExponent));
   return hn::IfThenElse(hn::Gt(low, splat(-kMaxLitExponent)), low, splat(-kMaxLitExponent));
 }
-// An rgb value per lane.
-struct Rgb {
-  VF r, g, b;
-};
-HWY_INLINE Rgb splat(const glm::vec3& v) { return {splat(v.x), splat(v.y), splat(v.z)}; }
-HWY_INLINE Rgb loadRgb(const LaneBlock<4>& block, std::size_t o) {
-  return {load(block.c[0] + o), load(block.c[1] + o), load(block.c[2] + o)};
-}
+// An rgb value per lane is three vectors (SVE vectors cannot be members of a struct).
 // c = a * b + c per component (lighting.cpp's mad).
-HWY_INLINE void mad(VF a, const Rgb& b, VF& c0, VF& c1, VF& c2) {
-  c0 = hn::MulAdd(a, b.r, c0);
-  c1 = hn::MulAdd(a, b.g, c1);
-  c2 = hn::MulAdd(a, b.b, c2);
+HWY_INLINE void mad(VF a, VF br, VF bg, VF bb, VF& c0, VF& c1, VF& c2) {
+  c0 = hn::MulAdd(a, br, c0);
+  c1 = hn::MulAdd(a, bg, c1);
+  c2 = hn::MulAdd(a, bb, c2);
 }
-// A light product (which: 0 ambient, 1 diffuse, 2 specular): the per-draw one, or with
-// colour material the light's colour times the vertex colour.
-HWY_INLINE Rgb lightProduct(const PreparedLight& light, int which, const glm::vec3& per_draw, bool tracked,
-                            const VertexLanes& in, std::size_t o) {
-  if (!tracked) return splat(per_draw);
+// A light product (which: 0 ambient, 1 diffuse, 2 specular) into r, g, b: the per-draw one,
+// or with colour material the light's colour times the vertex colour.
+HWY_INLINE void lightProduct(const PreparedLight& light, int which, const glm::vec3& per_draw, bool tracked,
+                             const VertexLanes& in, std::size_t o, VF& r, VF& g, VF& b) {
+  if (!tracked) {
+    r = splat(per_draw.x), g = splat(per_draw.y), b = splat(per_draw.z);
+    return;
+  }
   const glm::vec3& c = light.colour[which];
-  return {hn::Mul(splat(c.x), load(in.color.c[0] + o)), hn::Mul(splat(c.y), load(in.color.c[1] + o)),
-          hn::Mul(splat(c.z), load(in.color.c[2] + o))};
+  r = hn::Mul(splat(c.x), load(in.color.c[0] + o));
+  g = hn::Mul(splat(c.y), load(in.color.c[1] + o));
+  b = hn::Mul(splat(c.z), load(in.color.c[2] + o));
 }
 // trackedSceneColour's rgb: MAD(light-model ambient, ambient, emission) per lane.
-HWY_INLINE Rgb trackedSceneColour(const VertexLighting& lighting, int face, const VertexLanes& in, std::size_t o) {
+HWY_INLINE void trackedSceneColour(const VertexLighting& lighting, int face, const VertexLanes& in, std::size_t o,
+                                   VF& r, VF& g, VF& b) {
   const unsigned tracked = Access::tracked(lighting, face);
   const Material& material = Access::material(lighting, face);
-  const Rgb colour = loadRgb(in.color, o);
-  const Rgb ambient = tracked & VertexLighting::kTracksAmbient ? colour : splat(glm::vec3(material.ambient));
-  const Rgb emission = tracked & VertexLighting::kTracksEmission ? colour : splat(glm::vec3(material.emission));
   const glm::vec3& model = Access::modelAmbient(lighting);
-  return {hn::MulAdd(splat(model.x), ambient.r, emission.r), hn::MulAdd(splat(model.y), ambient.g, emission.g),
-          hn::MulAdd(splat(model.z), ambient.b, emission.b)};
+  const bool ambient = tracked & VertexLighting::kTracksAmbient, emission = tracked & VertexLighting::kTracksEmission;
+  const auto channel = [&](int c) {
+    const VF colour = load(in.color.c[c] + o);
+    return hn::MulAdd(splat(model[c]), ambient ? colour : splat(material.ambient[c]),
+                      emission ? colour : splat(material.emission[c]));
+  };
+  r = channel(0);
+  g = channel(1);
+  b = channel(2);
 }
 
 // Per-group values one light's passes hand to each other.
@@ -223,28 +225,27 @@ HWY_INLINE void accumulateLanes(const VertexLighting& lighting, const PreparedLi
     diffuse = hn::Mul(diffuse, att);
     specular = hn::Mul(specular, att);
   }
-  const Rgb ambient_product = lightProduct(light, 0, light.ambient_product[face],
-                                           tracked & VertexLighting::kTracksAmbient, in, o);
+  VF pr, pg, pb;  // each product in turn
+  lightProduct(light, 0, light.ambient_product[face], tracked & VertexLighting::kTracksAmbient, in, o, pr, pg, pb);
   if (attenuated) {
-    mad(ambient, ambient_product, r0, g0, b0);
+    mad(ambient, pr, pg, pb, r0, g0, b0);
   } else {
-    r0 = hn::Add(ambient_product.r, r0);
-    g0 = hn::Add(ambient_product.g, g0);
-    b0 = hn::Add(ambient_product.b, b0);
+    r0 = hn::Add(pr, r0);
+    g0 = hn::Add(pg, g0);
+    b0 = hn::Add(pb, b0);
   }
-  mad(diffuse, lightProduct(light, 1, light.diffuse_product[face], tracked & VertexLighting::kTracksDiffuse, in, o),
-      r0, g0, b0);
-  const Rgb specular_product =
-      lightProduct(light, 2, light.specular_product[face], tracked & VertexLighting::kTracksSpecular, in, o);
+  lightProduct(light, 1, light.diffuse_product[face], tracked & VertexLighting::kTracksDiffuse, in, o, pr, pg, pb);
+  mad(diffuse, pr, pg, pb, r0, g0, b0);
+  lightProduct(light, 2, light.specular_product[face], tracked & VertexLighting::kTracksSpecular, in, o, pr, pg, pb);
   if (Access::separateSpecular(lighting)) {
     LaneBlock<3>& sum1 = s.col1[g];
     VF r1 = load(sum1.c[0] + o), g1 = load(sum1.c[1] + o), b1 = load(sum1.c[2] + o);
-    mad(specular, specular_product, r1, g1, b1);
+    mad(specular, pr, pg, pb, r1, g1, b1);
     store(r1, sum1.c[0] + o);
     store(g1, sum1.c[1] + o);
     store(b1, sum1.c[2] + o);
   } else {
-    mad(specular, specular_product, r0, g0, b0);
+    mad(specular, pr, pg, pb, r0, g0, b0);
   }
   store(r0, sum0.c[0] + o);
   store(g0, sum0.c[1] + o);
@@ -275,11 +276,11 @@ void LightLanesSimd(const VertexLighting& lighting, int face, const VertexLanes*
   const unsigned tracked = Access::tracked(lighting, face);
   for (int g = 0; g < groups; ++g) {
     for (std::size_t o = 0; o < kVertexLanes; o += lanes) {
-      const Rgb col0 = tracked & VertexLighting::kSceneColourBits ? trackedSceneColour(lighting, face, in[g], o)
-                                                                  : splat(glm::vec3(scene));
-      store(col0.r, s.col0[g].c[0] + o);
-      store(col0.g, s.col0[g].c[1] + o);
-      store(col0.b, s.col0[g].c[2] + o);
+      VF r = splat(scene.x), gr = splat(scene.y), b = splat(scene.z);
+      if (tracked & VertexLighting::kSceneColourBits) trackedSceneColour(lighting, face, in[g], o, r, gr, b);
+      store(r, s.col0[g].c[0] + o);
+      store(gr, s.col0[g].c[1] + o);
+      store(b, s.col0[g].c[2] + o);
       for (int c = 0; c < 3; ++c) store(hn::Zero(DF()), s.col1[g].c[c] + o);
       VF dx = hn::Zero(DF()), dy = dx, dz = dx;
       if (!zero_shininess && Access::localViewer(lighting)) {
