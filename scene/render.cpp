@@ -229,17 +229,39 @@ void appendInWorld(const Mesh& mesh, const std::vector<TransformOp>& transform, 
   for (const std::uint32_t index : mesh.indices) out.indices.push_back(base + index);
 }
 
+// What the exported mesh holds besides positions and normals, when some object has it:
+// colours (an object without a colour array gives its current colour, as GL draws it) and
+// texture coordinates after the object's texture matrix ((0, 0) where it has none, GL's
+// current texture coordinate), computed as the vertex stage computes them.
+void appendLook(const Mesh& mesh, const SurfaceObject& object, bool colors, bool texcoords, Mesh& out) {
+  for (std::size_t v = 0; colors && v < mesh.vertexCount(); ++v) {
+    out.colors.push_back(mesh.colors.empty() ? object.color : mesh.colors[v]);
+  }
+  if (!texcoords) return;
+  PipelineState state;
+  if (object.texture) state.texture.matrix = glm::mat4(modelMatrix(object.texture->transform));
+  const FixedFunctionVertexProcessing processing(state);
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    const glm::vec2 st = mesh.texcoords.empty() ? glm::vec2(0.0f) : mesh.texcoords[v];
+    out.texcoords.push_back(glm::vec2(processing.textureCoordinate(st)));
+  }
+}
+
 }  // namespace
 
 Mesh PreparedScene::worldGeometry() const {
+  bool colors = false, texcoords = false;
+  for (const Object& object : objects_) {
+    colors = colors || !object.geometry.colors.empty();
+    texcoords = texcoords || !object.geometry.texcoords.empty();
+  }
   Mesh world;
   for (std::size_t i = 0; i < objects_.size(); ++i) {
     const SurfaceObject& object = scene_.objects[i];
-    if (objects_[i].vertex_shader) {
-      appendInWorld(buildMesh(object), object.transform, world);
-    } else {
-      appendInWorld(objects_[i].geometry, object.transform, world);
-    }
+    const Mesh evaluated = objects_[i].vertex_shader ? buildMesh(object) : Mesh{};
+    const Mesh& mesh = objects_[i].vertex_shader ? evaluated : objects_[i].geometry;
+    appendInWorld(mesh, object.transform, world);
+    appendLook(mesh, object, colors, texcoords, world);
   }
   return world;
 }

@@ -78,7 +78,10 @@ class PreparedScene {
   // objects in order, indices offset by the vertices before: what --export-mesh writes.
   // An object whose transform is the identity keeps its floats bit for bit; otherwise
   // positions are M * p and normals normalise(inverse-transpose(M) * n), in double, rounded
-  // once. Vertex-shader objects are exported as buildMesh gives them (the same bits).
+  // once. Vertex-shader objects are exported as buildMesh gives them (the same bits). When
+  // some object has vertex colours or texture coordinates, every vertex has them: an
+  // object's current colour where it has no colour array, its texture coordinates after its
+  // texture matrix ((0, 0) where it has none).
   Mesh worldGeometry() const;
 
   // Draws every object into `framebuffer` (neither cleared nor resized), seen by `camera`

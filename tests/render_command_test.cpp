@@ -68,6 +68,15 @@ ToolRun runTool(const fs::path& directory, const std::string& args, const std::s
 // Runs `ffraster render scene.json ARGS` in `directory`.
 ToolRun render(const fs::path& directory, const std::string& args) { return runTool(directory, "render scene.json " + args); }
 
+// An image file's pixels as 8-bit values (an empty vector when it cannot be read).
+std::vector<unsigned char> pixels(const fs::path& path) {
+  auto input = OIIO::ImageInput::open(path.string());
+  if (!input) return {};
+  std::vector<unsigned char> data(std::size_t(input->spec().image_pixels()) * input->spec().nchannels);
+  input->read_image(0, 0, 0, -1, OIIO::TypeDesc::UINT8, data.data());
+  return data;
+}
+
 std::vector<std::string> filesIn(const fs::path& directory) {
   std::vector<std::string> names;
   for (const auto& entry : fs::directory_iterator(directory)) names.push_back(entry.path().filename().string());
@@ -142,12 +151,6 @@ TEST(RenderCommand, FitFlagFramesAsCameraFitDoes) {
   const ToolRun fitted = render(directory, "--fit -o fitted.png --aovs fitted.exr");
   ASSERT_EQ(fitted.status, 0) << fitted.error_output;
   EXPECT_EQ(fitted.error_output, "");  // a fitted eye is outside the model
-  const auto pixels = [](const fs::path& path) {
-    auto input = OIIO::ImageInput::open(path.string());
-    std::vector<unsigned char> data(std::size_t(input->spec().image_pixels()) * input->spec().nchannels);
-    input->read_image(0, 0, 0, -1, OIIO::TypeDesc::UINT8, data.data());
-    return data;
-  };
   EXPECT_TRUE(pixels(directory / "fitted.png") == pixels(fs::path(FFRASTER_SOURCE_DIR) / "reference" / "13_engine_fit.png"));
   // The AOV file records the fitted camera: it renders the same image again, without a fit.
   auto aovs = OIIO::ImageInput::open((directory / "fitted.exr").string());
@@ -208,6 +211,33 @@ TEST(RenderCommand, ExportsTheMeshAsDrawn) {
   const Mesh back = readPly((directory / "mesh.ply").string());
   EXPECT_EQ(back.indices, expected.indices);
   EXPECT_EQ(back.vertexCount(), expected.vertexCount());
+}
+
+// The exported mesh carries what another renderer needs to draw the same: the vertex
+// colours, and the texture coordinates after the texture matrix. Drawn again as a mesh
+// (with the texture given to it, identity matrix), it gives the golden's pixels.
+TEST(RenderCommand, ExportedColoursAndTextureCoordinatesRedrawTheGolden) {
+  const fs::path references = fs::path(FFRASTER_SOURCE_DIR) / "reference";
+  for (const std::string golden : {"14_vertex_colors", "17_torus_textured"}) {
+    SCOPED_TRACE(golden);
+    Scene scene = loadSceneFile((references / (golden + ".json")).string());  // paths made absolute
+    const fs::path directory = freshDirectory("export_" + golden, sceneToJson(scene));
+    ASSERT_EQ(render(directory, "-o first.png --export-mesh mesh.ply").status, 0);
+    SurfaceObject redrawn;
+    redrawn.shape = Shape::kMesh;
+    redrawn.file = "mesh.ply";
+    redrawn.material = scene.objects.front().material;
+    redrawn.back_material = scene.objects.front().back_material;
+    if (const std::optional<ObjectTexture>& texture = scene.objects.front().texture) {
+      redrawn.texture = *texture;
+      redrawn.texture->transform.clear();  // the exported coordinates are after the matrix
+    }
+    scene.objects = {redrawn};
+    const fs::path again = freshDirectory("export_again_" + golden, sceneToJson(scene));
+    fs::copy_file(directory / "mesh.ply", again / "mesh.ply");
+    ASSERT_EQ(render(again, "-o again.png").status, 0);
+    EXPECT_TRUE(pixels(again / "again.png") == pixels(references / (golden + ".png")));
+  }
 }
 
 TEST(RenderCommand, BadInputExitsTwoAndWritesNothing) {
