@@ -75,14 +75,19 @@ build_native() {
 
 # Every scene the step checks: reference/*.json, then the conformance index's files. A
 # conformance scene missing from the index fails the step (nothing is skipped unnoticed).
-# Scenes with a "mesh" object are left out, by name on stderr: model files are read by
-# io/ (Assimp), which the core build does not have.
+# Scenes with a "mesh" object or a "texture" are left out, by name on stderr: model files
+# and texture images are read by io/ (Assimp, libpng, libjpeg), which the core build does
+# not have. The textured path itself runs under qemu in the core tests (the sampler's
+# fingerprint, every layout's textured draw per target: raster/texture_sampling_test.cpp,
+# raster/textured_draw_test.cpp).
 list_scenes() {
   local index=$root/tests/conformance/index.json listed file
   listed=$(grep -o '"file": *"[^"]*"' "$index" | sed 's/.*"\([^"]*\)"$/\1/')
   for file in "$root"/reference/*.json $(for f in $listed; do echo "$root/tests/conformance/$f"; done); do
     if grep -q '"shape": *"mesh"' "$file"; then
       echo "40-arm64: left out (reads a model file, io/ is not in the core): ${file#"$root"/}" >&2
+    elif grep -q '"texture"' "$file"; then
+      echo "40-arm64: left out (reads a texture image, io/ is not in the core): ${file#"$root"/}" >&2
     else
       echo "$file"
     fi
