@@ -27,18 +27,20 @@ std::string slurp(const fs::path& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-// Runs `ffraster ARGS` in a fresh directory, capturing stdout and stderr.
+// Runs `ffraster ARGS` in a fresh directory, capturing stdout and stderr in files of this
+// process's own (ctest runs tests in parallel processes: shared names would mix outputs).
 Output runFfraster(const std::string& args) {
   const fs::path directory = fs::temp_directory_path() / ("ffraster_command_line_" + std::to_string(getpid()));
+  const fs::path run = directory / "run";
   fs::remove_all(directory);
-  fs::create_directories(directory);
-  const std::string command = "cd '" + directory.string() + "' && '" FFRASTER_TOOL_PATH "' " + args +
-                              " > ../ffraster_cl_out 2> ../ffraster_cl_err";
+  fs::create_directories(run);
+  const std::string command = "cd '" + run.string() + "' && '" FFRASTER_TOOL_PATH "' " + args +
+                              " > ../stdout 2> ../stderr";
   const int raw = std::system(command.c_str());
   Output output;
   output.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  output.out = slurp(directory.parent_path() / "ffraster_cl_out");
-  output.err = slurp(directory.parent_path() / "ffraster_cl_err");
+  output.out = slurp(directory / "stdout");
+  output.err = slurp(directory / "stderr");
   fs::remove_all(directory);
   return output;
 }
