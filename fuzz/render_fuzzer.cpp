@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 
 namespace {
@@ -40,6 +41,17 @@ bool allFinite(const Vec& v) {
     if (!std::isfinite(v[k])) return false;
   }
   return true;
+}
+
+// Every image a scene names reads as one small texture (5 x 3, odd sizes, mipmapped), so
+// the textured path is fuzzed without image files (the decoder has its own fuzzer).
+std::shared_ptr<const ffraster::TextureObject> fixedTexture(const ffraster::FileTexture&) {
+  static const std::shared_ptr<const ffraster::TextureObject> texture = [] {
+    std::uint8_t texels[5 * 3 * 4];
+    for (std::size_t i = 0; i < sizeof texels; ++i) texels[i] = std::uint8_t(i * 37 + 11);
+    return std::make_shared<const ffraster::TextureObject>(5, 3, texels);
+  }();
+  return texture;
 }
 
 void checkAovsFinite(const ffraster::Framebuffer& framebuffer, const std::string& scene_text) {
@@ -68,7 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   options.threads = 1;
   options.aovs = true;
   try {
-    const ffraster::Framebuffer framebuffer = ffraster::renderScene(scene, options);
+    const ffraster::Framebuffer framebuffer = ffraster::renderScene(scene, options, {}, fixedTexture);
     checkAovsFinite(framebuffer, ffraster::sceneToJson(scene));
   } catch (const ffraster::SceneError& e) {
     // camera.fit is resolved against the geometry: a fit the objects cannot give is refused.

@@ -760,6 +760,9 @@ SurfaceObject parseObject(const Json& value, const std::string& path, std::size_
     ObjectTexture texture;
     fields.read("texture", texture, parseTexture);
     object.texture = std::move(texture);
+    if (object.shape != Shape::kMesh && object.evaluate == Evaluation::kVertexShader) {
+      fail(fields.pathOf("texture"), "a texture is drawn on \"evaluate\": \"mesh\" objects only");
+    }
   }
   // As at the top level: a given back_material starts from the GL defaults, an omitted one
   // is the object's front material when the object gives one, else the scene's back material.

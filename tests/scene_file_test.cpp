@@ -751,6 +751,8 @@ TEST(SceneFileTexture, RefusalsNameTheField) {
        R"(object.texture.wrap_s: "clamp" is not "repeat", "clamp_to_edge" or "mirrored_repeat")"},
       {R"({"object": {"texture": {"file": "t.png", "env": "decal"}}})", "object.texture.env: unknown key"},
       {R"({"object": {"texture": "t.png"}})", R"(object.texture: expected an object, got "t.png")"},
+      {R"({"object": {"evaluate": "vertex_shader", "texture": {"file": "t.png"}}})",
+       R"(object.texture: a texture is drawn on "evaluate": "mesh" objects only)"},
   });
 }
 
