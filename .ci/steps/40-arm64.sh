@@ -143,10 +143,12 @@ check_cpu() {
   [ "$mismatches" -eq 0 ]
 }
 
-# The core tests matching a filter on one CPU model; the log is kept in $work.
+# The core tests matching a filter on one CPU model; the log is kept in $work. The time
+# limit is generous: -cpu max emulates 512-bit SVE slowly, and the texture tests (every
+# layout's textured draw per target) made the run over 1,200 s on a loaded 2-core machine.
 run_core_tests() {
   local cpu=$1 log=$work/$2.${1//[,=]/_}.log filter=$3 status=0 cpu_start=$SECONDS
-  timeout 1200 qemu-aarch64-static -cpu "$cpu" "$work/tests/core/ffraster_core_tests" --gtest_brief=1 \
+  timeout 2700 qemu-aarch64-static -cpu "$cpu" "$work/tests/core/ffraster_core_tests" --gtest_brief=1 \
     --gtest_filter="$filter" >"$log" 2>&1 || { tail -40 "$log"; status=1; }
   grep -E '^\[  (PASSED|FAILED|SKIPPED) ' "$log" | sed "s/^/    /"
   echo "    ($((SECONDS - cpu_start)) s)"
