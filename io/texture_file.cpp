@@ -173,12 +173,12 @@ extern "C" void jpegCountScans(j_common_ptr cinfo) {
 
 // The decompressor and its managers; destroyed (with every libjpeg allocation, which live
 // in its pools) whichever way decodeJpegTexture leaves.
-struct JpegSession {
+struct JpegDecoder {
   jpeg_decompress_struct cinfo{};
   JpegErrors errors{};
   jpeg_progress_mgr progress{};
   bool created = false;
-  ~JpegSession() {
+  ~JpegDecoder() {
     if (created) jpeg_destroy_decompress(&cinfo);
   }
 };
@@ -205,13 +205,13 @@ void requestRgba8(jpeg_decompress_struct& cinfo, std::uint64_t max_bytes) {
 
 // After a libjpeg error: its own memory beyond the budget (a progressive file's coefficients,
 // 2 bytes a sample, can take more than the texture) or the reason for the refusal.
-[[noreturn]] void refuseJpeg(const std::string& label, const JpegSession& session, std::uint64_t max_bytes) {
-  const int code = session.errors.manager.msg_code;
+[[noreturn]] void refuseJpeg(const std::string& label, const JpegDecoder& decoder, std::uint64_t max_bytes) {
+  const int code = decoder.errors.manager.msg_code;
   if (code == JERR_NO_BACKING_STORE || code == JERR_OUT_OF_MEMORY) {
     refuse(label, "decoding this JPEG takes more than the memory limit of " + std::to_string(max_bytes) +
                       " bytes; raise it with --max-memory");
   }
-  refuse(label, std::string("corrupt or unreadable JPEG: ") + session.errors.message);
+  refuse(label, std::string("corrupt or unreadable JPEG: ") + decoder.errors.message);
 }
 
 // libjpeg-turbo's SIMD IDCTs (SSE2, AVX2, NEON) compute in 16-bit lanes, its C IDCT in 32
@@ -231,35 +231,35 @@ void useTheCIdct(const std::string& label, jpeg_decompress_struct& cinfo) {
 // longjmp skips no destructor.
 TextureImage decodeJpegTexture(const std::uint8_t* data, std::size_t size, const std::string& label,
                                std::uint64_t max_bytes) {
-  JpegSession session;
+  JpegDecoder decoder;
   TextureImage image;
-  session.cinfo.err = jpeg_std_error(&session.errors.manager);
-  session.errors.manager.error_exit = jpegErrorExit;
-  session.errors.manager.emit_message = jpegEmitMessage;
-  if (setjmp(session.errors.jump)) refuseJpeg(label, session, max_bytes);
-  jpeg_create_decompress(&session.cinfo);
-  session.created = true;
-  session.progress.progress_monitor = jpegCountScans;
-  session.cinfo.progress = &session.progress;
-  jpeg_mem_src(&session.cinfo, data, static_cast<unsigned long>(size));
-  jpeg_read_header(&session.cinfo, TRUE);
-  checkJpegColours(label, session.cinfo);
-  checkSize(label, session.cinfo.image_width, session.cinfo.image_height, max_bytes);
-  requestRgba8(session.cinfo, max_bytes);
-  jpeg_start_decompress(&session.cinfo);
-  useTheCIdct(label, session.cinfo);
-  if (session.cinfo.output_components != 4 || session.cinfo.output_width != session.cinfo.image_width ||
-      session.cinfo.output_height != session.cinfo.image_height) {
+  decoder.cinfo.err = jpeg_std_error(&decoder.errors.manager);
+  decoder.errors.manager.error_exit = jpegErrorExit;
+  decoder.errors.manager.emit_message = jpegEmitMessage;
+  if (setjmp(decoder.errors.jump)) refuseJpeg(label, decoder, max_bytes);
+  jpeg_create_decompress(&decoder.cinfo);
+  decoder.created = true;
+  decoder.progress.progress_monitor = jpegCountScans;
+  decoder.cinfo.progress = &decoder.progress;
+  jpeg_mem_src(&decoder.cinfo, data, static_cast<unsigned long>(size));
+  jpeg_read_header(&decoder.cinfo, TRUE);
+  checkJpegColours(label, decoder.cinfo);
+  checkSize(label, decoder.cinfo.image_width, decoder.cinfo.image_height, max_bytes);
+  requestRgba8(decoder.cinfo, max_bytes);
+  jpeg_start_decompress(&decoder.cinfo);
+  useTheCIdct(label, decoder.cinfo);
+  if (decoder.cinfo.output_components != 4 || decoder.cinfo.output_width != decoder.cinfo.image_width ||
+      decoder.cinfo.output_height != decoder.cinfo.image_height) {
     refuse(label, "libjpeg did not decode the JPEG to full-size RGBA");
   }
-  image.width = int(session.cinfo.output_width);
-  image.height = int(session.cinfo.output_height);
+  image.width = int(decoder.cinfo.output_width);
+  image.height = int(decoder.cinfo.output_height);
   image.rgba.resize(std::size_t(image.width) * image.height * 4);
-  while (session.cinfo.output_scanline < session.cinfo.output_height) {
-    JSAMPROW row = image.rgba.data() + std::size_t(image.height - 1 - session.cinfo.output_scanline) * image.width * 4;
-    jpeg_read_scanlines(&session.cinfo, &row, 1);
+  while (decoder.cinfo.output_scanline < decoder.cinfo.output_height) {
+    JSAMPROW row = image.rgba.data() + std::size_t(image.height - 1 - decoder.cinfo.output_scanline) * image.width * 4;
+    jpeg_read_scanlines(&decoder.cinfo, &row, 1);
   }
-  jpeg_finish_decompress(&session.cinfo);
+  jpeg_finish_decompress(&decoder.cinfo);
   return image;
 }
 
